@@ -1,0 +1,43 @@
+# thin runner around cmake/ctest and the lemca cli. see README.md.
+BUILD ?= build
+JOBS ?= $(shell nproc)
+RUN ?= default
+CONFIG ?=
+EXECUTOR ?= local
+G ?= 3
+LEMCA := $(BUILD)/lemca
+RUN_DIR := artifacts/$(RUN)
+CONFIG_FLAG := $(if $(CONFIG),--config $(CONFIG),)
+DESIGN_FLAG := $(if $(D),--design $(D),)
+
+.PHONY: deps build test bench generation stage report format clean
+
+deps:
+	bash scripts/install-deps.sh
+
+$(BUILD)/CMakeCache.txt:
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
+
+build: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+bench: build
+	$(BUILD)/lemca_bench
+
+generation: build
+	$(LEMCA) generation --run $(RUN_DIR) --gen $(G) --executor $(EXECUTOR) $(CONFIG_FLAG)
+
+stage: build
+	$(LEMCA) stage $(S) --run $(RUN_DIR) --gen $(G) $(DESIGN_FLAG)
+
+report: build
+	$(LEMCA) report $(RUN_DIR)
+
+format:
+	find engine jobs tasks tests -name '*.h' -o -name '*.cc' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD)

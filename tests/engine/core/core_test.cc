@@ -1,0 +1,69 @@
+#include <catch2/catch.hpp>
+
+#include <mujoco/mujoco.h>
+
+#include <filesystem>
+#include <set>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/check.h"
+#include "engine/core/rng.h"
+
+namespace fs = std::filesystem;
+
+TEST_CASE("rng streams are reproducible and distinct", "[core]") {
+  lemca::Rng a(7, 3), b(7, 3), c(7, 4), d(8, 3);
+  for (int i = 0; i < 100; ++i) {
+    const uint64_t x = a.NextU64();
+    REQUIRE(x == b.NextU64());
+    REQUIRE(x != c.NextU64());
+    REQUIRE(x != d.NextU64());
+  }
+}
+
+TEST_CASE("rng normal draws have unit moments", "[core]") {
+  lemca::Rng rng(1, 0);
+  double sum = 0, sum2 = 0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const double x = rng.Normal();
+    sum += x;
+    sum2 += x * x;
+  }
+  REQUIRE(std::abs(sum / n) < 0.01);
+  REQUIRE(std::abs(sum2 / n - 1.0) < 0.02);
+}
+
+TEST_CASE("atomic publish leaves no temp file and keeps the old file on failure", "[core]") {
+  const fs::path dir = fs::temp_directory_path() / "lemca_core_test";
+  fs::remove_all(dir);
+  const fs::path target = dir / "sub" / "out.txt";
+  lemca::WriteFileAtomic(target, "first");
+  REQUIRE(lemca::ReadFile(target) == "first");
+
+  REQUIRE_THROWS_AS(lemca::PublishAtomic(target,
+                                         [](const fs::path& tmp) {
+                                           lemca::WriteFileAtomic(tmp, "partial");
+                                           throw lemca::Error("writer failed");
+                                         }),
+                    lemca::Error);
+  REQUIRE(lemca::ReadFile(target) == "first");
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir / "sub")) {
+    (void)entry;
+    ++files;
+  }
+  REQUIRE(files == 1);
+  REQUIRE_THROWS_WITH(lemca::ReadFile(dir / "missing.txt"),
+                      Catch::Contains("missing.txt: cannot open"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("mujoco errors throw instead of waiting for enter", "[core]") {
+  char err[256] = "";
+  // a malformed model: mj_loadXML reports through its buffer, never by exiting.
+  mjModel* m = mj_loadXML("/nonexistent/model.xml", nullptr, err, sizeof(err));
+  REQUIRE(m == nullptr);
+  REQUIRE(std::string(err).size() > 0);
+  REQUIRE_THROWS_AS(mju_error("boom"), lemca::MujocoError);
+}

@@ -24,3 +24,11 @@ foreach(folder ${LEMCA_MODULES})
                          PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
+
+# make bench: tests/bench/bench_*.cc into one json-lines benchmark binary at build/lemca_bench.
+file(GLOB LEMCA_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc)
+add_executable(lemca_bench ${LEMCA_BENCH_SOURCES})
+target_link_libraries(lemca_bench PRIVATE ${LEMCA_LIBS} nlohmann_json::nlohmann_json TBB::tbb)
+target_include_directories(lemca_bench PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(lemca_bench PRIVATE LEMCA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(lemca_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -9,11 +9,8 @@ packages=(
   libmuparser-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libcpp-httplib-dev libbenchmark-dev
   python3-h5py python3-matplotlib python3-numpy
+  slurm-wlm munge
 )
-# slurm is only needed by the slurm executor and its test.
-if [[ "${LEMCA_WITH_SLURM:-0}" == "1" ]]; then
-  packages+=(slurm-wlm munge)
-fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -59,6 +59,11 @@ class TaskInfo {
   // divides 360). Returns "" when fine, else a message; the caller adds file:line:col.
   virtual std::string CheckSensor(const SensorSpec& sensor) const { return ""; }
 
+  // Mode-level checks beyond each sensor (e.g. clutter-nav: exactly one Radar and a planner;
+  // RF-DMC: at most one RayScan). Returns "" when fine, else a message; the caller adds
+  // file:line:col of the mode.
+  virtual std::string CheckMode(const Mode& mode) const { return ""; }
+
   // Observation width of one reading of `sensor` (before history stacking).
   virtual int ReadingWidth(const SensorSpec& sensor) const = 0;
 

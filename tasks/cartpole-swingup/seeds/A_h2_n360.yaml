@@ -1,0 +1,12 @@
+# cartpole-swingup seed monolith from the paper's RF-DMC seed table: (q, h, n) = (A, 2, 360).
+task: cartpole-swingup
+name: rayscan-A-h2-n360
+rationale: |
+  Monolith seed: one RayScan of quality A with 360 rays and history 2 in every step.
+modes:
+  monolith:
+    sensors:
+      - {type: RayScan, quality: A, nrays: 360, offset: 0.0, history: 2}
+transitions: []
+initial:
+  - {mode: monolith}

@@ -1,0 +1,16 @@
+# clutter-nav seed monolith 14 of 25 (written by scripts/make_nav_seeds.py).
+# grid index 516 (0-based) of the paper's 768-configuration sweep; sorted position 447 of 767
+# (cost quantile 0.583); per-step cost 14.000000.
+# R0 2, max_range 10, fov pi/3, n_samples 256, n_iters 5, horizon 5, period 1
+task: clutter-nav
+name: monolith-q14
+rationale: |
+  Monolith seed: one Radar + MPPI configuration throughout (R0 2, max_range 10, fov pi/3, n_samples 256, n_iters 5, horizon 5, period 1).
+modes:
+  monolith:
+    sensors:
+      - {type: Radar, R0: 2, max_range: 10, fov: 1.0471975511965976}
+    planner: {n_samples: 256, n_iters: 5, horizon: 5, period: 1}
+transitions: []
+initial:
+  - {mode: monolith}

@@ -1,0 +1,12 @@
+# finger-spin seed monolith from the paper's RF-DMC seed table: (q, h, n) = (C, 4, 4).
+task: finger-spin
+name: rayscan-C-h4-n4
+rationale: |
+  Monolith seed: one RayScan of quality C with 4 rays and history 4 in every step.
+modes:
+  monolith:
+    sensors:
+      - {type: RayScan, quality: C, nrays: 4, offset: 0.0, history: 4}
+transitions: []
+initial:
+  - {mode: monolith}

@@ -1,0 +1,117 @@
+// The batch engine (SPEC §4): E environments of one task under one design, stepped in
+// parallel with tbb::parallel_for over fixed chunks, with structure-of-arrays buffers.
+//
+// One step of env i (the paper's Algorithm 1, Rollout):
+//   cost_i = C(Γ(σ_t))                    the mode active during the step
+//   s_{t+1}, r_t = task.Step(s_t, a_t)    dynamics and reward
+//   σ_{t+1} = δ(σ_t, s_{t+1})             privileged transitions (or next_modes[i] if given)
+//   o_{t+1} = Γ(σ_{t+1})(s_{t+1})         the (new) mode's sensors, zero-padded to obs_dim
+// At the horizon the episode is truncated (terminated stays the task's), final_priv keeps
+// the privileged state of s_{t+1}, and the env auto-resets in the same Step: new s_0, new
+// initial mode ν(s_0), fresh observation.
+//
+// Reproducibility: env i draws from three lemca::Rng streams, all keyed by (seed, i):
+// dynamics (seed, i, 0), sensor noise (seed, i, 1) and resets (seed, i, 2). Results are
+// bit-identical for any thread count, and two designs run with the same seed see the same
+// initial states and the same actuation noise for the same actions.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/core/rng.h"
+#include "engine/design/design.h"
+#include "engine/design/task_info.h"
+#include "engine/sim/task_env.h"
+
+namespace lemca {
+
+class ModeMachine;
+class ModeObservation;
+
+struct BatchConfig {
+  int num_envs = 1024;         // E
+  uint64_t seed = 0;
+  bool training = true;        // passed to TaskEnv::Reset
+  std::string cost_structure;  // "" = the task's default (first listed)
+  int chunk_size = 64;         // envs per tbb task; fixed, so per-chunk state is deterministic
+  bool full_state_obs = false; // oracle: obs = privileged state, one mode of cost 0, no design
+};
+
+class BatchEnv {
+ public:
+  // `design` has its defaults applied and is validated for `info` (full_state_obs ignores it).
+  // The task, info and design must outlive the BatchEnv. Throws lemca::Error on a sensor the
+  // task cannot build, a width mismatch, or a bad config.
+  BatchEnv(const TaskEnv& task, const TaskInfo& info, const Design& design,
+           const BatchConfig& config);
+  ~BatchEnv();
+  BatchEnv(const BatchEnv&) = delete;
+  BatchEnv& operator=(const BatchEnv&) = delete;
+
+  // Resets every env: s_0, σ_0 = ν(s_0), o_0. Clears rewards, costs and flags.
+  void Reset();
+
+  // One step of every env. `actions` (E, act_dim) in [-1, 1]; `next_modes` (E) or nullptr
+  // (privileged δ). Throws lemca::Error on a non-finite action or an out-of-range mode.
+  void Step(const float* actions, const int32_t* next_modes = nullptr);
+
+  int num_envs() const { return num_envs_; }
+  int obs_dim() const { return obs_dim_; }  // W: the widest mode (0 when every mode is blind)
+  int act_dim() const { return act_dim_; }
+  int priv_dim() const { return priv_dim_; }
+  int num_vars() const { return num_vars_; }
+  int num_modes() const { return static_cast<int>(mode_costs_.size()); }
+  int horizon() const { return horizon_; }
+  const std::string& cost_structure() const { return cost_structure_; }
+  const std::vector<double>& mode_costs() const { return mode_costs_; }  // (num_modes)
+  const std::vector<int>& mode_obs_dims() const { return mode_widths_; } // (num_modes)
+  const std::vector<std::string>& mode_names() const { return mode_names_; }
+
+  // buffers after the last Reset/Step (state after any auto-reset unless noted).
+  std::span<const float> obs() const { return obs_; }                // (E, W)
+  std::span<const int32_t> modes() const { return modes_; }          // (E) σ_{t+1}
+  std::span<const float> priv() const { return priv_; }              // (E, P)
+  std::span<const float> final_priv() const { return final_priv_; }  // (E, P) s_{t+1} pre-reset
+  std::span<const float> rewards() const { return rewards_; }        // (E) r_t
+  std::span<const float> costs() const { return costs_; }            // (E) C(Γ(σ_t))
+  std::span<const uint8_t> terminated() const { return terminated_; }  // (E)
+  std::span<const uint8_t> truncated() const { return truncated_; }    // (E)
+  std::span<const double> vars() const { return vars_; }             // (E, V)
+  std::span<const int32_t> episode_step() const { return episode_step_; }  // (E) steps so far
+  std::span<const double> episode_return() const { return episode_return_; }  // (E) running
+  std::span<const double> episode_cost() const { return episode_cost_; }      // (E) running
+  // totals of the episode that ended in the last Step (valid where terminated|truncated).
+  std::span<const double> final_return() const { return final_return_; }  // (E)
+  std::span<const double> final_cost() const { return final_cost_; }      // (E)
+
+ private:
+  void ResetEnv(int i, ModeMachine* machine);
+  void StepChunk(int chunk, const float* actions, const int32_t* next_modes);
+  void Observe(int i, int mode, bool entered);
+
+  const TaskEnv& task_;
+  int num_envs_, chunk_size_, num_chunks_;
+  int obs_dim_ = 0, act_dim_, priv_dim_, num_vars_, horizon_;
+  bool training_, full_state_;
+  std::string cost_structure_;
+  std::vector<double> mode_costs_;
+  std::vector<int> mode_widths_;
+  std::vector<std::string> mode_names_;
+  std::vector<std::unique_ptr<ModeObservation>> mode_obs_;  // (num_modes); empty if full state
+  std::vector<std::unique_ptr<ModeMachine>> machines_;      // (num_chunks); empty if full state
+
+  std::vector<std::unique_ptr<EnvInstance>> envs_;  // (E)
+  std::vector<Rng> dyn_rng_, sensor_rng_, reset_rng_;  // (E) each
+
+  std::vector<float> action_scratch_;  // (num_chunks, A) clamped actions
+  std::vector<float> obs_, priv_, final_priv_, rewards_, costs_;
+  std::vector<int32_t> modes_, episode_step_;
+  std::vector<uint8_t> terminated_, truncated_;
+  std::vector<double> vars_, episode_return_, episode_cost_, final_return_, final_cost_;
+};
+
+}  // namespace lemca

@@ -109,12 +109,11 @@ ClutterNavInfo::ClutterNavInfo() {
 
 std::string ClutterNavInfo::CheckMode(const Mode& mode) const {
   if (mode.sensors.size() != 1) {
-    return fmt::format("mode '{}' has {} sensors; a clutter-nav mode carries exactly one Radar",
-                       mode.name, mode.sensors.size());
+    return fmt::format("has {} sensors; a clutter-nav mode carries exactly one Radar",
+                       mode.sensors.size());
   }
   if (!mode.planner.has_value()) {
-    return "mode '" + mode.name +
-           "' has no planner; a clutter-nav mode needs planner: {n_samples, n_iters, horizon, "
+    return "has no planner; a clutter-nav mode needs planner: {n_samples, n_iters, horizon, "
            "period}";
   }
   return "";
@@ -130,7 +129,7 @@ int ClutterNavInfo::ReadingWidth(const SensorSpec& sensor) const {
 
 nav::Configuration ClutterNavInfo::ModeConfiguration(const Mode& mode) const {
   const std::string problem = CheckMode(mode);
-  if (!problem.empty()) throw Error(problem);
+  if (!problem.empty()) throw Error("mode '" + mode.name + "': " + problem);
   const SensorSpec& sensor = mode.sensors.front();
   const SensorType& type = FindSensorType(sensors_, sensor, name());
   const PlannerSpec& planner = *mode.planner;

@@ -131,16 +131,15 @@ std::string PointToDiskInfo::CheckSensor(const SensorSpec& sensor) const {
   const SensorType& type = FindSensorType(sensors_, sensor, name());
   const std::vector<double>& bands = ListParam(type, sensor, "bands");
   if (static_cast<int>(bands.size()) > p2d::kMaxBands) {
-    return fmt::format("SectorRadar bands has {} edges; at most {} are allowed", bands.size(),
-                       p2d::kMaxBands);
+    return fmt::format("bands has {} edges; at most {} are allowed", bands.size(), p2d::kMaxBands);
   }
   for (size_t i = 0; i < bands.size(); ++i) {
     if (!(bands[i] > 0.0 && bands[i] <= 1.0)) {
-      return fmt::format("SectorRadar bands[{}] = {} must be in (0, 1]", i, bands[i]);
+      return fmt::format("bands[{}] = {} must be in (0, 1]", i, bands[i]);
     }
     if (i > 0 && !(bands[i] > bands[i - 1])) {
       return fmt::format(
-          "SectorRadar bands must be strictly increasing: bands[{}] = {} <= "
+          "bands must be strictly increasing: bands[{}] = {} <= "
           "bands[{}] = {}",
           i, bands[i], i - 1, bands[i - 1]);
     }

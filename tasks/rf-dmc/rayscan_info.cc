@@ -61,8 +61,8 @@ std::vector<std::string> RayScanTaskInfo::cost_structures() const {
 
 std::string RayScanTaskInfo::CheckMode(const Mode& mode) const {
   if (mode.sensors.size() > 1) {
-    return fmt::format("mode '{}' has {} sensors; an RF-DMC mode carries at most one RayScan",
-                       mode.name, mode.sensors.size());
+    return fmt::format("has {} sensors; an RF-DMC mode carries at most one RayScan",
+                       mode.sensors.size());
   }
   return "";
 }
@@ -72,11 +72,10 @@ std::string RayScanTaskInfo::CheckSensor(const SensorSpec& sensor) const {
   const double nrays = NumberParam(type, sensor, "nrays");
   if (!(nrays >= 1 && nrays <= 360 && nrays == std::floor(nrays) &&
         360 % static_cast<int>(nrays) == 0)) {
-    return fmt::format("RayScan nrays = {} must be a divisor of 360", nrays);
+    return fmt::format("nrays = {} must be a divisor of 360", nrays);
   }
   if (rfdmc::FindRayScanGrade(StringParam(type, sensor, "quality")) == nullptr) {
-    return "RayScan quality '" + StringParam(type, sensor, "quality") +
-           "' must be one of A, B, C, D, E, F";
+    return "quality '" + StringParam(type, sensor, "quality") + "' must be one of A, B, C, D, E, F";
   }
   return "";
 }

@@ -93,10 +93,10 @@ TEST_CASE("nav modes are exactly one radar plus a planner", "[tasks][nav]") {
   CHECK_THROWS_WITH(info.ModeCost(blind, "Default"), Contains("exactly one Radar"));
   lemca::Mode two = NavMode(2, 10, kPi / 3, 256, 1, 2, 1);
   two.sensors.push_back(two.sensors.front());
-  CHECK_THAT(info.CheckMode(two), Contains("has 2 sensors"));
+  CHECK_THAT(info.CheckMode(two), Contains("2 sensors"));
   lemca::Mode no_planner = NavMode(2, 10, kPi / 3, 256, 1, 2, 1);
   no_planner.planner.reset();
-  CHECK_THAT(info.CheckMode(no_planner), Contains("has no planner"));
+  CHECK_THAT(info.CheckMode(no_planner), Contains("no planner"));
   CHECK_THROWS_WITH(info.ModeCost(NavMode(2, 10, kPi / 3, 256, 1, 2, 1), "CostlyGPS"),
                     Contains("unknown cost structure 'CostlyGPS'"));
 }

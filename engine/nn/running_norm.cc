@@ -1,0 +1,91 @@
+// Running observation statistics: two-pass batch moments merged into the running ones.
+#include "engine/nn/running_norm.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "engine/core/check.h"
+
+namespace lemca::nn {
+
+RunningNorm::RunningNorm(int dim, double clip)
+    : clip_(clip), mean_(dim, 0.0), m2_(dim, 0.0), shift_(dim), scale_(dim) {
+  if (dim < 0 || !(clip > 0.0)) {
+    throw Error("running norm needs dim >= 0 and clip > 0, got " + std::to_string(dim) + ", " +
+                std::to_string(clip));
+  }
+  Refresh();
+}
+
+std::vector<double> RunningNorm::var() const {
+  std::vector<double> v(mean_.size(), 1.0);
+  if (count_ > 0.0)
+    for (size_t j = 0; j < v.size(); ++j) v[j] = m2_[j] / count_;
+  return v;
+}
+
+void RunningNorm::Update(const float* x, int batch) {
+  if (batch <= 0) return;
+  const int d = dim();
+  RunningNorm b(d, clip_);
+  b.count_ = batch;
+  for (int r = 0; r < batch; ++r)
+    for (int j = 0; j < d; ++j) b.mean_[j] += x[static_cast<int64_t>(r) * d + j];
+  for (int j = 0; j < d; ++j) b.mean_[j] /= batch;
+  for (int r = 0; r < batch; ++r) {
+    for (int j = 0; j < d; ++j) {
+      const double e = x[static_cast<int64_t>(r) * d + j] - b.mean_[j];
+      b.m2_[j] += e * e;
+    }
+  }
+  Merge(b);
+}
+
+void RunningNorm::Merge(const RunningNorm& other) {
+  LEMCA_CHECK(other.dim() == dim(), "running norm merge of dim " + std::to_string(other.dim()) +
+                                        " into dim " + std::to_string(dim()));
+  if (other.count_ <= 0.0) return;
+  const double n = count_ + other.count_;
+  for (int j = 0; j < dim(); ++j) {
+    const double delta = other.mean_[j] - mean_[j];
+    mean_[j] += delta * (other.count_ / n);
+    m2_[j] += other.m2_[j] + delta * delta * (count_ * other.count_ / n);
+  }
+  count_ = n;
+  Refresh();
+}
+
+void RunningNorm::Load(std::span<const double> mean, std::span<const double> var, double count) {
+  if (static_cast<int>(mean.size()) != dim() || static_cast<int>(var.size()) != dim() ||
+      !(count >= 0.0)) {
+    throw Error("running norm restore: expected " + std::to_string(dim()) +
+                " means and variances and a count >= 0, got " + std::to_string(mean.size()) + ", " +
+                std::to_string(var.size()) + ", " + std::to_string(count));
+  }
+  count_ = count;
+  for (int j = 0; j < dim(); ++j) {
+    mean_[j] = mean[j];
+    m2_[j] = var[j] * count;
+  }
+  Refresh();
+}
+
+void RunningNorm::Refresh() {
+  const std::vector<double> v = var();
+  for (int j = 0; j < dim(); ++j) {
+    shift_[j] = static_cast<float>(mean_[j]);
+    scale_[j] = static_cast<float>(1.0 / std::sqrt(v[j] + kEps));
+  }
+}
+
+void RunningNorm::Normalize(const float* x, int batch, float* y) const {
+  const int d = dim();
+  const float c = static_cast<float>(clip_);
+  for (int r = 0; r < batch; ++r) {
+    const int64_t o = static_cast<int64_t>(r) * d;
+    for (int j = 0; j < d; ++j) y[o + j] = std::clamp((x[o + j] - shift_[j]) * scale_[j], -c, c);
+  }
+}
+
+}  // namespace lemca::nn

@@ -33,12 +33,12 @@ class ModeMachine;
 class ModeObservation;
 
 struct BatchConfig {
-  int num_envs = 1024;         // E
+  int num_envs = 1024;  // E
   uint64_t seed = 0;
-  bool training = true;        // passed to TaskEnv::Reset
-  std::string cost_structure;  // "" = the task's default (first listed)
-  int chunk_size = 64;         // envs per tbb task; fixed, so per-chunk state is deterministic
-  bool full_state_obs = false; // oracle: obs = privileged state, one mode of cost 0, no design
+  bool training = true;         // passed to TaskEnv::Reset
+  std::string cost_structure;   // "" = the task's default (first listed)
+  int chunk_size = 64;          // envs per tbb task; fixed, so per-chunk state is deterministic
+  bool full_state_obs = false;  // oracle: obs = privileged state, one mode of cost 0, no design
 };
 
 class BatchEnv {
@@ -67,21 +67,21 @@ class BatchEnv {
   int num_modes() const { return static_cast<int>(mode_costs_.size()); }
   int horizon() const { return horizon_; }
   const std::string& cost_structure() const { return cost_structure_; }
-  const std::vector<double>& mode_costs() const { return mode_costs_; }  // (num_modes)
-  const std::vector<int>& mode_obs_dims() const { return mode_widths_; } // (num_modes)
+  const std::vector<double>& mode_costs() const { return mode_costs_; }   // (num_modes)
+  const std::vector<int>& mode_obs_dims() const { return mode_widths_; }  // (num_modes)
   const std::vector<std::string>& mode_names() const { return mode_names_; }
 
   // buffers after the last Reset/Step (state after any auto-reset unless noted).
-  std::span<const float> obs() const { return obs_; }                // (E, W)
-  std::span<const int32_t> modes() const { return modes_; }          // (E) σ_{t+1}
-  std::span<const float> priv() const { return priv_; }              // (E, P)
-  std::span<const float> final_priv() const { return final_priv_; }  // (E, P) s_{t+1} pre-reset
-  std::span<const float> rewards() const { return rewards_; }        // (E) r_t
-  std::span<const float> costs() const { return costs_; }            // (E) C(Γ(σ_t))
+  std::span<const float> obs() const { return obs_; }                  // (E, W)
+  std::span<const int32_t> modes() const { return modes_; }            // (E) σ_{t+1}
+  std::span<const float> priv() const { return priv_; }                // (E, P)
+  std::span<const float> final_priv() const { return final_priv_; }    // (E, P) s_{t+1} pre-reset
+  std::span<const float> rewards() const { return rewards_; }          // (E) r_t
+  std::span<const float> costs() const { return costs_; }              // (E) C(Γ(σ_t))
   std::span<const uint8_t> terminated() const { return terminated_; }  // (E)
   std::span<const uint8_t> truncated() const { return truncated_; }    // (E)
-  std::span<const double> vars() const { return vars_; }             // (E, V)
-  std::span<const int32_t> episode_step() const { return episode_step_; }  // (E) steps so far
+  std::span<const double> vars() const { return vars_; }               // (E, V)
+  std::span<const int32_t> episode_step() const { return episode_step_; }     // (E) steps so far
   std::span<const double> episode_return() const { return episode_return_; }  // (E) running
   std::span<const double> episode_cost() const { return episode_cost_; }      // (E) running
   // totals of the episode that ended in the last Step (valid where terminated|truncated).
@@ -104,7 +104,7 @@ class BatchEnv {
   std::vector<std::unique_ptr<ModeObservation>> mode_obs_;  // (num_modes); empty if full state
   std::vector<std::unique_ptr<ModeMachine>> machines_;      // (num_chunks); empty if full state
 
-  std::vector<std::unique_ptr<EnvInstance>> envs_;  // (E)
+  std::vector<std::unique_ptr<EnvInstance>> envs_;     // (E)
   std::vector<Rng> dyn_rng_, sensor_rng_, reset_rng_;  // (E) each
 
   std::vector<float> action_scratch_;  // (num_chunks, A) clamped actions

@@ -43,9 +43,9 @@ ModeObservation::ModeObservation(const TaskEnv& task, const TaskInfo& info, cons
     slot.width = slot.reader->width();
     const int expected = info.ReadingWidth(spec);
     if (slot.width != expected) {
-      throw Error(Where(design_path, spec.mark) + "mode '" + mode.name + "': sensor " +
-                  spec.type + " reads " + std::to_string(slot.width) +
-                  " values but the task declares " + std::to_string(expected));
+      throw Error(Where(design_path, spec.mark) + "mode '" + mode.name + "': sensor " + spec.type +
+                  " reads " + std::to_string(slot.width) + " values but the task declares " +
+                  std::to_string(expected));
     }
     slot.history = HistoryOf(spec, design_path);
     slot.offset = width_;

@@ -20,10 +20,10 @@
 
 namespace lemca::p2d {
 
-inline constexpr double kDt = 0.02;            // second per control step
-inline constexpr int kHorizon = 500;           // steps
-inline constexpr double kNoiseRatio = 0.25;    // ε: ||v - u|| <= ε ||u||
-inline constexpr double kSpeedScale = 1.0;     // unit/s per action unit
+inline constexpr double kDt = 0.02;          // second per control step
+inline constexpr int kHorizon = 500;         // steps
+inline constexpr double kNoiseRatio = 0.25;  // ε: ||v - u|| <= ε ||u||
+inline constexpr double kSpeedScale = 1.0;   // unit/s per action unit
 
 // The state of one point.
 class PointInstance : public EnvInstance {

@@ -107,8 +107,7 @@ std::unique_ptr<SensorReader> MakePointToDiskSensor(const SensorSpec& spec) {
     }
     return std::make_unique<SectorRadarReader>(
         static_cast<int>(sectors), Number(spec, "offset", -1e6, 1e6, &kZero), std::move(bands),
-        Number(spec, "sigma_theta", 0.0, 1e6, &kZero),
-        Number(spec, "sigma_r", 0.0, 1e6, &kZero));
+        Number(spec, "sigma_theta", 0.0, 1e6, &kZero), Number(spec, "sigma_r", 0.0, 1e6, &kZero));
   }
   throw Error("point-to-disk has no sensor type '" + spec.type + "' (known: GPS, SectorRadar)");
 }

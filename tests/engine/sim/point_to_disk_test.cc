@@ -1,6 +1,5 @@
 // point-to-disk runtime: dynamics, privileged state, sensors, and the runtime registry.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <numbers>
 
@@ -18,8 +17,11 @@ SensorSpec Radar(int sectors, std::vector<double> bands = {}, double offset = 0.
                  double sigma_theta = 0.0, double sigma_r = 0.0) {
   SensorSpec s;
   s.type = "SectorRadar";
-  s.numbers = {{"sectors", sectors}, {"offset", offset}, {"sigma_theta", sigma_theta},
-               {"sigma_r", sigma_r}, {"history", 1}};
+  s.numbers = {{"sectors", sectors},
+               {"offset", offset},
+               {"sigma_theta", sigma_theta},
+               {"sigma_r", sigma_r},
+               {"history", 1}};
   s.lists["bands"] = std::move(bands);
   return s;
 }
@@ -110,12 +112,12 @@ TEST_CASE("sector index and centroid for known angles") {
   CHECK(p2d::SectorIndex(0.1, 0.0, 4) == 0);
   CHECK(p2d::SectorIndex(kPi / 2 + 0.1, 0.0, 4) == 1);
   CHECK(p2d::SectorIndex(kPi - 0.1, 0.0, 4) == 1);
-  CHECK(p2d::SectorIndex(-0.1, 0.0, 4) == 3);          // wraps into [0, 2π)
+  CHECK(p2d::SectorIndex(-0.1, 0.0, 4) == 3);  // wraps into [0, 2π)
   CHECK(p2d::SectorIndex(-kPi / 2 - 0.1, 0.0, 4) == 2);
   CHECK(p2d::SectorIndex(4 * kPi + 0.1, 0.0, 4) == 0);
-  CHECK(p2d::SectorIndex(0.1, 0.2, 4) == 3);           // offset shifts the grid
+  CHECK(p2d::SectorIndex(0.1, 0.2, 4) == 3);  // offset shifts the grid
   CHECK(p2d::SectorIndex(2.0, 0.0, 1) == 0);
-  CHECK(p2d::SectorIndex(-1e-17, 0.0, 3) == 0);        // rounding at 2π stays in range
+  CHECK(p2d::SectorIndex(-1e-17, 0.0, 3) == 0);  // rounding at 2π stays in range
   CHECK(p2d::SectorIndex(0.5 * kPi / 180 + 359 * kPi / 180, 0.0, 360) == 359);
   CHECK(p2d::SectorCentroid(0, 0.0, 4) == Approx(kPi / 4));
   CHECK(p2d::SectorCentroid(3, 0.0, 4) == Approx(7 * kPi / 4));

@@ -1,0 +1,230 @@
+#include "engine/sim/batch_env.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "engine/core/check.h"
+#include "engine/design/mode_machine.h"
+#include "engine/sim/mode_observation.h"
+
+namespace lemca {
+namespace {
+
+// stream index of each per-env generator (the third StreamKey coordinate).
+constexpr uint64_t kDynamicsStream = 0;
+constexpr uint64_t kSensorStream = 1;
+constexpr uint64_t kResetStream = 2;
+
+std::string ChooseCostStructure(const TaskInfo& info, const std::string& requested) {
+  const std::vector<std::string> known = info.cost_structures();
+  if (requested.empty()) return known.empty() ? std::string() : known.front();
+  if (std::find(known.begin(), known.end(), requested) != known.end()) return requested;
+  std::string list;
+  for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+  throw Error("unknown cost structure '" + requested + "' for task '" + std::string(info.name()) +
+              "'; known: " + list);
+}
+
+}  // namespace
+
+BatchEnv::BatchEnv(const TaskEnv& task, const TaskInfo& info, const Design& design,
+                   const BatchConfig& config)
+    : task_(task),
+      num_envs_(config.num_envs),
+      chunk_size_(config.chunk_size),
+      act_dim_(task.act_dim()),
+      priv_dim_(task.priv_dim()),
+      num_vars_(task.num_vars()),
+      horizon_(task.horizon()),
+      training_(config.training),
+      full_state_(config.full_state_obs) {
+  if (num_envs_ < 1)
+    throw Error("BatchEnv: num_envs must be >= 1, got " + std::to_string(num_envs_));
+  if (chunk_size_ < 1) {
+    throw Error("BatchEnv: chunk_size must be >= 1, got " + std::to_string(chunk_size_));
+  }
+  if (task.name() != info.name()) {
+    throw Error("BatchEnv: runtime task '" + std::string(task.name()) +
+                "' does not match task info '" + std::string(info.name()) + "'");
+  }
+  LEMCA_CHECK(num_vars_ == static_cast<int>(info.variables().size()),
+              "runtime and static side of the task disagree on the variables");
+  num_chunks_ = (num_envs_ + chunk_size_ - 1) / chunk_size_;
+  cost_structure_ = ChooseCostStructure(info, config.cost_structure);
+
+  // modes: the oracle's single full-state mode, or the design's modes with sensors resolved.
+  if (full_state_) {
+    mode_costs_ = {0.0};
+    mode_widths_ = {priv_dim_};
+    mode_names_ = {"full_state"};
+    obs_dim_ = priv_dim_;
+  } else {
+    if (!design.task.empty() && design.task != info.name()) {
+      throw Error(design.path + ": design is for task '" + design.task + "', not '" +
+                  std::string(info.name()) + "'");
+    }
+    if (design.modes.empty()) throw Error(design.path + ": design has no modes");
+    for (const Mode& mode : design.modes) {
+      mode_obs_.push_back(std::make_unique<ModeObservation>(task, info, mode, design.path));
+      mode_costs_.push_back(info.ModeCost(mode, cost_structure_));
+      mode_widths_.push_back(mode_obs_.back()->width());
+      mode_names_.push_back(mode.name);
+      obs_dim_ = std::max(obs_dim_, mode_widths_.back());
+    }
+    // one mode machine per chunk: a muparser instance is not safe to share across threads.
+    ModeMachine prototype(design, info);
+    LEMCA_CHECK(prototype.num_modes() == num_modes(), "mode machine and design disagree");
+    for (int c = 0; c < num_chunks_; ++c)
+      machines_.push_back(std::make_unique<ModeMachine>(prototype));
+  }
+
+  // per-env state and streams.
+  const size_t e = num_envs_;
+  for (int i = 0; i < num_envs_; ++i) {
+    envs_.push_back(task.NewInstance());
+    dyn_rng_.emplace_back(config.seed, i, kDynamicsStream);
+    sensor_rng_.emplace_back(config.seed, i, kSensorStream);
+    reset_rng_.emplace_back(config.seed, i, kResetStream);
+  }
+  action_scratch_.assign(size_t(num_chunks_) * act_dim_, 0.0f);
+  obs_.assign(e * obs_dim_, 0.0f);
+  priv_.assign(e * priv_dim_, 0.0f);
+  final_priv_.assign(e * priv_dim_, 0.0f);
+  rewards_.assign(e, 0.0f);
+  costs_.assign(e, 0.0f);
+  modes_.assign(e, 0);
+  episode_step_.assign(e, 0);
+  terminated_.assign(e, 0);
+  truncated_.assign(e, 0);
+  vars_.assign(e * num_vars_, 0.0);
+  episode_return_.assign(e, 0.0);
+  episode_cost_.assign(e, 0.0);
+  final_return_.assign(e, 0.0);
+  final_cost_.assign(e, 0.0);
+}
+
+BatchEnv::~BatchEnv() = default;
+
+void BatchEnv::Reset() {
+  tbb::parallel_for(0, num_chunks_, [&](int c) {
+    ModeMachine* machine = full_state_ ? nullptr : machines_[c].get();
+    const int end = std::min(num_envs_, (c + 1) * chunk_size_);
+    for (int i = c * chunk_size_; i < end; ++i) {
+      rewards_[i] = 0.0f;
+      costs_[i] = 0.0f;
+      terminated_[i] = 0;
+      truncated_[i] = 0;
+      final_return_[i] = 0.0;
+      final_cost_[i] = 0.0;
+      ResetEnv(i, machine);
+      std::copy_n(&priv_[size_t(i) * priv_dim_], priv_dim_, &final_priv_[size_t(i) * priv_dim_]);
+    }
+  });
+}
+
+void BatchEnv::Step(const float* actions, const int32_t* next_modes) {
+  // external transitions are checked up front so a bad mode never half-applies a step.
+  if (next_modes != nullptr) {
+    const int n = num_modes();
+    for (int i = 0; i < num_envs_; ++i) {
+      if (next_modes[i] < 0 || next_modes[i] >= n) {
+        throw Error("BatchEnv::Step: next_modes[" + std::to_string(i) +
+                    "] = " + std::to_string(next_modes[i]) + " is not a mode index in [0, " +
+                    std::to_string(n) + ")");
+      }
+    }
+  }
+  for (size_t k = 0, n = size_t(num_envs_) * act_dim_; k < n; ++k) {
+    if (!std::isfinite(actions[k])) {
+      throw Error("BatchEnv::Step: action of env " + std::to_string(k / act_dim_) + " (index " +
+                  std::to_string(k % act_dim_) + ") is not finite");
+    }
+  }
+  tbb::parallel_for(0, num_chunks_, [&](int c) { StepChunk(c, actions, next_modes); });
+}
+
+void BatchEnv::StepChunk(int chunk, const float* actions, const int32_t* next_modes) {
+  ModeMachine* machine = full_state_ ? nullptr : machines_[chunk].get();
+  const int end = std::min(num_envs_, (chunk + 1) * chunk_size_);
+  float* a = &action_scratch_[size_t(chunk) * act_dim_];
+  for (int i = chunk * chunk_size_; i < end; ++i) {
+    EnvInstance* env = envs_[i].get();
+    const int mode = modes_[i];
+
+    // act: clamp into the action box, step the dynamics, price the active mode.
+    for (int j = 0; j < act_dim_; ++j) {
+      a[j] = std::clamp(actions[size_t(i) * act_dim_ + j], -1.0f, 1.0f);
+    }
+    const StepOut out = task_.Step(env, a, &dyn_rng_[i]);
+    const double cost = mode_costs_[mode];
+    rewards_[i] = static_cast<float>(out.reward);
+    costs_[i] = static_cast<float>(cost);
+    episode_return_[i] += out.reward;
+    episode_cost_[i] += cost;
+    ++episode_step_[i];
+    terminated_[i] = out.terminated ? 1 : 0;
+    truncated_[i] = (!out.terminated && episode_step_[i] >= horizon_) ? 1 : 0;
+
+    float* priv = &priv_[size_t(i) * priv_dim_];
+    float* final_priv = &final_priv_[size_t(i) * priv_dim_];
+    task_.Privileged(*env, final_priv);
+
+    // episode end: keep the totals and s_{t+1}, then start the next episode in place.
+    if (terminated_[i] || truncated_[i]) {
+      final_return_[i] = episode_return_[i];
+      final_cost_[i] = episode_cost_[i];
+      ResetEnv(i, machine);
+      continue;
+    }
+
+    // transition and observe s_{t+1} through the (new) mode.
+    double* vars = &vars_[size_t(i) * num_vars_];
+    task_.Variables(*env, vars);
+    std::copy_n(final_priv, priv_dim_, priv);
+    int next = mode;
+    if (!full_state_) next = next_modes != nullptr ? next_modes[i] : machine->Next(mode, vars);
+    if (next < 0 || next >= num_modes()) {
+      throw Error("BatchEnv::Step: transition from mode " + std::to_string(mode) + " returned " +
+                  std::to_string(next));
+    }
+    modes_[i] = next;
+    Observe(i, next, next != mode);
+  }
+}
+
+void BatchEnv::ResetEnv(int i, ModeMachine* machine) {
+  EnvInstance* env = envs_[i].get();
+  task_.Reset(env, &reset_rng_[i], training_);
+  episode_step_[i] = 0;
+  episode_return_[i] = 0.0;
+  episode_cost_[i] = 0.0;
+  double* vars = &vars_[size_t(i) * num_vars_];
+  task_.Variables(*env, vars);
+  task_.Privileged(*env, &priv_[size_t(i) * priv_dim_]);
+  int mode = 0;
+  if (machine != nullptr) {
+    mode = machine->Initial(vars);  // throws naming the state when no rule holds
+  }
+  modes_[i] = mode;
+  Observe(i, mode, true);
+}
+
+void BatchEnv::Observe(int i, int mode, bool entered) {
+  if (obs_dim_ == 0) return;
+  float* row = &obs_[size_t(i) * obs_dim_];
+  if (full_state_) {
+    std::copy_n(&priv_[size_t(i) * priv_dim_], priv_dim_, row);
+    return;
+  }
+  const ModeObservation& mo = *mode_obs_[mode];
+  if (entered) {
+    mo.Enter(*envs_[i], &sensor_rng_[i], row, obs_dim_);
+  } else {
+    mo.Push(*envs_[i], &sensor_rng_[i], row);
+  }
+}
+
+}  // namespace lemca

@@ -1,0 +1,88 @@
+#include "engine/llm/designer_prompts.h"
+
+#include <cstdio>
+
+#include "engine/llm/text.h"
+
+namespace lemca {
+namespace {
+
+// the text a template sees for an optional part left empty.
+std::string OrNone(const std::string& s, const char* none) {
+  return text::Trim(s).empty() ? std::string(none) : text::TrimRight(s);
+}
+
+std::map<std::string, std::string> TaskVars(const TaskBrief& t) {
+  return {
+      {"task_name", t.task_name},
+      {"task_card", text::TrimRight(t.task_card)},
+      {"cost_structure", t.cost_structure},
+      {"cost_model", text::TrimRight(t.cost_model)},
+      {"target", t.target},
+  };
+}
+
+std::map<std::string, std::string> DesignVars(const PromptDesign& d) {
+  return {
+      {"design_id", d.id},
+      {"design_name", OrNone(d.name, "(unnamed)")},
+      {"design_yaml", text::TrimRight(d.yaml)},
+      {"design_metrics", OrNone(d.metrics, "(not evaluated)")},
+  };
+}
+
+}  // namespace
+
+std::string FormatMetrics(const std::vector<std::pair<std::string, double>>& metrics) {
+  std::string out;
+  for (const auto& [name, value] : metrics) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.6g", value);
+    out += "- " + name + ": " + buf + "\n";
+  }
+  return out;
+}
+
+std::vector<ChatMessage> BuildProposalMessages(const PromptSet& prompts, const ProposalInputs& in) {
+  // system: task, cost, target and the objective of this proposal.
+  std::map<std::string, std::string> vars = TaskVars(in.task);
+  vars["objective"] = text::TrimRight(prompts.Render(in.explore ? "explore" : "improve", vars));
+  const std::string system = prompts.Render("system", vars);
+
+  // user: the inspirations, the design log and the parent to edit.
+  std::string inspirations;
+  for (size_t i = 0; i < in.inspirations.size(); ++i) {
+    std::map<std::string, std::string> v = DesignVars(in.inspirations[i]);
+    v["index"] = std::to_string(i + 1);
+    inspirations += text::TrimRight(prompts.Render("inspiration", v)) + "\n\n";
+  }
+  std::map<std::string, std::string> user_vars = DesignVars(in.parent);
+  user_vars["inspirations"] = OrNone(inspirations, "(no other designs yet)");
+  user_vars["design_log"] = OrNone(in.design_log, "(empty: no generation has been summarised yet)");
+  const std::string user = prompts.Render("user", user_vars);
+  return {{"system", system}, {"user", user}};
+}
+
+void AppendRetry(const PromptSet& prompts, const std::string& failed_reply,
+                 const std::string& error, std::vector<ChatMessage>* messages) {
+  messages->push_back({"assistant", failed_reply});
+  messages->push_back({"user", prompts.Render("validation", {{"error", text::TrimRight(error)}})});
+}
+
+std::vector<ChatMessage> BuildCompactMessages(const PromptSet& prompts, const CompactInputs& in) {
+  const std::string system = prompts.Render("compact_system", TaskVars(in.task));
+  // each new design as a heading, its metrics and its yaml; the words are the template's.
+  std::string designs;
+  for (const PromptDesign& d : in.new_designs) {
+    designs += "### " + OrNone(d.name, "(unnamed)") + (d.id.empty() ? "" : " [" + d.id + "]") +
+               "\n\n" + OrNone(d.metrics, "(not evaluated)") + "\n\n```yaml\n" +
+               text::TrimRight(d.yaml) + "\n```\n\n";
+  }
+  const std::string user = prompts.Render(
+      "compact_user", {{"generation", std::to_string(in.generation)},
+                       {"design_log", OrNone(in.design_log, "(empty: this is the first summary)")},
+                       {"new_designs", OrNone(designs, "(none)")}});
+  return {{"system", system}, {"user", user}};
+}
+
+}  // namespace lemca

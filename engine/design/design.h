@@ -19,11 +19,11 @@ struct Mark {
 // Parameters are kept by kind; which names and kinds a type takes is the task's SensorType.
 struct SensorSpec {
   std::string type;
-  std::map<std::string, double> numbers;                // scalar parameters (ints stored exactly)
-  std::map<std::string, std::vector<double>> lists;     // list parameters, e.g. bands
-  std::map<std::string, std::string> strings;           // string parameters, e.g. quality
-  std::map<std::string, Mark> marks;                    // parameter name -> its value's position
-  Mark mark;                                            // the sensor entry itself
+  std::map<std::string, double> numbers;             // scalar parameters (ints stored exactly)
+  std::map<std::string, std::vector<double>> lists;  // list parameters, e.g. bands
+  std::map<std::string, std::string> strings;        // string parameters, e.g. quality
+  std::map<std::string, Mark> marks;                 // parameter name -> its value's position
+  Mark mark;                                         // the sensor entry itself
 };
 
 // clutter-nav planner budget of a mode: {n_samples, n_iters, horizon, period}.
@@ -35,8 +35,8 @@ struct PlannerSpec {
 
 struct Mode {
   std::string name;
-  std::vector<SensorSpec> sensors;      // empty = blind mode (zero observation, zero cost)
-  std::optional<PlannerSpec> planner;   // clutter-nav only
+  std::vector<SensorSpec> sensors;     // empty = blind mode (zero observation, zero cost)
+  std::optional<PlannerSpec> planner;  // clutter-nav only
   Mark mark;
 };
 
@@ -46,7 +46,9 @@ struct Transition {
   std::string to;
   std::string when;
   Mark mark;
-  Mark when_mark;
+  Mark when_mark;  // first character of the predicate text
+  Mark from_mark;
+  Mark to_mark;
 };
 
 // initial-mode rule; an empty `when` means "always" (allowed only on the last rule).
@@ -54,18 +56,19 @@ struct InitialRule {
   std::string mode;
   std::string when;
   Mark mark;
-  Mark when_mark;
+  Mark when_mark;  // first character of the predicate text
+  Mark mode_mark;
 };
 
 struct Design {
   std::string task;
   std::string name;
   std::string rationale;
-  std::vector<Mode> modes;              // ordered; modes[0] is index 0
+  std::vector<Mode> modes;  // ordered; modes[0] is index 0
   std::vector<Transition> transitions;
   std::vector<InitialRule> initial;
-  std::string path;                     // source file ("<string>" when parsed from memory)
-  std::map<std::string, Mark> marks;    // top-level key -> position
+  std::string path;                   // source file ("<string>" when parsed from memory)
+  std::map<std::string, Mark> marks;  // top-level key -> position
 
   // index of the mode called `name`, or -1.
   int ModeIndex(const std::string& name) const {

@@ -1,0 +1,151 @@
+// Every seed design under tasks/ is valid for its task, priced by it, and round-trips through
+// SaveDesign; and the lemca cli (validate, cost) agrees.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "engine/core/atomic_file.h"
+#include "engine/design/design_yaml.h"
+#include "engine/design/task_info.h"
+#include "engine/design/validate.h"
+#include "tasks/task_registry.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<fs::path> SeedFiles() {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::recursive_directory_iterator(fs::path(LEMCA_SOURCE_DIR) / "tasks")) {
+    if (entry.path().extension() == ".yaml" && entry.path().parent_path().filename() == "seeds") {
+      files.push_back(entry.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+struct Run {
+  int code = 0;
+  std::string out;
+  std::string err;
+};
+
+// runs build/lemca with `args`, capturing stdout and stderr.
+Run Lemca(const std::string& args) {
+  const fs::path dir = fs::temp_directory_path() / "lemca_design_cli_test";
+  fs::create_directories(dir);
+  const fs::path out = dir / "out.txt";
+  const fs::path err = dir / "err.txt";
+  const std::string command =
+      std::string(LEMCA_BINARY_DIR) + "/lemca " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(command.c_str());
+  Run run;
+  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = lemca::ReadFile(out);
+  run.err = lemca::ReadFile(err);
+  return run;
+}
+
+}  // namespace
+
+TEST_CASE("seeds: every seed design is valid, priced and round-trips", "[seeds]") {
+  const std::vector<fs::path> files = SeedFiles();
+  std::set<std::string> tasks;
+  for (const fs::path& file : files) {
+    INFO(file.string());
+    const lemca::Validation v = lemca::ValidateDesignFile(file, lemca::GetTaskInfo);
+    REQUIRE(v.Message().empty());
+    tasks.insert(v.design.task);
+    for (const std::string& structure : v.task->cost_structures()) {
+      for (const lemca::Mode& mode : v.design.modes) {
+        const double cost = v.task->ModeCost(mode, structure);
+        REQUIRE(std::isfinite(cost));
+        REQUIRE(cost >= 0.0);
+      }
+    }
+    const lemca::Design original = lemca::LoadDesignFile(file);
+    const std::string saved = lemca::SaveDesign(original, v.task);
+    REQUIRE(lemca::SameDesign(lemca::ParseDesign(saved, "saved.yaml"), original));
+  }
+  // every registered task has seeds.
+  REQUIRE(tasks == std::set<std::string>(lemca::TaskNames().begin(), lemca::TaskNames().end()));
+}
+
+TEST_CASE("cli: lemca validate accepts every seed and rejects a broken design", "[seeds][cli]") {
+  std::string args = "validate";
+  std::string expected;
+  for (const fs::path& file : SeedFiles()) {
+    args += " " + file.string();
+    expected += file.string() + ": ok\n";
+  }
+  const Run ok = Lemca(args);
+  REQUIRE(ok.err.empty());
+  REQUIRE(ok.code == 0);
+  REQUIRE(ok.out == expected);
+
+  const fs::path dir = fs::temp_directory_path() / "lemca_design_cli_test";
+  const fs::path bad = dir / "bad.yaml";
+  std::ofstream(bad) << "task: point-to-disk\nname: n\nmodes:\n  a: {sensors: [{type: GSP}]}\n"
+                        "transitions:\n  - {from: a, to: b, when: \"rr < 1\"}\n";
+  const fs::path good = SeedFiles().front();
+  const Run fail = Lemca("validate " + good.string() + " " + bad.string());
+  REQUIRE(fail.code == 2);
+  REQUIRE(fail.out == good.string() + ": ok\n");
+  REQUIRE(fail.err ==
+          bad.string() +
+              ":4:17: modes.a.sensors[0]: unknown sensor type 'GSP' (did you mean "
+              "'GPS'?); known: GPS, SectorRadar\n" +
+              bad.string() + ":6:19: transitions[0].to: unknown mode 'b'; known: a\n" +
+              bad.string() +
+              ":6:29: transitions[0].when: predicate: unknown variable 'rr' (did you mean 'r'?); "
+              "known: x, y, r, theta, pi\n");
+
+  std::ofstream(bad) << "task: point-to-dsk\nname: n\nmodes: {a: {sensors: []}}\n";
+  const Run task = Lemca("validate " + bad.string());
+  REQUIRE(task.code == 2);
+  REQUIRE(task.err.rfind(bad.string() + ":1:1: task: unknown task 'point-to-dsk' (did you mean "
+                                        "'point-to-disk'?)",
+                         0) == 0);
+  const Run missing = Lemca("validate " + (dir / "none.yaml").string());
+  REQUIRE(missing.code == 2);
+  REQUIRE(missing.err == (dir / "none.yaml").string() + ": no such file\n");
+}
+
+TEST_CASE("cli: lemca cost prints every mode's per-step cost in mode order", "[seeds][cli]") {
+  for (const fs::path& file : SeedFiles()) {
+    INFO(file.string());
+    const lemca::Validation v = lemca::ValidateDesignFile(file, lemca::GetTaskInfo);
+    for (const std::string& structure : v.task->cost_structures()) {
+      const Run run = Lemca("cost " + file.string() + " --cost-structure " + structure);
+      REQUIRE(run.code == 0);
+      const auto j = nlohmann::ordered_json::parse(run.out);
+      REQUIRE(j["task"] == v.design.task);
+      REQUIRE(j["cost_structure"] == structure);
+      REQUIRE(j["modes"].size() == v.design.modes.size());
+      size_t i = 0;
+      for (const auto& [name, cost] : j["modes"].items()) {
+        REQUIRE(name == v.design.modes[i].name);
+        REQUIRE(cost.get<double>() == v.task->ModeCost(v.design.modes[i], structure));
+        ++i;
+      }
+    }
+  }
+  const fs::path seed = SeedFiles().front();
+  const Run defaulted = Lemca("cost " + seed.string());
+  REQUIRE(defaulted.code == 0);
+  const lemca::TaskInfo& task = lemca::GetTaskInfo(lemca::LoadDesignFile(seed).task);
+  REQUIRE(nlohmann::json::parse(defaulted.out)["cost_structure"] == task.cost_structures().front());
+  const Run unknown = Lemca("cost " + seed.string() + " --cost-structure Nope");
+  REQUIRE(unknown.code == 2);
+  REQUIRE(unknown.err.rfind("lemca: task " + std::string(task.name()) +
+                                ": unknown cost structure 'Nope'; known: ",
+                            0) == 0);
+}

@@ -16,14 +16,13 @@ void MatMul(const T* a, const T* b, int m, int k, int n, T* c) {
   cm.noalias() = ConstMatrixMap<T>(a, m, k) * ConstMatrixMap<T>(b, k, n);
 }
 
+// y starts as the broadcast bias and the GEMM accumulates into it (an assigning GEMM would
+// zero y first and need a second pass for the bias).
 template <typename T>
 void LinearForward(const T* x, const T* w, const T* b, int n, int in, int out, T* y) {
   if (n == 0) return;
-  MatrixMap<T>(y, n, out).noalias() = ConstMatrixMap<T>(x, n, in) * ConstMatrixMap<T>(w, in, out);
-  for (int r = 0; r < n; ++r) {
-    T* yr = y + static_cast<int64_t>(r) * out;
-    for (int j = 0; j < out; ++j) yr[j] += b[j];
-  }
+  for (int r = 0; r < n; ++r) std::copy(b, b + out, y + static_cast<int64_t>(r) * out);
+  MatrixMap<T>(y, n, out).noalias() += ConstMatrixMap<T>(x, n, in) * ConstMatrixMap<T>(w, in, out);
 }
 
 template <typename T>

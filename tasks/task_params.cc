@@ -1,6 +1,9 @@
 #include "tasks/task_params.h"
 
+#include <algorithm>
+
 #include "engine/core/check.h"
+#include "engine/core/spellcheck.h"
 
 namespace lemca {
 namespace {
@@ -55,13 +58,11 @@ std::string MarkText(const Mark& mark) {
   return std::to_string(mark.line) + ":" + std::to_string(mark.column);
 }
 
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& name : names) {
-    if (!out.empty()) out += ", ";
-    out += name;
-  }
-  return out;
+void RequireCostStructure(const TaskInfo& task, std::string_view cost_structure) {
+  const std::vector<std::string> known = task.cost_structures();
+  if (std::find(known.begin(), known.end(), cost_structure) != known.end()) return;
+  throw Error("task " + std::string(task.name()) + ": " +
+              UnknownName("cost structure", cost_structure, known));
 }
 
 const SensorType& FindSensorType(const std::vector<SensorType>& library, const SensorSpec& sensor,
@@ -71,8 +72,8 @@ const SensorType& FindSensorType(const std::vector<SensorType>& library, const S
     if (type.type == sensor.type) return type;
     known.push_back(type.type);
   }
-  throw Error("unknown sensor type '" + sensor.type + "' for task " + std::string(task) +
-              At(sensor.mark) + "; known: " + JoinNames(known));
+  throw Error("task " + std::string(task) + At(sensor.mark) + ": " +
+              UnknownName("sensor type", sensor.type, known));
 }
 
 const ParamSpec& FindParam(const std::vector<ParamSpec>& params, std::string_view owner,

@@ -24,8 +24,8 @@ ParamSpec OptionalParam(ParamSpec::Kind kind, std::string name, double lo, doubl
 ParamSpec OptionalList(std::string name, double lo, double hi, std::vector<double> default_list,
                        std::string doc);
 
-// The sensor type `sensor.type` of a library, or throws "unknown sensor type 'X' for task T
-// (line:col); known: A, B".
+// The sensor type `sensor.type` of a library, or throws "task T (line:col): unknown sensor type
+// 'X' (did you mean 'Y'?); known: A, B".
 const SensorType& FindSensorType(const std::vector<SensorType>& library, const SensorSpec& sensor,
                                  std::string_view task);
 
@@ -51,7 +51,8 @@ double PlannerParam(const std::vector<ParamSpec>& params, const PlannerSpec& pla
 // "line:col" of a mark, or "" when the position is unknown.
 std::string MarkText(const Mark& mark);
 
-// Joins names with ", " (for "known: ..." lists).
-std::string JoinNames(const std::vector<std::string>& names);
+// Throws "task T: unknown cost structure 'X' (did you mean 'Y'?); known: ..." unless
+// `cost_structure` is one of task.cost_structures().
+void RequireCostStructure(const TaskInfo& task, std::string_view cost_structure);
 
 }  // namespace lemca

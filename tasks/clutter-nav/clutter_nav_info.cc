@@ -146,19 +146,13 @@ nav::Configuration ClutterNavInfo::ModeConfiguration(const Mode& mode) const {
 }
 
 double ClutterNavInfo::ModeCost(const Mode& mode, std::string_view cost_structure) const {
-  if (cost_structure != nav::kCostStructure) {
-    throw Error("unknown cost structure '" + std::string(cost_structure) +
-                "' for task clutter-nav; known: " + std::string(nav::kCostStructure));
-  }
+  RequireCostStructure(*this, cost_structure);
   // every mode is one configuration: there is no blind clutter-nav mode.
   return nav::ConfigurationCost(ModeConfiguration(mode));
 }
 
 std::string ClutterNavInfo::CostModelText(std::string_view cost_structure) const {
-  if (cost_structure != nav::kCostStructure) {
-    throw Error("unknown cost structure '" + std::string(cost_structure) +
-                "' for task clutter-nav; known: " + std::string(nav::kCostStructure));
-  }
+  RequireCostStructure(*this, cost_structure);
   std::string text = fmt::format(
       "Cost model of clutter-nav, cost structure {cs}.\n"
       "Each control step, the active mode pays the per-step cost of its Configuration (its\n"

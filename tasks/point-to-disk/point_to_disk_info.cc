@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "engine/core/check.h"
+#include "engine/core/spellcheck.h"
 #include "tasks/task_params.h"
 
 namespace lemca {
@@ -26,8 +27,7 @@ const CostStructure& GetCostStructure(std::string_view name) {
     if (cs.name == name) return cs;
     known.emplace_back(cs.name);
   }
-  throw Error("unknown cost structure '" + std::string(name) +
-              "' for task point-to-disk; known: " + JoinNames(known));
+  throw Error("task point-to-disk: " + UnknownName("cost structure", name, known));
 }
 
 double Bits(double span, double sigma) {

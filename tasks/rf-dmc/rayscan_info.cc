@@ -86,10 +86,7 @@ int RayScanTaskInfo::ReadingWidth(const SensorSpec& sensor) const {
 }
 
 double RayScanTaskInfo::ModeCost(const Mode& mode, std::string_view cost_structure) const {
-  if (cost_structure != rfdmc::kCostStructure) {
-    throw Error("unknown cost structure '" + std::string(cost_structure) + "' for task " + name_ +
-                "; known: " + std::string(rfdmc::kCostStructure));
-  }
+  RequireCostStructure(*this, cost_structure);
   double cost = 0.0;  // a blind mode costs nothing
   for (const SensorSpec& sensor : mode.sensors) {
     const SensorType& type = FindSensorType(sensors_, sensor, name_);
@@ -106,10 +103,7 @@ double RayScanTaskInfo::ModeCost(const Mode& mode, std::string_view cost_structu
 }
 
 std::string RayScanTaskInfo::CostModelText(std::string_view cost_structure) const {
-  if (cost_structure != rfdmc::kCostStructure) {
-    throw Error("unknown cost structure '" + std::string(cost_structure) + "' for task " + name_ +
-                "; known: " + std::string(rfdmc::kCostStructure));
-  }
+  RequireCostStructure(*this, cost_structure);
   std::string text = fmt::format(
       "Cost model of {task}, cost structure {cs} (shared by the three RF-DMC tasks).\n"
       "Each control step, the active mode pays the per-step cost of its RayScan; a mode with\n"

@@ -73,10 +73,26 @@ Handle IntermediateLcpl() {
   return lcpl;
 }
 
+int64_t Count(const Dims& shape) {
+  int64_t n = 1;
+  for (int64_t d : shape) n *= d;
+  return n;
+}
+
+// datasets up to this size are stored compact (the limit of a header message is 64 KiB).
+constexpr size_t kCompactBytes = 32 << 10;
+
 // the dataset creation property list for a shape and its options.
 Handle DatasetCreation(const Dims& shape, size_t element_size, const DatasetOptions& options) {
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
-  if (!options.compress && !options.extendible) return dcpl;
+  if (!options.compress && !options.extendible) {
+    // small fixed datasets live inside their object header: one allocation, one read, and
+    // covered by the header's checksum.
+    if (static_cast<size_t>(Count(shape)) * element_size <= kCompactBytes) {
+      H5Pset_layout(dcpl.get(), H5D_COMPACT);
+    }
+    return dcpl;
+  }
   std::vector<hsize_t> chunk(shape.size());
   size_t row_bytes = element_size;
   for (size_t i = 1; i < shape.size(); ++i) {
@@ -94,12 +110,6 @@ Handle DatasetCreation(const Dims& shape, size_t element_size, const DatasetOpti
     H5Pset_deflate(dcpl.get(), static_cast<unsigned>(std::clamp(options.level, 1, 9)));
   }
   return dcpl;
-}
-
-int64_t Count(const Dims& shape) {
-  int64_t n = 1;
-  for (int64_t d : shape) n *= d;
-  return n;
 }
 
 }  // namespace
@@ -245,24 +255,35 @@ Group Group::CreateGroup(std::string_view path) {
   return Group(std::move(g), file_, full);
 }
 
+namespace {
+
+// opens the object at `full` when it has the wanted type; otherwise says why not: missing,
+// of the other kind, or unreadable (damage). The fast path is one H5Oopen.
+Handle OpenTyped(const Group& group, const std::string& full, H5I_type_t want) {
+  const char* kind = want == H5I_GROUP ? "group" : "dataset";
+  const hid_t id = H5Oopen(group.id(), full.c_str(), H5P_DEFAULT);
+  if (id >= 0) {
+    Handle object(id);
+    if (H5Iget_type(id) == want) return object;
+    throw Error(group.file() + ": " + full + " is not a " + kind);
+  }
+  const std::string detail = internal::TakeHdf5Message();
+  if (!group.Has(full)) throw Error(group.file() + ": missing " + kind + " " + full);
+  internal::FailCorrupt(group.file(), "cannot open " + full + ": " + detail);
+}
+
+}  // namespace
+
 Group Group::OpenGroup(std::string_view path) const {
   internal::Quiet();
   const std::string full = Resolve(path);
-  if (!Has(full)) throw Error(file_ + ": missing group " + full);
-  if (!IsGroup(full)) throw Error(file_ + ": " + full + " is not a group");
-  Handle g(
-      internal::CheckRead(H5Gopen2(id(), full.c_str(), H5P_DEFAULT), file_, "cannot open " + full));
-  return Group(std::move(g), file_, full);
+  return Group(OpenTyped(*this, full, H5I_GROUP), file_, full);
 }
 
 Dataset Group::OpenDataset(std::string_view path) const {
   internal::Quiet();
   const std::string full = Resolve(path);
-  if (!Has(full)) throw Error(file_ + ": missing dataset " + full);
-  if (!IsDataset(full)) throw Error(file_ + ": " + full + " is not a dataset");
-  Handle d(
-      internal::CheckRead(H5Dopen2(id(), full.c_str(), H5P_DEFAULT), file_, "cannot open " + full));
-  return Dataset(std::move(d), file_, full);
+  return Dataset(OpenTyped(*this, full, H5I_DATASET), file_, full);
 }
 
 std::vector<std::string> Group::Children() const {
@@ -288,16 +309,20 @@ Handle CreateAndWrite(Group& group, const std::string& full, hid_t file_type, hi
   for (int64_t d : shape) {
     if (d < 0) throw Error(where + ": negative extent in shape " + DimsString(shape));
   }
-  if (group.Has(full)) throw Error(where + ": already exists");
   std::vector<hsize_t> dims(shape.begin(), shape.end());
   std::vector<hsize_t> max_dims = dims;
   if (options.extendible) max_dims[0] = H5S_UNLIMITED;
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()));
   Handle dcpl = DatasetCreation(shape, H5Tget_size(mem_type), options);
   Handle lcpl = IntermediateLcpl();
-  Handle ds(Check(H5Dcreate2(group.id(), full.c_str(), file_type, space.get(), lcpl.get(),
-                             dcpl.get(), H5P_DEFAULT),
-                  where, "cannot create dataset"));
+  const hid_t id = H5Dcreate2(group.id(), full.c_str(), file_type, space.get(), lcpl.get(),
+                              dcpl.get(), H5P_DEFAULT);
+  if (id < 0) {
+    const std::string detail = internal::TakeHdf5Message();
+    if (group.Has(full)) throw Error(where + ": already exists");
+    throw Error(where + ": cannot create dataset (hdf5: " + detail + ")");
+  }
+  Handle ds(id);
   if (Count(shape) > 0) {
     Check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values), where,
           "cannot write dataset");
@@ -343,7 +368,12 @@ Dataset OpenForRead(const Group& group, const std::string& full, H5T_class_t wan
 void ReadAll(hid_t ds, hid_t mem_type, void* out, int64_t count, const std::string& file,
              const std::string& full) {
   if (count == 0) return;
-  if (H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0) {
+  // a converting read (widening, enums) clears its conversion buffers first: size them to the
+  // data instead of hdf5's default 1 MiB each.
+  Handle dxpl(H5Pcreate(H5P_DATASET_XFER));
+  const size_t bytes = static_cast<size_t>(count) * 8;
+  H5Pset_buffer(dxpl.get(), std::clamp<size_t>(bytes, 4096, 1 << 20), nullptr, nullptr);
+  if (H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, dxpl.get(), out) < 0) {
     internal::FailCorrupt(file, "cannot read " + full + ": " + internal::TakeHdf5Message());
   }
 }

@@ -283,8 +283,11 @@ void AppendTable(Group& at, std::string_view path, const Table& rows) {
   Handle file_space(H5Dget_space(ds.id()));
   H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &old_rows, nullptr, &add, nullptr);
   Handle mem_space(H5Screate_simple(1, &add, nullptr));
+  Handle dxpl(H5Pcreate(H5P_DATASET_XFER));
+  const size_t row_bytes = std::max(layout.row_size, H5Tget_size(file_type.get()));
+  H5Pset_buffer(dxpl.get(), std::max<size_t>(4096, (add + 1) * row_bytes), nullptr, nullptr);
   Check(
-      H5Dwrite(ds.id(), mem_type.get(), mem_space.get(), file_space.get(), H5P_DEFAULT, buf.data()),
+      H5Dwrite(ds.id(), mem_type.get(), mem_space.get(), file_space.get(), dxpl.get(), buf.data()),
       where, "cannot append to the table");
 }
 
@@ -305,8 +308,12 @@ Table ReadTable(const Group& at, std::string_view path) {
   Table table;
   table.set_source(where);
 
-  // one partial read per field: a memory compound holding just that field, by name.
+  // one partial read per field: a memory compound holding just that field, by name. the
+  // conversion buffers are sized to the table (hdf5 otherwise clears 2 MiB per read).
   const int nfields = H5Tget_nmembers(file_type.get());
+  Handle dxpl(H5Pcreate(H5P_DATASET_XFER));
+  const size_t row_bytes = H5Tget_size(file_type.get());
+  H5Pset_buffer(dxpl.get(), std::max<size_t>(4096, (rows + 1) * row_bytes), nullptr, nullptr);
   for (int i = 0; i < nfields; ++i) {
     const std::string name = MemberName(file_type.get(), static_cast<unsigned>(i));
     Handle member(H5Tget_member_type(file_type.get(), static_cast<unsigned>(i)));
@@ -315,7 +322,7 @@ Table ReadTable(const Group& at, std::string_view path) {
       const size_t size = H5Tget_size(field_type);
       Handle mem(H5Tcreate(H5T_COMPOUND, size));
       H5Tinsert(mem.get(), name.c_str(), 0, field_type);
-      if (rows > 0 && H5Dread(ds.id(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0) {
+      if (rows > 0 && H5Dread(ds.id(), mem.get(), H5S_ALL, H5S_ALL, dxpl.get(), out) < 0) {
         internal::FailCorrupt(at.file(), "cannot read " + where + " column '" + name +
                                              "': " + internal::TakeHdf5Message());
       }

@@ -1,0 +1,164 @@
+// The typed HDF5 artifacts of a design directory and of a run: metrics.h5, rollouts.h5,
+// train.h5, archive.h5 and (in checkpoint.h) checkpoint.h5. Plain structs filled by MSC-PPO and
+// the jobs; every file is published atomically and stamped with its format (h5.h).
+// The full layout is in artifacts/README.md. Attribute names follow SPEC §7 verbatim, which is
+// why some members are not lower_case.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/io/checkpoint.h"
+#include "engine/io/h5.h"
+
+namespace lemca::io {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+inline const h5::Format kMetricsFormat{"lemca-metrics", 1};
+inline const h5::Format kRolloutsFormat{"lemca-rollouts", 1};
+inline const h5::Format kTrainFormat{"lemca-train", 1};
+inline const h5::Format kArchiveFormat{"lemca-archive", 1};
+
+// ---- metrics.h5: evaluation summary of one design (SPEC §7) -------------------------------
+
+struct SeedMetrics {
+  int64_t seed = 0;
+  double J_mean = kNaN;
+  double J_std = kNaN;
+  double R_per_step_mean = kNaN;
+  int64_t best_iter = -1;  // iteration of the kept checkpoint
+};
+
+struct MetricsSummary {
+  std::string task;            // registry key
+  std::string cost_structure;  // e.g. "CostlyGPS"
+  double J_mean = kNaN;
+  double J_std = kNaN;
+  double R_per_step_mean = kNaN;
+  double R_per_step_std = kNaN;
+  double R_per_episode_mean = kNaN;
+  int64_t episodes = 0;
+  std::vector<std::string> mode_names;
+  std::vector<double> mode_occupancy;    // (num_modes) fraction of steps in each mode
+  std::optional<double> J_oracle_ratio;  // when the task has an oracle reference
+  std::optional<double> success_rate;    // clutter-nav
+  std::optional<double> inv_cpt90;       // clutter-nav
+  std::vector<SeedMetrics> per_seed;
+};
+
+void WriteMetrics(const std::filesystem::path& path, const MetricsSummary& metrics);
+MetricsSummary ReadMetrics(const std::filesystem::path& path);
+
+// ---- rollouts.h5: evaluation episodes, Minari-shaped -------------------------------------
+
+struct RolloutsInfo {
+  std::string task;
+  std::string design_id;
+  std::string cost_structure;
+  std::vector<std::string> mode_names;
+  int64_t action_dim = 0;      // A
+  int64_t privileged_dim = 0;  // P
+  int64_t obs_width = 0;       // O: the design's zero-padded observation width
+};
+
+// One episode of T steps; row t is the step taken from observation t. Flat row-major buffers.
+struct EpisodeRecord {
+  int64_t index = 0;                // episode id; the group is /episode_<index>
+  int64_t seed = 0;                 // the seed its stream was derived from
+  std::vector<float> actions;       // (T, A)
+  std::vector<float> rewards;       // (T)
+  std::vector<int32_t> modes;       // (T) mode index after the step's transition
+  std::vector<float> costs;         // (T) per-step resource cost of the visited mode
+  std::vector<float> privileged;    // (T, P)
+  std::vector<float> observations;  // (T, O), empty when not kept
+  bool terminated = false;          // ended by the task (not by the horizon)
+  bool truncated = false;           // ended by the horizon
+  double episode_return = 0;        // sum of rewards
+  double total_cost = 0;            // sum of costs
+
+  int64_t steps() const { return static_cast<int64_t>(rewards.size()); }
+};
+
+// Writes episodes as /episode_<index> groups (indices must be unique). Buffers are checked
+// against T = rewards.size() and the widths in `info`.
+void WriteRollouts(const std::filesystem::path& path, const RolloutsInfo& info,
+                   const std::vector<EpisodeRecord>& episodes);
+
+class RolloutsReader {
+ public:
+  explicit RolloutsReader(const std::filesystem::path& path);
+  const RolloutsInfo& info() const { return info_; }
+  int64_t count() const { return static_cast<int64_t>(indices_.size()); }
+  const std::vector<int64_t>& indices() const { return indices_; }  // ascending
+  // reads the episode with the given index (not position); a missing one is an error.
+  EpisodeRecord Read(int64_t index) const;
+
+ private:
+  h5::File file_;
+  RolloutsInfo info_;
+  std::vector<int64_t> indices_;
+};
+
+// ---- train.h5: one row per training iteration -------------------------------------------
+
+struct TrainRow {
+  int64_t seed = 0;
+  int64_t stage = 1;  // MSC-PPO stage 1, 2 or 3
+  int64_t iter = 0;
+  int64_t env_steps = 0;
+  double wall_s = 0;     // second since training began
+  double J_eval = kNaN;  // NaN when this iteration was not evaluated
+  double R_per_step = kNaN;
+  double policy_loss = kNaN;
+  double value_loss = kNaN;
+  double monitor_loss = kNaN;
+  double entropy = kNaN;
+  double approx_kl = kNaN;
+  double clip_frac = kNaN;
+  double monitor_acc = kNaN;
+  std::vector<double> occupancy;  // (num_modes) columns occ_<mode>
+};
+
+struct TrainLog {
+  std::string config_yaml;  // the resolved training config
+  std::string design_fingerprint;
+  std::vector<std::string> mode_names;
+  std::vector<TrainRow> rows;
+};
+
+// Publishes the whole log (call it every few iterations; each call replaces the file).
+void WriteTrainLog(const std::filesystem::path& path, const TrainLog& log);
+TrainLog ReadTrainLog(const std::filesystem::path& path);
+
+// ---- archive.h5: one row per evaluated design of a run ----------------------------------
+
+struct ArchiveRow {
+  int64_t generation = 0;
+  std::string design_id;
+  std::string parent_id;  // empty for seeds
+  double J_mean = kNaN;
+  double J_std = kNaN;
+  double R_per_step = kNaN;
+  double R_per_episode = kNaN;
+  bool feasible = false;
+  bool valid = false;
+  std::string status;  // "ok", "invalid", "failed: ...", ...
+  double wall_s = kNaN;
+  std::map<std::string, double> extra;  // more numeric columns; NaN where a row lacks one
+};
+
+void WriteArchive(const std::filesystem::path& path, const std::vector<ArchiveRow>& rows);
+std::vector<ArchiveRow> ReadArchive(const std::filesystem::path& path);
+// Reads the archive (when it exists), replaces rows with the same (generation, design_id) and
+// adds the others, then republishes; reruns of a stage are idempotent. Serialised between
+// processes by an flock on "<path>.lock".
+void AppendArchive(const std::filesystem::path& path, const std::vector<ArchiveRow>& rows);
+
+}  // namespace lemca::io

@@ -1,0 +1,81 @@
+// metrics.h5: /summary attributes and /summary/mode_occupancy (SPEC §7), /per_seed table.
+#include "engine/core/check.h"
+#include "engine/io/artifacts.h"
+#include "engine/io/table.h"
+
+namespace lemca::io {
+
+void WriteMetrics(const std::filesystem::path& path, const MetricsSummary& m) {
+  if (m.mode_names.size() != m.mode_occupancy.size()) {
+    throw Error(path.string() + ": metrics have " + std::to_string(m.mode_names.size()) +
+                " mode names but " + std::to_string(m.mode_occupancy.size()) + " occupancy values");
+  }
+  h5::File::Publish(path, kMetricsFormat, [&](h5::Group& root) {
+    h5::Group summary = root.CreateGroup("/summary");
+    summary.SetString("task", m.task);
+    summary.SetString("cost_structure", m.cost_structure);
+    summary.SetDouble("J_mean", m.J_mean);
+    summary.SetDouble("J_std", m.J_std);
+    summary.SetDouble("R_per_step_mean", m.R_per_step_mean);
+    summary.SetDouble("R_per_step_std", m.R_per_step_std);
+    summary.SetDouble("R_per_episode_mean", m.R_per_episode_mean);
+    summary.SetInt("episodes", m.episodes);
+    if (m.J_oracle_ratio) summary.SetDouble("J_oracle_ratio", *m.J_oracle_ratio);
+    if (m.success_rate) summary.SetDouble("success_rate", *m.success_rate);
+    if (m.inv_cpt90) summary.SetDouble("inv_cpt90", *m.inv_cpt90);
+    h5::Dataset occupancy = summary.Write("mode_occupancy", m.mode_occupancy);
+    occupancy.SetStrings("mode_names", m.mode_names);
+
+    // one row per training seed.
+    h5::Table table;
+    std::vector<int64_t> seed, best_iter;
+    std::vector<double> j_mean, j_std, r_mean;
+    for (const SeedMetrics& s : m.per_seed) {
+      seed.push_back(s.seed);
+      j_mean.push_back(s.J_mean);
+      j_std.push_back(s.J_std);
+      r_mean.push_back(s.R_per_step_mean);
+      best_iter.push_back(s.best_iter);
+    }
+    table.AddInts("seed", seed)
+        .AddDoubles("J_mean", j_mean)
+        .AddDoubles("J_std", j_std)
+        .AddDoubles("R_per_step_mean", r_mean)
+        .AddInts("best_iter", best_iter);
+    h5::WriteTable(root, "/per_seed", table, {.title = "per-seed metrics"});
+  });
+}
+
+MetricsSummary ReadMetrics(const std::filesystem::path& path) {
+  const h5::File file = h5::File::Open(path, kMetricsFormat);
+  const h5::Group summary = file.OpenGroup("/summary");
+  MetricsSummary m;
+  m.task = summary.GetString("task");
+  m.cost_structure = summary.GetString("cost_structure");
+  m.J_mean = summary.GetDouble("J_mean");
+  m.J_std = summary.GetDouble("J_std");
+  m.R_per_step_mean = summary.GetDouble("R_per_step_mean");
+  m.R_per_step_std = summary.GetDouble("R_per_step_std");
+  m.R_per_episode_mean = summary.GetDouble("R_per_episode_mean");
+  m.episodes = summary.GetInt("episodes");
+  if (summary.HasAttr("J_oracle_ratio")) m.J_oracle_ratio = summary.GetDouble("J_oracle_ratio");
+  if (summary.HasAttr("success_rate")) m.success_rate = summary.GetDouble("success_rate");
+  if (summary.HasAttr("inv_cpt90")) m.inv_cpt90 = summary.GetDouble("inv_cpt90");
+  m.mode_occupancy = summary.Read<double>("mode_occupancy", h5::Dims{h5::kAnyDim});
+  m.mode_names = summary.OpenDataset("mode_occupancy").GetStrings("mode_names");
+  if (m.mode_names.size() != m.mode_occupancy.size()) {
+    throw Error(path.string() + ": /summary/mode_occupancy has " +
+                std::to_string(m.mode_occupancy.size()) + " values but " +
+                std::to_string(m.mode_names.size()) + " mode names");
+  }
+
+  const h5::Table table = h5::ReadTable(file, "/per_seed");
+  for (size_t r = 0; r < table.rows(); ++r) {
+    m.per_seed.push_back({table.Ints("seed")[r], table.Doubles("J_mean")[r],
+                          table.Doubles("J_std")[r], table.Doubles("R_per_step_mean")[r],
+                          table.Ints("best_iter")[r]});
+  }
+  return m;
+}
+
+}  // namespace lemca::io

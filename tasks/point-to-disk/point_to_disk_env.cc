@@ -22,11 +22,12 @@ StepOut PointToDiskEnv::Step(EnvInstance* env, const float* action, Rng* rng) co
 }
 
 void PointToDiskEnv::Privileged(const EnvInstance& env, float* priv) const {
+  // (cos θ, sin θ) = x / r without the trigonometry; θ = atan2(0, 0) = 0 at the origin.
   const auto& p = static_cast<const PointInstance&>(env);
-  const double theta = std::atan2(p.y, p.x);
-  priv[0] = static_cast<float>(std::sqrt(p.x * p.x + p.y * p.y));
-  priv[1] = static_cast<float>(std::cos(theta));
-  priv[2] = static_cast<float>(std::sin(theta));
+  const double r = std::sqrt(p.x * p.x + p.y * p.y);
+  priv[0] = static_cast<float>(r);
+  priv[1] = r > 0.0 ? static_cast<float>(p.x / r) : 1.0f;
+  priv[2] = r > 0.0 ? static_cast<float>(p.y / r) : 0.0f;
 }
 
 void PointToDiskEnv::Variables(const EnvInstance& env, double* vars) const {

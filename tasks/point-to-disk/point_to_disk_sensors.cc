@@ -68,7 +68,13 @@ SectorRadarReader::SectorRadarReader(int sectors, double offset, std::vector<dou
       bands_(std::move(bands)),
       num_bands_(bands_.empty() ? 0 : static_cast<int>(bands_.size()) + 1),
       sigma_theta_(sigma_theta),
-      sigma_r_(sigma_r) {}
+      sigma_r_(sigma_r) {
+  for (int k = 0; k < sectors_; ++k) {
+    const double centroid = SectorCentroid(k, offset_, sectors_);
+    centroids_.push_back(static_cast<float>(std::cos(centroid)));
+    centroids_.push_back(static_cast<float>(std::sin(centroid)));
+  }
+}
 
 void SectorRadarReader::Read(const EnvInstance& env, Rng* rng, float* out) const {
   const auto& p = static_cast<const PointInstance&>(env);
@@ -82,9 +88,9 @@ void SectorRadarReader::Read(const EnvInstance& env, Rng* rng, float* out) const
     for (int b = 0; b < num_bands_; ++b) out[b] = 0.0f;
     out[BandIndex(r, bands_)] = 1.0f;
   }
-  const double centroid = SectorCentroid(SectorIndex(theta, offset_, sectors_), offset_, sectors_);
-  out[num_bands_] = static_cast<float>(std::cos(centroid));
-  out[num_bands_ + 1] = static_cast<float>(std::sin(centroid));
+  const int k = SectorIndex(theta, offset_, sectors_);
+  out[num_bands_] = centroids_[2 * k];
+  out[num_bands_ + 1] = centroids_[2 * k + 1];
 }
 
 std::unique_ptr<SensorReader> MakePointToDiskSensor(const SensorSpec& spec) {

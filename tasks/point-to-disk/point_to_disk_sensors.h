@@ -47,6 +47,7 @@ class SectorRadarReader : public SensorReader {
   std::vector<double> bands_;
   int num_bands_;  // bands_.size() + 1, or 0 when there are no thresholds
   double sigma_theta_, sigma_r_;
+  std::vector<float> centroids_;  // (sectors, 2) cos, sin of each sector's centroid angle
 };
 
 // Builds a reader from a design's sensor entry; throws lemca::Error naming a missing or

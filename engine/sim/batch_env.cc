@@ -52,6 +52,8 @@ BatchEnv::BatchEnv(const TaskEnv& task, const TaskInfo& info, const Design& desi
   }
   LEMCA_CHECK(num_vars_ == static_cast<int>(info.variables().size()),
               "runtime and static side of the task disagree on the variables");
+  LEMCA_CHECK(horizon_ == info.horizon(),
+              "runtime and static side of the task disagree on the horizon");
   num_chunks_ = (num_envs_ + chunk_size_ - 1) / chunk_size_;
   cost_structure_ = ChooseCostStructure(info, config.cost_structure);
 

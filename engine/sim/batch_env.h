@@ -44,15 +44,16 @@ struct BatchConfig {
 class BatchEnv {
  public:
   // `design` has its defaults applied and is validated for `info` (full_state_obs ignores it).
-  // The task, info and design must outlive the BatchEnv. Throws lemca::Error on a sensor the
-  // task cannot build, a width mismatch, or a bad config.
+  // Only the task must outlive the BatchEnv (info and design are read here and copied).
+  // Throws lemca::Error on a sensor the task cannot build, a width mismatch, or a bad config.
   BatchEnv(const TaskEnv& task, const TaskInfo& info, const Design& design,
            const BatchConfig& config);
   ~BatchEnv();
   BatchEnv(const BatchEnv&) = delete;
   BatchEnv& operator=(const BatchEnv&) = delete;
 
-  // Resets every env: s_0, σ_0 = ν(s_0), o_0. Clears rewards, costs and flags.
+  // Resets every env: s_0, σ_0 = ν(s_0), o_0. Clears rewards, costs and flags. Streams are
+  // not rewound: a second Reset draws new start states.
   void Reset();
 
   // One step of every env. `actions` (E, act_dim) in [-1, 1]; `next_modes` (E) or nullptr

@@ -7,6 +7,7 @@
 #include "tasks/point-to-disk/point_to_disk_env.h"
 #include "tasks/point-to-disk/point_to_disk_sensors.h"
 #include "tasks/runtime_registry.h"
+#include "tasks/task_registry.h"
 
 namespace lemca {
 namespace {
@@ -209,6 +210,15 @@ TEST_CASE("sensor noise statistics are roughly right") {
   env.MakeSensor(Gps(0.0))->Read(p, &a, out);
   CHECK(out[0] == 0.3f);
   CHECK(a.NextU64() == b.NextU64());
+}
+
+TEST_CASE("p2d reader widths match the static side's ReadingWidth") {
+  p2d::PointToDiskEnv env;
+  const TaskInfo& info = GetTaskInfo("point-to-disk");
+  for (const SensorSpec& spec :
+       {Gps(0.01), Radar(1), Radar(8, {0.5}), Radar(360, {0.05, 0.2, 0.5})}) {
+    CHECK(env.MakeSensor(spec)->width() == info.ReadingWidth(spec));
+  }
 }
 
 TEST_CASE("p2d sensors reject bad parameters with the parameter named") {

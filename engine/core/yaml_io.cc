@@ -327,7 +327,7 @@ bool IsPlainScalar(const YAML::Node& node) { return node.IsScalar() && node.Tag(
 NumberText ScanNumber(std::string_view text, double* value) {
   std::string_view digits = text;
   if (!digits.empty() && digits[0] == '+') digits.remove_prefix(1);
-  if (digits.empty()) return NumberText::kNotNumber;
+  if (digits.empty() || (digits[0] == '-' && text[0] == '+')) return NumberText::kNotNumber;
   // yaml's and C's spellings of infinity and not-a-number.
   std::string lower;
   for (char c : digits) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

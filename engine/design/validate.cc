@@ -364,6 +364,9 @@ Validation ValidateDesignText(std::string_view text, const std::string& path,
   } catch (const Error& e) {
     v.diagnostics.push_back(Diagnostic{"", {}, e.what()});
     return v;
+  } catch (const std::exception& e) {
+    v.diagnostics.push_back(Diagnostic{path, {}, std::string("cannot parse: ") + e.what()});
+    return v;
   }
   try {
     v.task = &lookup(v.design.task);

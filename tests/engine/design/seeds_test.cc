@@ -149,3 +149,37 @@ TEST_CASE("cli: lemca cost prints every mode's per-step cost in mode order", "[s
                                 ": unknown cost structure 'Nope'; known: ",
                             0) == 0);
 }
+
+TEST_CASE("cli: the SPEC example prices its modes as SPEC §3 says", "[seeds][cli]") {
+  const fs::path dir = fs::temp_directory_path() / "lemca_design_cli_test";
+  fs::create_directories(dir);
+  const fs::path file = dir / "braking-two-mode.yaml";
+  std::ofstream(file) << R"(task: point-to-disk
+name: braking-two-mode
+rationale: |
+  Sense coarse sectors far out, switch sensing off inside the disk.
+modes:
+  approach:
+    sensors:
+      - {type: SectorRadar, sectors: 8, offset: 0.0, bands: [0.05, 0.2, 0.5],
+         sigma_theta: 0.0, sigma_r: 0.0, history: 1}
+  inside:
+    sensors: []
+transitions:
+  - {from: approach, to: inside, when: "r < 0.01"}
+  - {from: inside, to: approach, when: "r >= 0.01"}
+initial:
+  - {mode: inside, when: "r < 0.01"}
+  - {mode: approach}
+)";
+  const Run validate = Lemca("validate " + file.string());
+  REQUIRE(validate.err.empty());
+  REQUIRE(validate.out == file.string() + ": ok\n");
+  const Run cost = Lemca("cost " + file.string() + " --cost-structure CostlyGPS");
+  REQUIRE(cost.code == 0);
+  const auto j = nlohmann::ordered_json::parse(cost.out);
+  REQUIRE(j["task"] == "point-to-disk");
+  REQUIRE(j["modes"].begin().key() == "approach");
+  REQUIRE(j["modes"]["approach"].get<double>() == Approx(0.0804).margin(5e-5));
+  REQUIRE(j["modes"]["inside"].get<double>() == 0.0);
+}

@@ -182,6 +182,9 @@ TEST_CASE("yaml: number text and shortest formatting", "[yaml]") {
   REQUIRE(lemca::ScanNumber("0x10", &v) == lemca::NumberText::kNotNumber);
   REQUIRE(lemca::ScanNumber("1.2.3", &v) == lemca::NumberText::kNotNumber);
   REQUIRE(lemca::ScanNumber("-", &v) == lemca::NumberText::kNotNumber);
+  REQUIRE(lemca::ScanNumber("+-5", &v) == lemca::NumberText::kNotNumber);
+  REQUIRE(lemca::ScanNumber("-.5e1", &v) == lemca::NumberText::kNumber);
+  REQUIRE(v == -5.0);
   REQUIRE(lemca::ScanNumber("Infinity", &v) == lemca::NumberText::kNotFinite);
   REQUIRE(lemca::FormatNumber(0.05) == "0.05");
   REQUIRE(lemca::FormatNumber(8.0) == "8");

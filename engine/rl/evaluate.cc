@@ -1,0 +1,149 @@
+// Evaluate (the Stage-III controller of a design directory on fresh episodes) and the
+// J_oracle reference file.
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <memory>
+
+#include "engine/core/check.h"
+#include "engine/core/yaml_io.h"
+#include "engine/design/design_yaml.h"
+#include "engine/design/validate.h"
+#include "engine/io/artifacts.h"
+#include "engine/rl/episodes.h"
+#include "engine/rl/msc_checkpoint.h"
+#include "engine/rl/synthesize.h"
+#include "engine/sim/batch_env.h"
+#include "tasks/runtime_registry.h"
+#include "tasks/task_registry.h"
+
+namespace lemca::rl {
+namespace {
+
+namespace fs = std::filesystem;
+
+// environments per evaluation batch (episodes beyond it run in further batches).
+constexpr int kEvalBatch = 1024;
+constexpr int kMaxEpisodes = 1 << 22;
+
+}  // namespace
+
+std::optional<OracleReference> LoadOracleReference(std::string_view task) {
+  const fs::path path = fs::path(TaskDir(task)) / "oracle.yaml";
+  if (!fs::exists(path)) return std::nullopt;
+  const std::string file = path.string();
+  const YAML::Node root = LoadYamlFile(path);
+  CheckKeys(root, file, {"J_oracle_mean", "J_oracle_std", "budget", "episodes"},
+            {"date", "code_version", "wall_s", "note"});
+  OracleReference ref;
+  ref.J_mean = ReadDouble(root["J_oracle_mean"], file, "J_oracle_mean", 1e-9);
+  ref.J_std = ReadDouble(root["J_oracle_std"], file, "J_oracle_std", 0.0);
+  ref.budget = ReadString(root["budget"], file, "budget");
+  ref.episodes = static_cast<int>(ReadInt(root["episodes"], file, "episodes", 1));
+  if (root["date"]) ref.date = ReadString(root["date"], file, "date");
+  if (root["code_version"])
+    ref.code_version = ReadString(root["code_version"], file, "code_version");
+  return ref;
+}
+
+EvaluationResult Evaluate(const fs::path& dir, const EvaluationOptions& options) {
+  if (options.episodes < 1 || options.episodes > kMaxEpisodes) {
+    throw Error("evaluate: episodes must be in [1, " + std::to_string(kMaxEpisodes) + "], got " +
+                std::to_string(options.episodes));
+  }
+  const fs::path ckpt_path = dir / "checkpoint.h5";
+  const fs::path design_path = dir / "design.yaml";
+  if (!fs::exists(ckpt_path)) throw Error(ckpt_path.string() + ": no such checkpoint");
+  const io::Checkpoint ckpt = io::ReadCheckpoint(ckpt_path);
+  const std::string task = ckpt.String("/task");
+  const TaskInfo& info = GetTaskInfo(task);
+
+  // the design beside the checkpoint must be the one it was trained for.
+  const Validation v = ValidateDesignFile(
+      design_path, [](std::string_view name) -> const TaskInfo& { return GetTaskInfo(name); });
+  if (v.task != nullptr && v.design.task != task) {
+    throw Error(design_path.string() + ": design is for task '" + v.design.task + "', but " +
+                ckpt_path.string() + " was trained for task '" + task + "'");
+  }
+  if (!v.ok()) throw Error(v.Message());
+  ckpt.RequireDesign(DesignFingerprint(v.design, info));
+  LoadedMsc msc = FromCheckpoint(ckpt, info);
+  const int num_modes = static_cast<int>(msc.design.modes.size());
+  if (msc.meta.stage == 1 && num_modes > 1) {
+    throw Error(ckpt_path.string() +
+                ": holds stage-I weights only (training stopped before stage III), so its "
+                "monitors are untrained");
+  }
+  const std::string cost = ResolveCostStructure(
+      info, options.cost_structure.empty() ? msc.meta.cost_structure : options.cost_structure);
+  const std::unique_ptr<TaskEnv> task_env = MakeTaskEnv(task);
+
+  // fresh episodes in batches; batch b's environments draw from (seed, b).
+  EpisodeStats stats;
+  std::vector<io::EpisodeRecord> episodes;
+  episodes.reserve(options.episodes);
+  io::RolloutsInfo rinfo;
+  for (int first = 0, b = 0; first < options.episodes; first += kEvalBatch, ++b) {
+    BatchConfig cfg;
+    cfg.num_envs = std::min(kEvalBatch, options.episodes - first);
+    cfg.seed = StreamKey(options.seed, static_cast<uint64_t>(b));
+    cfg.training = false;
+    cfg.cost_structure = cost;
+    cfg.full_state_obs = msc.meta.oracle;
+    BatchEnv env(*task_env, info, v.design, cfg);
+    EpisodeRecording rec;
+    rec.keep_observations = std::max(0, options.keep_observations - first);
+    rec.first_index = first;
+    rec.seed = static_cast<int64_t>(options.seed);
+    stats.Append(RunEpisodes(&env, msc.policy, true, "evaluation", &rec));
+    for (auto& ep : rec.episodes) episodes.push_back(std::move(ep));
+    rinfo.action_dim = env.act_dim();
+    rinfo.privileged_dim = env.priv_dim();
+    rinfo.obs_width = env.obs_dim();
+    rinfo.mode_names = env.mode_names();
+  }
+
+  EvaluationResult result;
+  result.J_mean = stats.J_mean();
+  result.J_std = stats.J_std();
+  result.R_per_step = stats.R_per_step_mean();
+  result.R_per_episode = stats.R_per_episode_mean();
+  result.mode_names = rinfo.mode_names;
+  result.mode_occupancy = stats.occupancy();
+  result.episodes = stats.episodes();
+  result.cost_structure = cost;
+  if (const auto ref = LoadOracleReference(task))
+    result.J_oracle_ratio = result.J_mean / ref->J_mean;
+
+  // rollouts.h5 and metrics.h5.
+  rinfo.task = task;
+  rinfo.design_id = dir.filename().string();
+  rinfo.cost_structure = cost;
+  io::WriteRollouts(dir / "rollouts.h5", rinfo, episodes);
+
+  io::MetricsSummary m;
+  m.task = task;
+  m.cost_structure = cost;
+  m.J_mean = result.J_mean;
+  m.J_std = result.J_std;
+  m.R_per_step_mean = result.R_per_step;
+  m.R_per_step_std = stats.R_per_step_std();
+  m.R_per_episode_mean = result.R_per_episode;
+  m.episodes = result.episodes;
+  m.mode_names = result.mode_names;
+  m.mode_occupancy = result.mode_occupancy;
+  m.J_oracle_ratio = result.J_oracle_ratio;
+  for (const auto& s : msc.meta.per_seed) {
+    io::SeedMetrics sm;
+    sm.seed = s.seed;
+    sm.J_mean = s.J_mean;
+    sm.J_std = s.J_std;
+    sm.R_per_step_mean = s.R_per_step_mean;
+    sm.best_iter = s.best_iter;
+    m.per_seed.push_back(sm);
+  }
+  io::WriteMetrics(dir / "metrics.h5", m);
+  return result;
+}
+
+}  // namespace lemca::rl

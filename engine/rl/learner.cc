@@ -1,0 +1,283 @@
+#include "engine/rl/learner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "engine/core/check.h"
+#include "engine/nn/parallel.h"
+#include "engine/nn/softmax.h"
+#include "engine/rl/minibatch.h"
+
+namespace lemca::rl {
+namespace {
+
+nn::AdamConfig AdamFor(const Budget& b) {
+  nn::AdamConfig c;
+  c.lr = b.lr;
+  c.beta1 = b.beta1;
+  c.beta2 = b.beta2;
+  c.weight_decay = b.weight_decay;
+  c.max_grad_norm = b.grad_clip;
+  c.nesterov = true;
+  return c;
+}
+
+// row indices of one minibatch.
+std::span<const int32_t> Slice(const std::vector<int32_t>& perm, int mb, int m) {
+  return std::span<const int32_t>(perm.data() + static_cast<size_t>(mb) * m, m);
+}
+
+}  // namespace
+
+Learner::Learner(MscPolicy* policy, const Budget& budget) : policy_(policy), budget_(budget) {
+  const nn::AdamConfig adam = AdamFor(budget);
+  for (auto& actor : policy->actors()) {
+    actor_opt_.emplace_back(adam, budget.actor_warmup, budget.actor_cooldown, actor.block());
+  }
+  for (auto& monitor : policy->monitors()) {
+    monitor_opt_.emplace_back(adam, budget.monitor_warmup, 0, monitor.block());
+  }
+  critic_opt_ = StagedOptimizer(adam, budget.critic_warmup, 0, policy->critic().block());
+}
+
+void Learner::BeginStage(int64_t rows, int64_t monitor_rows, int batches) {
+  const int m = budget_.minibatch;
+  const int64_t mb = NumMinibatches(static_cast<int>(rows), std::min<int64_t>(m, rows));
+  const int64_t mmb =
+      NumMinibatches(static_cast<int>(monitor_rows), std::min<int64_t>(m, monitor_rows));
+  critic_opt_.BeginStage(mb * budget_.critic_epochs * batches);
+  for (auto& o : actor_opt_) o.BeginStage(mb * budget_.actor_epochs * batches);
+  for (auto& o : monitor_opt_) o.BeginStage(mmb * budget_.monitor_epochs * batches);
+  critic_tick_ = actor_tick_ = monitor_tick_ = 0;
+}
+
+namespace {
+
+// Forward, loss and backward of `net` on rows [0, n) of x (n, in) in fixed chunks; `loss`
+// gets (chunk, begin, end, outputs, doutputs) and returns its share of the loss. Gradients
+// land in net.grads() (zeroed first); returns the summed loss.
+double ChunkedGrad(nn::Mlp& net, const float* x, int n,
+                   const std::function<double(int, int, int, const float*, float*)>& loss,
+                   std::vector<nn::MlpCache<float>>* caches, std::vector<std::vector<float>>* out,
+                   std::vector<std::vector<float>>* dout) {
+  const int in = net.config().in, nout = net.config().out;
+  const int chunks = nn::NumChunks(n, nn::kChunkRows);
+  if (static_cast<int>(caches->size()) < chunks) {
+    caches->resize(chunks);
+    out->resize(chunks);
+    dout->resize(chunks);
+  }
+  std::vector<double> losses(chunks, 0.0);
+  nn::GradShards<float> shards;
+  shards.Reset(net.num_params(), chunks);
+  const nn::Mlp& cnet = net;
+  nn::ForEachChunk(n, nn::kChunkRows, [&](int c, int begin, int end) {
+    const int k = end - begin;
+    auto& o = (*out)[c];
+    auto& d = (*dout)[c];
+    o.resize(static_cast<size_t>(k) * nout);
+    d.resize(static_cast<size_t>(k) * nout);
+    cnet.Forward(x + static_cast<size_t>(begin) * in, k, o.data(), &(*caches)[c]);
+    losses[c] = loss(c, begin, end, o.data(), d.data());
+    cnet.Backward(&(*caches)[c], d.data(), nullptr, shards.shard(c));
+  });
+  net.ZeroGrad();
+  shards.SumInto(net.grads());
+  double total = 0.0;
+  for (double l : losses) total += l;
+  return total;
+}
+
+}  // namespace
+
+void Learner::UpdateCritic(const Rollout& b, Rng* rng, UpdateStats* stats) {
+  const int rows = static_cast<int>(b.rows());
+  const int m = std::min(budget_.minibatch, rows);
+  const int mbs = NumMinibatches(rows, m);
+  const int p = b.priv_dim;
+  nn::Mlp& critic = policy_->critic();
+  std::vector<int32_t> perm;
+  std::vector<float> x(static_cast<size_t>(m) * p), target(m);
+  double loss_sum = 0.0;
+  int count = 0;
+  for (int epoch = 0; epoch < budget_.critic_epochs; ++epoch) {
+    Permutation(rows, rng, &perm);
+    for (int mb = 0; mb < mbs; ++mb) {
+      const auto idx = Slice(perm, mb, m);
+      for (int i = 0; i < m; ++i) {
+        std::copy_n(b.priv.data() + static_cast<size_t>(idx[i]) * p, p,
+                    x.data() + static_cast<size_t>(i) * p);
+        target[i] = b.returns[idx[i]];
+      }
+      const float norm = 1.0f / m;
+      const double loss = ChunkedGrad(
+          critic, x.data(), m,
+          [&](int, int begin, int end, const float* logits, float* dlogits) {
+            return policy_->two_hot().Loss(logits, target.data() + begin, end - begin, norm,
+                                           dlogits);
+          },
+          &caches_, &out_, &dout_);
+      const nn::AdamStats s = critic_opt_.Step(critic_tick_++);
+      if (!std::isfinite(loss) || !std::isfinite(s.grad_norm)) {
+        stats->finite = false;
+        stats->bad = "critic loss";
+        return;
+      }
+      loss_sum += loss;
+      ++count;
+    }
+  }
+  stats->value_loss = count > 0 ? loss_sum / count : 0.0;
+}
+
+void Learner::UpdateActors(const Rollout& b, Rng* rng, UpdateStats* stats) {
+  const int rows = static_cast<int>(b.rows());
+  const int m = std::min(budget_.minibatch, rows);
+  const int mbs = NumMinibatches(rows, m);
+  const int d = b.obs_dim, na = b.act_dim, nm = policy_->shape().num_modes;
+  const nn::PpoLossConfig cfg{budget_.clip, budget_.entropy};
+  std::vector<int32_t> perm, mb_modes(m);
+  std::vector<std::vector<int32_t>> groups;
+  std::vector<float> adv(m), x, u, old_logp, gadv;
+  nn::PpoLossStats total;
+  int count = 0;
+  for (int epoch = 0; epoch < budget_.actor_epochs; ++epoch) {
+    Permutation(rows, rng, &perm);
+    for (int mb = 0; mb < mbs; ++mb) {
+      const auto idx = Slice(perm, mb, m);
+
+      // advantages normalised over the whole minibatch.
+      double mean = 0.0, sq = 0.0;
+      for (int i = 0; i < m; ++i) mean += b.advantages[idx[i]];
+      mean /= m;
+      for (int i = 0; i < m; ++i) {
+        const double z = b.advantages[idx[i]] - mean;
+        sq += z * z;
+      }
+      const double inv_std = 1.0 / (std::sqrt(sq / m) + 1e-8);
+      for (int i = 0; i < m; ++i) {
+        adv[i] = static_cast<float>((b.advantages[idx[i]] - mean) * inv_std);
+        mb_modes[i] = b.modes[idx[i]];
+      }
+
+      // each mode's rows go to its actor.
+      GroupByMode(mb_modes.data(), m, nm, &groups);
+      const float norm = 1.0f / m;
+      for (int mode = 0; mode < nm; ++mode) {
+        const auto& g = groups[mode];
+        const int n = static_cast<int>(g.size());
+        if (n == 0) continue;
+        x.resize(static_cast<size_t>(n) * d);
+        u.resize(static_cast<size_t>(n) * na);
+        old_logp.resize(n);
+        gadv.resize(n);
+        for (int j = 0; j < n; ++j) {
+          const size_t r = idx[g[j]];
+          std::copy_n(b.obs.data() + r * d, d, x.data() + static_cast<size_t>(j) * d);
+          std::copy_n(b.u.data() + r * na, na, u.data() + static_cast<size_t>(j) * na);
+          old_logp[j] = b.logp[r];
+          gadv[j] = adv[g[j]];
+        }
+        std::vector<nn::PpoLossStats> parts(nn::NumChunks(n, nn::kChunkRows));
+        ChunkedGrad(
+            policy_->actors()[mode], x.data(), n,
+            [&](int c, int begin, int end, const float* out, float* dout) {
+              parts[c] = nn::PpoActorLoss(
+                  policy_->head(), cfg, out, u.data() + static_cast<size_t>(begin) * na,
+                  old_logp.data() + begin, gadv.data() + begin, end - begin, norm, dout);
+              return parts[c].loss;
+            },
+            &caches_, &out_, &dout_);
+        const nn::AdamStats s = actor_opt_[mode].Step(actor_tick_);
+        for (const auto& part : parts) total += part;
+        if (!std::isfinite(total.loss) || !std::isfinite(s.grad_norm)) {
+          stats->finite = false;
+          stats->bad = "actor loss";
+          return;
+        }
+      }
+      ++actor_tick_;
+      ++count;
+    }
+  }
+  if (count > 0) {
+    stats->policy_loss = total.policy_loss / count;
+    stats->entropy = total.entropy / count;
+    stats->approx_kl = total.approx_kl / count;
+    stats->clip_frac = total.clip_frac / count;
+  }
+}
+
+UpdateStats Learner::UpdatePpo(const Rollout& batch, Rng* rng) {
+  UpdateStats stats;
+  UpdateCritic(batch, rng, &stats);
+  if (!stats.finite) return stats;
+  UpdateActors(batch, rng, &stats);
+  return stats;
+}
+
+UpdateStats Learner::UpdateMonitors(const Rollout& b, const std::vector<float>& targets, Rng* rng) {
+  UpdateStats stats;
+  if (monitor_opt_.empty()) return stats;
+  const int d = b.obs_dim, na = b.act_dim, nm = policy_->shape().num_modes, in = d + na;
+
+  // the labelled rows are the dataset.
+  std::vector<int32_t> labelled;
+  for (int64_t i = 0; i < b.rows(); ++i) {
+    if (b.next_modes[i] >= 0) labelled.push_back(static_cast<int32_t>(i));
+  }
+  const int rows = static_cast<int>(labelled.size());
+  if (rows == 0) return stats;
+  const int m = std::min(budget_.minibatch, rows);
+  const int mbs = NumMinibatches(rows, m);
+  std::vector<int32_t> perm, mb_modes(m);
+  std::vector<std::vector<int32_t>> groups;
+  std::vector<float> x, y;
+  double loss_sum = 0.0;
+  int count = 0;
+  for (int epoch = 0; epoch < budget_.monitor_epochs; ++epoch) {
+    Permutation(rows, rng, &perm);
+    for (int mb = 0; mb < mbs; ++mb) {
+      const auto idx = Slice(perm, mb, m);
+      for (int i = 0; i < m; ++i) mb_modes[i] = b.modes[labelled[idx[i]]];
+      GroupByMode(mb_modes.data(), m, nm, &groups);
+      const float norm = 1.0f / m;
+      double mb_loss = 0.0;
+      for (int mode = 0; mode < nm; ++mode) {
+        const auto& g = groups[mode];
+        const int n = static_cast<int>(g.size());
+        if (n == 0) continue;
+        x.resize(static_cast<size_t>(n) * in);
+        y.resize(static_cast<size_t>(n) * nm);
+        for (int j = 0; j < n; ++j) {
+          const size_t r = labelled[idx[g[j]]];
+          float* row = x.data() + static_cast<size_t>(j) * in;
+          std::copy_n(b.obs.data() + r * d, d, row);
+          std::copy_n(b.actions.data() + r * na, na, row + d);
+          std::copy_n(targets.data() + r * nm, nm, y.data() + static_cast<size_t>(j) * nm);
+        }
+        mb_loss += ChunkedGrad(
+            policy_->monitors()[mode], x.data(), n,
+            [&](int, int begin, int end, const float* logits, float* dlogits) {
+              return nn::SoftmaxCrossEntropy(logits, y.data() + static_cast<size_t>(begin) * nm,
+                                             end - begin, nm, norm, dlogits);
+            },
+            &caches_, &out_, &dout_);
+        const nn::AdamStats s = monitor_opt_[mode].Step(monitor_tick_);
+        if (!std::isfinite(mb_loss) || !std::isfinite(s.grad_norm)) {
+          stats.finite = false;
+          stats.bad = "monitor loss";
+          return stats;
+        }
+      }
+      ++monitor_tick_;
+      loss_sum += mb_loss;
+      ++count;
+    }
+  }
+  stats.monitor_loss = count > 0 ? loss_sum / count : 0.0;
+  return stats;
+}
+
+}  // namespace lemca::rl

@@ -1,0 +1,204 @@
+#include "engine/rl/msc_checkpoint.h"
+
+#include <cstdio>
+
+#include "engine/core/check.h"
+#include "engine/design/design_yaml.h"
+#include "engine/design/task_info.h"
+
+namespace lemca::rl {
+namespace {
+
+std::string Source(const io::Checkpoint& c) {
+  return c.source.empty() ? std::string("checkpoint") : c.source;
+}
+
+std::vector<int64_t> LayerSizes(const nn::Mlp& net) {
+  std::vector<int64_t> sizes = {net.config().in};
+  for (int i = 0; i < net.config().depth; ++i) sizes.push_back(net.config().hidden);
+  sizes.push_back(net.config().out);
+  return sizes;
+}
+
+void PutNet(io::Checkpoint* c, const std::string& key, const nn::Mlp& net) {
+  c->buffers[key].assign(net.params().begin(), net.params().end());
+  c->int_lists[io::ckpt::LayerSizes(key)] = LayerSizes(net);
+}
+
+void GetNet(const io::Checkpoint& c, const std::string& key, nn::Mlp* net) {
+  const auto& sizes = c.IntList(io::ckpt::LayerSizes(key));
+  const auto& params = c.Buffer(key);
+  if (sizes != LayerSizes(*net) || static_cast<int64_t>(params.size()) != net->num_params()) {
+    throw Error(Source(c) + ": " + key + " has " + std::to_string(params.size()) +
+                " parameters, the budget's network needs " + std::to_string(net->num_params()));
+  }
+  std::copy(params.begin(), params.end(), net->params().begin());
+}
+
+void PutNorm(io::Checkpoint* c, const std::string& mean, const std::string& var,
+             const std::string& count, const nn::RunningNorm& norm) {
+  c->double_buffers[mean].assign(norm.mean().begin(), norm.mean().end());
+  c->double_buffers[var] = norm.var();
+  c->numbers[count] = norm.count();
+}
+
+void GetNorm(const io::Checkpoint& c, const std::string& mean, const std::string& var,
+             const std::string& count, nn::RunningNorm* norm) {
+  const auto& m = c.DoubleBuffer(mean);
+  const auto& v = c.DoubleBuffer(var);
+  if (static_cast<int>(m.size()) != norm->dim() || static_cast<int>(v.size()) != norm->dim()) {
+    throw Error(Source(c) + ": " + mean + " has " + std::to_string(m.size()) +
+                " features, expected " + std::to_string(norm->dim()));
+  }
+  norm->Load(m, v, c.Number(count));
+}
+
+constexpr const char* kPerSeed[] = {"seed",      "J_mean",    "J_std", "R_per_step_mean",
+                                    "best_iter", "best_stage"};
+
+}  // namespace
+
+std::string DesignFingerprint(const Design& design, const TaskInfo& task) {
+  const std::string text =
+      "lemca-design-v1\n" + std::string(task.name()) + "\n" + SaveDesign(design, &task);
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char ch : text) {
+    h ^= ch;
+    h *= 0x100000001b3ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+io::Checkpoint ToCheckpoint(const MscPolicy& policy, const Design& design, const MscMeta& meta) {
+  io::Checkpoint c;
+  const PolicyShape& shape = policy.shape();
+  c.strings[io::ckpt::kDesignYaml] = meta.design_yaml;
+  c.strings[io::ckpt::kDesignFingerprint] = meta.fingerprint;
+  c.strings[io::ckpt::kConfigYaml] = meta.budget.ToYaml();
+  c.strings["/task"] = meta.task;
+  c.strings["/budget"] = meta.budget.name;
+  c.strings["/cost_structure"] = meta.cost_structure;
+  c.integers[io::ckpt::kSeed] = meta.seed;
+  c.integers["/base_seed"] = meta.base_seed;
+  c.integers[io::ckpt::kStage] = meta.stage;
+  c.integers[io::ckpt::kIteration] = meta.iteration;
+  c.integers["/oracle"] = meta.oracle ? 1 : 0;
+  c.integers["/rl_format_version"] = kRlFormatVersion;
+  c.integers["/obs_dim"] = shape.obs_dim;
+  c.integers["/act_dim"] = shape.act_dim;
+  c.integers["/priv_dim"] = shape.priv_dim;
+  c.integers["/num_modes"] = shape.num_modes;
+  c.numbers["/J_eval"] = meta.J_eval;
+
+  // networks and statistics, by mode name.
+  for (int m = 0; m < shape.num_modes; ++m) {
+    const std::string& name = design.modes[m].name;
+    PutNet(&c, io::ckpt::ActorParams(name), policy.actors()[m]);
+    if (policy.has_monitors()) PutNet(&c, io::ckpt::MonitorParams(name), policy.monitors()[m]);
+    PutNorm(&c, io::ckpt::NormalizerMean(name), io::ckpt::NormalizerVar(name),
+            io::ckpt::NormalizerCount(name), policy.obs_norms()[m]);
+  }
+  PutNet(&c, io::ckpt::kCriticParams, policy.critic());
+  PutNorm(&c, "/critic/norm_mean", "/critic/norm_var", "/critic/norm_count", policy.priv_norm());
+
+  // the per-seed table.
+  std::vector<std::vector<double>> cols(6);
+  for (const auto& s : meta.per_seed) {
+    const double row[6] = {static_cast<double>(s.seed),
+                           s.J_mean,
+                           s.J_std,
+                           s.R_per_step_mean,
+                           static_cast<double>(s.best_iter),
+                           static_cast<double>(s.best_stage)};
+    for (int k = 0; k < 6; ++k) cols[k].push_back(row[k]);
+  }
+  c.integers["/seeds"] = static_cast<int64_t>(meta.per_seed.size());
+  if (!meta.per_seed.empty()) {
+    for (int k = 0; k < 6; ++k) c.double_buffers[std::string("/per_seed/") + kPerSeed[k]] = cols[k];
+  }
+  return c;
+}
+
+LoadedMsc FromCheckpoint(const io::Checkpoint& c, const TaskInfo& task) {
+  const std::string src = Source(c);
+  const int64_t version = c.Integer("/rl_format_version");
+  if (version != kRlFormatVersion) {
+    throw Error(src + ": MSC layout version " + std::to_string(version) + " (expected " +
+                std::to_string(kRlFormatVersion) + ")");
+  }
+  LoadedMsc out;
+  MscMeta& meta = out.meta;
+  meta.task = c.String("/task");
+  if (meta.task != task.name()) {
+    throw Error(src + ": checkpoint is for task '" + meta.task + "', not '" +
+                std::string(task.name()) + "'");
+  }
+  meta.design_yaml = c.String(io::ckpt::kDesignYaml);
+  meta.fingerprint = c.String(io::ckpt::kDesignFingerprint);
+  meta.budget =
+      ParseBudget(c.String(io::ckpt::kConfigYaml), src + ":/config_yaml", c.String("/budget"));
+  meta.cost_structure = c.String("/cost_structure");
+  meta.oracle = c.Integer("/oracle") != 0;
+  meta.seed = c.Integer(io::ckpt::kSeed);
+  meta.base_seed = c.Integer("/base_seed");
+  meta.stage = c.Integer(io::ckpt::kStage);
+  meta.iteration = c.Integer(io::ckpt::kIteration);
+  meta.J_eval = c.Number("/J_eval");
+
+  // the design it was trained for must be the one its fingerprint names.
+  out.design = ParseDesign(meta.design_yaml, src + ":/design_yaml");
+  if (DesignFingerprint(out.design, task) != meta.fingerprint) {
+    throw Error(src + ": stored design does not match its fingerprint " + meta.fingerprint);
+  }
+
+  PolicyShape shape;
+  shape.obs_dim = static_cast<int>(c.Integer("/obs_dim"));
+  shape.act_dim = static_cast<int>(c.Integer("/act_dim"));
+  shape.priv_dim = static_cast<int>(c.Integer("/priv_dim"));
+  shape.num_modes = static_cast<int>(c.Integer("/num_modes"));
+  if (shape.num_modes != static_cast<int>(out.design.modes.size()) || shape.obs_dim < 0 ||
+      shape.act_dim < 1 || shape.priv_dim < 1) {
+    throw Error(src + ": inconsistent controller shape (" + std::to_string(shape.num_modes) +
+                " modes for a design with " + std::to_string(out.design.modes.size()) + ")");
+  }
+  out.policy = MscPolicy(shape, meta.budget, 0);
+  for (int m = 0; m < shape.num_modes; ++m) {
+    const std::string& name = out.design.modes[m].name;
+    GetNet(c, io::ckpt::ActorParams(name), &out.policy.actors()[m]);
+    if (out.policy.has_monitors()) {
+      GetNet(c, io::ckpt::MonitorParams(name), &out.policy.monitors()[m]);
+    }
+    GetNorm(c, io::ckpt::NormalizerMean(name), io::ckpt::NormalizerVar(name),
+            io::ckpt::NormalizerCount(name), &out.policy.obs_norms()[m]);
+  }
+  GetNet(c, io::ckpt::kCriticParams, &out.policy.critic());
+  GetNorm(c, "/critic/norm_mean", "/critic/norm_var", "/critic/norm_count",
+          &out.policy.priv_norm());
+  if (!out.policy.AllFinite()) throw Error(src + ": checkpoint holds non-finite parameters");
+
+  const int64_t seeds = c.Integer("/seeds");
+  if (seeds > 0) {
+    std::vector<const std::vector<double>*> cols;
+    for (const char* k : kPerSeed) {
+      cols.push_back(&c.DoubleBuffer(std::string("/per_seed/") + k));
+      if (static_cast<int64_t>(cols.back()->size()) != seeds) {
+        throw Error(src + ": /per_seed/" + k + " has the wrong length");
+      }
+    }
+    for (int64_t i = 0; i < seeds; ++i) {
+      SeedSummary s;
+      s.seed = static_cast<int64_t>((*cols[0])[i]);
+      s.J_mean = (*cols[1])[i];
+      s.J_std = (*cols[2])[i];
+      s.R_per_step_mean = (*cols[3])[i];
+      s.best_iter = static_cast<int64_t>((*cols[4])[i]);
+      s.best_stage = static_cast<int64_t>((*cols[5])[i]);
+      meta.per_seed.push_back(s);
+    }
+  }
+  return out;
+}
+
+}  // namespace lemca::rl

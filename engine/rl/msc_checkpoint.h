@@ -1,0 +1,70 @@
+// A trained mode-switching controller as checkpoint.h5 (engine/io/checkpoint.h): per-mode
+// actor and monitor parameters, the critic, every running normaliser, and what a reader
+// needs to trust it (task, design yaml and fingerprint, budget, seeds, stage).
+//
+// Keys (besides the standard ones of engine/io/checkpoint.h):
+//   /modes/<mode>/actor/params, /modes/<mode>/monitor/params (+ layer_sizes)
+//   /critic/params (+ layer_sizes), /critic/norm_mean, /critic/norm_var, /critic/norm_count
+//   /normalizer/<mode>/{mean,var,count}
+//   root attributes: task, budget, cost_structure, oracle, obs_dim, act_dim, priv_dim,
+//   num_modes, rl_format_version, J_eval, base_seed, seeds
+//   /per_seed/{seed,J_mean,J_std,R_per_step_mean,best_iter,best_stage} (double buffers)
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/design/design.h"
+#include "engine/io/artifacts.h"
+#include "engine/io/checkpoint.h"
+#include "engine/rl/budget.h"
+#include "engine/rl/policy.h"
+
+namespace lemca {
+class TaskInfo;
+}
+
+namespace lemca::rl {
+
+inline constexpr int64_t kRlFormatVersion = 1;
+
+struct SeedSummary {
+  int64_t seed = 0;
+  double J_mean = 0.0, J_std = 0.0, R_per_step_mean = 0.0;
+  int64_t best_iter = 0;   // iteration of the kept checkpoint within its stage
+  int64_t best_stage = 0;  // 1 or 3
+};
+
+struct MscMeta {
+  std::string task;
+  std::string design_yaml;  // canonical (SaveDesign)
+  std::string fingerprint;  // DesignFingerprint
+  Budget budget;
+  std::string cost_structure;  // the one training ran with
+  bool oracle = false;         // full-state observations (BatchConfig::full_state_obs)
+  int64_t seed = 0;            // the run that produced these weights
+  int64_t base_seed = 0;       // S of the seeds S, S+1, ...
+  int64_t stage = 0;           // 1: stage-I weights (monitors untrained), 3: final
+  int64_t iteration = 0;
+  double J_eval = 0.0;  // evaluation return that made it the best
+  std::vector<SeedSummary> per_seed;
+};
+
+// Hex fingerprint of a design: a 64-bit FNV-1a hash of its task and canonical YAML.
+std::string DesignFingerprint(const Design& design, const TaskInfo& task);
+
+io::Checkpoint ToCheckpoint(const MscPolicy& policy, const Design& design, const MscMeta& meta);
+
+struct LoadedMsc {
+  MscMeta meta;
+  Design design;
+  MscPolicy policy;
+};
+
+// Rebuilds the controller; throws lemca::Error naming the file on a layout it does not know
+// (rl_format_version), missing or mis-sized buffers, or a design yaml that does not match its
+// fingerprint.
+LoadedMsc FromCheckpoint(const io::Checkpoint& checkpoint, const TaskInfo& task);
+
+}  // namespace lemca::rl

@@ -1,0 +1,76 @@
+// Rollouts (paper Algorithm 1, ROLLOUT): S steps of the E environments of a BatchEnv under
+// the current policy. At each t: o_t from the mode σ_t, a_t ~ π_σt(o_t), V on the privileged
+// state, env step; σ_{t+1} from the design's privileged δ (stages I, II) or from the frozen
+// monitors argmax λ_σt(o_t, a_t) (stage III). Episodes run on across batches; the
+// environments auto-reset at the horizon.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/core/rng.h"
+#include "engine/rl/policy.h"
+#include "engine/sim/batch_env.h"
+
+namespace lemca::rl {
+
+// One batch, time-major. Observations and privileged states are stored normalised with the
+// statistics the policy acted on, so the PPO ratio starts at exactly 1.
+struct Rollout {
+  int steps = 0, envs = 0;
+  int obs_dim = 0;  // D, the nets' input width (max(W, 1))
+  int raw_dim = 0;  // W, the environment's observation width
+  int act_dim = 0, priv_dim = 0;
+  std::vector<float> obs;           // (S, E, D) normalised o_t
+  std::vector<float> raw_obs;       // (S, E, W) o_t as the env gave it
+  std::vector<int32_t> modes;       // (S, E) σ_t
+  std::vector<float> priv;          // (S, E, P) normalised privileged s_t
+  std::vector<float> raw_priv;      // (S, E, P)
+  std::vector<float> u;             // (S, E, A) pre-tanh action samples
+  std::vector<float> actions;       // (S, E, A) a_t = tanh(u)
+  std::vector<float> logp;          // (S, E) log π_σt(a_t | o_t) at collection
+  std::vector<float> values;        // (S + 1, E) V(s_t); row S = V(s_S)
+  std::vector<float> final_values;  // (S, E) V(final s_{t+1}) where truncated
+  std::vector<float> rewards;       // (S, E) training reward (task reward + shaping)
+  std::vector<float> costs;         // (S, E) C(Γ(σ_t))
+  std::vector<uint8_t> terminated;  // (S, E)
+  std::vector<uint8_t> truncated;   // (S, E)
+  std::vector<int32_t> next_modes;  // (S, E) σ_{t+1} inside the episode; -1 where it ended
+  std::vector<float> advantages;    // (S, E) GAE
+  std::vector<float> returns;       // (S, E) value targets
+
+  // statistics of the batch.
+  double task_reward_sum = 0.0;    // Σ task rewards (no shaping)
+  double cost_sum = 0.0;           // Σ costs
+  std::vector<double> mode_steps;  // (num_modes) steps spent in each mode
+  int64_t rows() const { return static_cast<int64_t>(steps) * envs; }
+};
+
+struct RolloutOptions {
+  bool monitors = false;  // stage III: σ_{t+1} from the monitors
+  bool values = true;     // evaluate the critic and compute GAE (stages I and III)
+  double gamma = 0.99;    // for GAE and shaping
+  double gae_lambda = 0.95;
+  double shaping_k = 0.0;  // Φ(s) = -k priv[0] (point-to-disk: priv[0] = |x|)
+};
+
+// Collects rollouts from one BatchEnv (reset once at construction), with one action stream
+// per environment derived from (seed, env).
+class RolloutCollector {
+ public:
+  RolloutCollector(BatchEnv* env, uint64_t seed);
+
+  // Fills `out` with `steps` steps; throws lemca::Error "NaN in <where> (...)" when an
+  // observation, privileged state, reward or value is not finite.
+  void Collect(const MscPolicy& policy, int steps, const RolloutOptions& options,
+               const std::string& where, Rollout* out);
+
+  int64_t env_steps() const { return env_steps_; }
+
+ private:
+  BatchEnv* env_;
+  std::vector<Rng> action_rngs_;  // (E)
+  int64_t env_steps_ = 0;
+};
+
+}  // namespace lemca::rl

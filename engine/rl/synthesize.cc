@@ -1,0 +1,193 @@
+#include "engine/rl/synthesize.h"
+
+#include <chrono>
+#include <memory>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/check.h"
+#include "engine/design/design_yaml.h"
+#include "engine/design/validate.h"
+#include "engine/io/artifacts.h"
+#include "engine/rl/msc_checkpoint.h"
+#include "engine/rl/trainer.h"
+#include "tasks/runtime_registry.h"
+#include "tasks/task_registry.h"
+
+namespace lemca::rl {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// the oracle's design: one blind mode, which the BatchEnv replaces by the full privileged
+// state under full_state_obs.
+std::string OracleDesignYaml(std::string_view task) {
+  return "task: " + std::string(task) +
+         "\nname: oracle\n"
+         "rationale: |\n"
+         "  Full-state reference controller: observes the privileged state, one mode, no\n"
+         "  sensing cost. Its evaluation return is the task's J_oracle.\n"
+         "modes:\n"
+         "  full_state:\n"
+         "    sensors: []\n";
+}
+
+SynthesisResult Run(Design design, const TaskInfo& info, const SynthesisOptions& options,
+                    const fs::path& out_dir) {
+  const auto start = Clock::now();
+  const Budget budget = LoadBudget(info.name(), options.budget);
+  const int seeds = options.seeds > 0 ? options.seeds : budget.seeds;
+  const std::string cost = ResolveCostStructure(info, options.cost_structure);
+  if (budget.shaping_k != 0.0 && info.name() != "point-to-disk") {
+    throw Error(budget.path + ": shaping_k is defined for point-to-disk only (Φ = -k |x|)");
+  }
+  const std::unique_ptr<TaskEnv> task_env = MakeTaskEnv(info.name());
+
+  // the canonical design beside its results.
+  fs::create_directories(out_dir);
+  const std::string design_yaml = SaveDesign(design, &info);
+  WriteFileAtomic(out_dir / "design.yaml", design_yaml);
+
+  MscMeta meta;
+  meta.task = std::string(info.name());
+  meta.design_yaml = design_yaml;
+  meta.fingerprint = DesignFingerprint(design, info);
+  meta.budget = budget;
+  meta.cost_structure = cost;
+  meta.oracle = options.oracle;
+  meta.base_seed = static_cast<int64_t>(options.seed);
+
+  io::TrainLog log;
+  log.config_yaml = "budget: " + budget.name + "\nseeds: " + std::to_string(seeds) +
+                    "\nbase_seed: " + std::to_string(options.seed) + "\ncost_structure: " + cost +
+                    "\noracle: " + (options.oracle ? "true" : "false") + "\n" + "budget_yaml: |\n";
+  const std::string budget_yaml = budget.ToYaml();
+  for (size_t a = 0; a < budget_yaml.size();) {
+    const size_t b = budget_yaml.find('\n', a);
+    log.config_yaml += "  " + budget_yaml.substr(a, b - a) + "\n";
+    a = b + 1;
+  }
+  log.design_fingerprint = meta.fingerprint;
+  for (const auto& m : design.modes) log.mode_names.push_back(m.name);
+  const fs::path train_path = out_dir / "train.h5";
+  const fs::path ckpt_path = out_dir / "checkpoint.h5";
+
+  // the checkpoint on disk is the best deployable controller so far (stage III of any seed),
+  // or, until one exists, the best stage-I weights.
+  int disk_stage = 0;
+  double disk_j = 0.0;
+  auto publish = [&](const MscPolicy& policy, int stage, int iter, double j, int64_t seed) {
+    const bool better = stage > disk_stage || (stage == disk_stage && j > disk_j);
+    if (!better) return;
+    MscMeta m = meta;
+    m.seed = seed;
+    m.stage = stage;
+    m.iteration = iter;
+    m.J_eval = j;
+    io::WriteCheckpoint(ckpt_path, ToCheckpoint(policy, design, m));
+    disk_stage = stage;
+    disk_j = j;
+  };
+
+  const int64_t batches_per_seed = budget.stage1_batches + budget.stage3_batches +
+                                   (design.modes.size() > 1 ? budget.stage2_batches : 0);
+  Progress progress(options.quiet, batches_per_seed * seeds);
+  int64_t done_batches = 0;
+
+  std::unique_ptr<MscPolicy> best;
+  SynthesisResult result;
+  result.out = out_dir;
+  double best_j = -1e300;
+  for (int k = 0; k < seeds; ++k) {
+    const uint64_t seed = options.seed + k;
+    TrainContext ctx;
+    ctx.design = &design;
+    ctx.info = &info;
+    ctx.task_env = task_env.get();
+    ctx.budget = budget;
+    ctx.cost_structure = cost;
+    ctx.oracle = options.oracle;
+    ctx.seed_index = k;
+    ctx.num_seeds = seeds;
+    ctx.progress = &progress;
+    ctx.done_batches = &done_batches;
+    ctx.start = start;
+    ctx.log = &log.rows;
+    ctx.on_best = [&](const MscPolicy& p, int stage, int iter, double j) {
+      publish(p, stage, iter, j, static_cast<int64_t>(seed));
+    };
+    ctx.on_eval = [&] { io::WriteTrainLog(train_path, log); };
+    SeedResult r;
+    try {
+      r = TrainSeed(ctx, seed);
+    } catch (const Error&) {
+      io::WriteTrainLog(train_path, log);  // keep the record of what happened
+      throw;
+    }
+
+    SeedSummary s;
+    s.seed = static_cast<int64_t>(seed);
+    s.J_mean = r.best_J;
+    s.J_std = r.best_stats.J_std();
+    s.R_per_step_mean = r.best_stats.R_per_step_mean();
+    s.best_iter = r.best_iter;
+    s.best_stage = r.best_stage;
+    meta.per_seed.push_back(s);
+    if (!best || r.best_J > best_j) {
+      best_j = r.best_J;
+      best = std::move(r.best);
+      result.best_seed = static_cast<int>(seed);
+      result.best_J = r.best_J;
+      meta.seed = static_cast<int64_t>(seed);
+      meta.stage = r.best_stage;
+      meta.iteration = r.best_iter;
+      meta.J_eval = r.best_J;
+    }
+  }
+
+  // the returned controller with the whole per-seed table.
+  io::WriteCheckpoint(ckpt_path, ToCheckpoint(*best, design, meta));
+  io::WriteTrainLog(train_path, log);
+  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+}  // namespace
+
+std::string ResolveCostStructure(const TaskInfo& info, const std::string& name) {
+  const auto known = info.cost_structures();
+  if (name.empty()) return known.front();
+  for (const auto& k : known) {
+    if (k == name) return k;
+  }
+  std::string list;
+  for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+  throw Error("unknown cost structure '" + name + "' for task '" + std::string(info.name()) +
+              "'; known: " + list);
+}
+
+SynthesisResult Synthesize(const fs::path& design_file, const SynthesisOptions& options,
+                           const fs::path& out_dir) {
+  const TaskInfo* info = nullptr;
+  Design design = LoadAndValidate(
+      design_file, [](std::string_view name) -> const TaskInfo& { return GetTaskInfo(name); },
+      &info);
+  return Run(std::move(design), *info, options, out_dir);
+}
+
+SynthesisResult Oracle(std::string_view task, const fs::path& out_dir,
+                       const SynthesisOptions& options) {
+  const TaskInfo& info = GetTaskInfo(task);
+  Design design = ParseDesign(OracleDesignYaml(task), "<oracle>");
+  SynthesisOptions o = options;
+  o.oracle = true;
+  return Run(std::move(design), info, o, out_dir);
+}
+
+SynthesisResult Oracle(std::string_view task, const fs::path& out_dir, const std::string& budget) {
+  SynthesisOptions o;
+  o.budget = budget;
+  return Oracle(task, out_dir, o);
+}
+
+}  // namespace lemca::rl

@@ -1,0 +1,273 @@
+#include "engine/rl/trainer.h"
+
+#include <cmath>
+#include <limits>
+
+#include "engine/core/check.h"
+#include "engine/rl/label_smoothing.h"
+#include "engine/rl/learner.h"
+#include "engine/rl/rollout.h"
+#include "engine/sim/batch_env.h"
+
+namespace lemca::rl {
+namespace {
+
+// stream coordinates under the run's seed.
+constexpr uint64_t kTrainEnvStream = 0x7EA1;
+constexpr uint64_t kEvalEnvStream = 0xE7A1;
+constexpr uint64_t kUpdateStream = 0x0DD5;
+constexpr uint64_t kRolloutStream = 0x5011;
+
+// label smoothing of the paper's table: kernel width 7, scale 0.9.
+constexpr int kKernelWidth = 7;
+constexpr double kKernelScale = 0.9;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const char* StageName(int stage) { return stage == 1 ? "I" : stage == 2 ? "II" : "III"; }
+
+std::string Where(int stage, int iter) {
+  return std::string("stage ") + StageName(stage) + " at iteration " + std::to_string(iter);
+}
+
+// fraction of labelled rows where the monitors pick the δ label.
+double MonitorAccuracy(const MscPolicy& policy, const Rollout& b) {
+  std::vector<int32_t> predicted(b.rows());
+  policy.NextModes(b.obs.data(), b.actions.data(), b.modes.data(), static_cast<int>(b.rows()),
+                   predicted.data());
+  int64_t hits = 0, total = 0;
+  for (int64_t i = 0; i < b.rows(); ++i) {
+    if (b.next_modes[i] < 0) continue;
+    ++total;
+    hits += predicted[i] == b.next_modes[i];
+  }
+  return total > 0 ? static_cast<double>(hits) / total : kNaN;
+}
+
+class SeedTrainer {
+ public:
+  SeedTrainer(const TrainContext& ctx, uint64_t seed)
+      : ctx_(ctx),
+        b_(ctx.budget),
+        seed_(seed),
+        env_(*ctx.task_env, *ctx.info, *ctx.design, EnvConfig(b_.envs, kTrainEnvStream, true)),
+        eval_env_(*ctx.task_env, *ctx.info, *ctx.design,
+                  EnvConfig(b_.eval_episodes, kEvalEnvStream, false)),
+        policy_(std::make_unique<MscPolicy>(
+            PolicyShape{env_.num_modes(), env_.obs_dim(), env_.act_dim(), env_.priv_dim()}, b_,
+            seed)),
+        learner_(policy_.get(), b_),
+        collector_(&env_, StreamKey(seed, kRolloutStream)),
+        update_rng_(seed, kUpdateStream) {}
+
+  SeedResult Run() {
+    result_.seed = seed_;
+    result_.monitor_acc = -1.0;
+    StageOne();
+    if (env_.num_modes() > 1) StageTwo();
+    StageThree();
+    result_.env_steps = collector_.env_steps();
+    return std::move(result_);
+  }
+
+ private:
+  BatchConfig EnvConfig(int envs, uint64_t stream, bool training) const {
+    BatchConfig c;
+    c.num_envs = envs;
+    c.seed = StreamKey(seed_, stream);
+    c.training = training;
+    c.cost_structure = ctx_.cost_structure;
+    c.full_state_obs = ctx_.oracle;
+    return c;
+  }
+
+  std::string Label(int stage) const {
+    std::string s = std::string("stage ") + StageName(stage);
+    if (ctx_.num_seeds > 1) {
+      s = "seed " + std::to_string(ctx_.seed_index + 1) + "/" + std::to_string(ctx_.num_seeds) +
+          " " + s;
+    }
+    return s;
+  }
+
+  double Seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - ctx_.start).count();
+  }
+
+  io::TrainRow Row(int stage, int iter) const {
+    io::TrainRow row;
+    row.seed = static_cast<int64_t>(seed_);
+    row.stage = stage;
+    row.iter = iter;
+    row.env_steps = collector_.env_steps();
+    row.wall_s = Seconds();
+    return row;
+  }
+
+  void FillBatch(const Rollout& b, io::TrainRow* row) const {
+    row->R_per_step = b.rows() > 0 ? b.cost_sum / b.rows() : kNaN;
+    row->occupancy.resize(b.mode_steps.size());
+    for (size_t m = 0; m < b.mode_steps.size(); ++m) row->occupancy[m] = b.mode_steps[m] / b.rows();
+  }
+
+  void Log(const io::TrainRow& row) {
+    if (ctx_.log != nullptr) ctx_.log->push_back(row);
+  }
+
+  void Tick(int stage, int iter, int total) {
+    if (ctx_.done_batches != nullptr) ++*ctx_.done_batches;
+    if (ctx_.progress != nullptr) {
+      ctx_.progress->Update(Label(stage), iter, total, collector_.env_steps(), last_j_,
+                            ctx_.done_batches ? *ctx_.done_batches : 0);
+    }
+  }
+
+  void CheckFinite(const UpdateStats& s, int stage, int iter) const {
+    if (!s.finite) throw Error("NaN in " + Where(stage, iter) + " (" + s.bad + ")");
+    if (!policy_->AllFinite()) throw Error("NaN in " + Where(stage, iter) + " (parameters)");
+  }
+
+  // evaluates the live policy; keeps it when it beats `best_j`.
+  double Evaluate(int stage, int iter, bool monitors, double* best_j,
+                  std::unique_ptr<MscPolicy>* best, io::TrainRow* row) {
+    const std::string where = Where(stage, iter) + " evaluation";
+    const EpisodeStats stats = RunEpisodes(&eval_env_, *policy_, monitors, where.c_str());
+    const double j = stats.J_mean();
+    last_j_ = j;
+    row->J_eval = j;
+    if (!*best || j > *best_j) {
+      *best_j = j;
+      *best = std::make_unique<MscPolicy>(*policy_);
+      if (stage == 3) {
+        result_.best_J = j;
+        result_.best_stats = stats;
+        result_.best_stage = 3;
+        result_.best_iter = iter;
+      }
+      if (ctx_.on_best) ctx_.on_best(**best, stage, iter, j);
+    }
+    return j;
+  }
+
+  bool EvalDue(int iter, int total) const { return iter % b_.eval_every == 0 || iter == total; }
+
+  RolloutOptions PpoOptions(bool monitors) const {
+    RolloutOptions o;
+    o.monitors = monitors;
+    o.values = true;
+    o.gamma = b_.gamma;
+    o.gae_lambda = b_.gae_lambda;
+    o.shaping_k = b_.shaping_k;
+    return o;
+  }
+
+  // stages I and III share the loop; stage I updates the observation statistics too.
+  void PpoStage(int stage) {
+    const int total = stage == 1 ? b_.stage1_batches : b_.stage3_batches;
+    const bool monitors = stage == 3;
+    learner_.BeginStage(b_.envs * static_cast<int64_t>(b_.rollout_steps), 1, total);
+    double best_j = -std::numeric_limits<double>::infinity();
+    std::unique_ptr<MscPolicy> best;
+
+    // iteration 0: the starting weights are a candidate too.
+    io::TrainRow row0 = Row(stage, 0);
+    Evaluate(stage, 0, monitors, &best_j, &best, &row0);
+    Log(row0);
+    if (ctx_.on_eval) ctx_.on_eval();
+
+    for (int iter = 1; iter <= total; ++iter) {
+      collector_.Collect(*policy_, b_.rollout_steps, PpoOptions(monitors), Where(stage, iter),
+                         &batch_);
+      const UpdateStats s = learner_.UpdatePpo(batch_, &update_rng_);
+      CheckFinite(s, stage, iter);
+      if (stage == 1) {
+        policy_->UpdateObsStats(batch_.raw_obs.data(), batch_.modes.data(),
+                                static_cast<int>(batch_.rows()));
+      }
+      policy_->UpdatePrivStats(batch_.raw_priv.data(), static_cast<int>(batch_.rows()));
+
+      io::TrainRow row = Row(stage, iter);
+      FillBatch(batch_, &row);
+      row.value_loss = s.value_loss;
+      row.policy_loss = s.policy_loss;
+      row.entropy = s.entropy;
+      row.approx_kl = s.approx_kl;
+      row.clip_frac = s.clip_frac;
+      const bool eval = EvalDue(iter, total);
+      if (eval) Evaluate(stage, iter, monitors, &best_j, &best, &row);
+      Log(row);
+      if (eval && ctx_.on_eval) ctx_.on_eval();
+      Tick(stage, iter, total);
+    }
+    // carry the best weights forward.
+    policy_->CopyWeightsFrom(*best);
+    if (stage == 3) result_.best = std::move(best);
+  }
+
+  void StageOne() { PpoStage(1); }
+
+  void StageTwo() {
+    const int total = b_.stage2_batches;
+    learner_.BeginStage(1, b_.envs * static_cast<int64_t>(b_.distill_steps), total);
+    const std::vector<double> kernel = GaussianKernel(kKernelWidth, kKernelScale);
+    RolloutOptions o;
+    o.monitors = false;
+    o.values = false;
+    std::vector<float> targets;
+    std::vector<uint8_t> ends;
+    for (int iter = 1; iter <= total; ++iter) {
+      collector_.Collect(*policy_, b_.distill_steps, o, Where(2, iter), &batch_);
+
+      // targets: the δ next modes, smoothed along each env's time axis.
+      ends.resize(batch_.rows());
+      for (int64_t i = 0; i < batch_.rows(); ++i) {
+        ends[i] = batch_.terminated[i] || batch_.truncated[i];
+      }
+      SmoothingInputs in;
+      in.steps = batch_.steps;
+      in.envs = batch_.envs;
+      in.num_modes = env_.num_modes();
+      in.labels = batch_.next_modes.data();
+      in.episode_end = ends.data();
+      targets.assign(batch_.rows() * env_.num_modes(), 0.0f);
+      SmoothModeLabels(in, kernel, targets.data());
+
+      // accuracy on the fresh batch before learning from it.
+      const double acc = MonitorAccuracy(*policy_, batch_);
+      const UpdateStats s = learner_.UpdateMonitors(batch_, targets, &update_rng_);
+      CheckFinite(s, 2, iter);
+      result_.monitor_acc = acc;
+
+      io::TrainRow row = Row(2, iter);
+      FillBatch(batch_, &row);
+      row.monitor_loss = s.monitor_loss;
+      row.monitor_acc = acc;
+      Log(row);
+      Tick(2, iter, total);
+    }
+  }
+
+  void StageThree() { PpoStage(3); }
+
+  const TrainContext& ctx_;
+  const Budget& b_;
+  uint64_t seed_;
+  BatchEnv env_;
+  BatchEnv eval_env_;
+  std::unique_ptr<MscPolicy> policy_;
+  Learner learner_;
+  RolloutCollector collector_;
+  Rng update_rng_;
+  Rollout batch_;
+  SeedResult result_;
+  double last_j_ = kNaN;
+};
+
+}  // namespace
+
+SeedResult TrainSeed(const TrainContext& context, uint64_t seed) {
+  SeedTrainer trainer(context, seed);
+  return trainer.Run();
+}
+
+}  // namespace lemca::rl

@@ -1,0 +1,62 @@
+// One MSC-PPO run (one seed) of a design, the paper's Algorithm 1:
+//   stage I    N_I batches of PPO under the privileged transitions δ; periodic deterministic
+//              evaluation on held-out episodes; the best-return weights are loaded at the end
+//   stage II   N_II batches of S_d steps under δ with the actors frozen; the monitors learn
+//              (o_t, a_t) -> label-smoothed σ_{t+1} (skipped for a single-mode design)
+//   stage III  N_III batches of PPO with σ_{t+1} = argmax λ_σt(o_t, a_t), monitors frozen;
+//              evaluated under the monitors from iteration 0 on; the best weights are the
+//              run's result
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/design/design.h"
+#include "engine/design/task_info.h"
+#include "engine/io/artifacts.h"
+#include "engine/rl/budget.h"
+#include "engine/rl/episodes.h"
+#include "engine/rl/policy.h"
+#include "engine/rl/progress.h"
+#include "engine/sim/task_env.h"
+
+namespace lemca::rl {
+
+struct TrainContext {
+  const Design* design = nullptr;  // defaults applied, validated
+  const TaskInfo* info = nullptr;
+  const TaskEnv* task_env = nullptr;
+  Budget budget;
+  std::string cost_structure;  // resolved name
+  bool oracle = false;         // full-state observations
+  int seed_index = 0, num_seeds = 1;
+  Progress* progress = nullptr;
+  int64_t* done_batches = nullptr;  // across seeds, for the ETA
+  std::chrono::steady_clock::time_point start;
+  std::vector<io::TrainRow>* log = nullptr;  // rows are appended
+  // called on each new best evaluation: (weights, stage 1 or 3, iteration, eval J).
+  std::function<void(const MscPolicy&, int, int, double)> on_best;
+  // called after each evaluation (e.g. to publish train.h5).
+  std::function<void()> on_eval;
+};
+
+struct SeedResult {
+  uint64_t seed = 0;
+  std::unique_ptr<MscPolicy> best;  // the deployable controller (stage III best)
+  double best_J = 0.0;              // its evaluation return
+  EpisodeStats best_stats;
+  int best_stage = 3;
+  int best_iter = 0;
+  double monitor_acc = 0.0;  // last stage-II batch, before its update (-1: no monitors)
+  int64_t env_steps = 0;
+};
+
+// Runs stages I-III for `seed`. Throws lemca::Error "NaN in stage <S> at iteration <k>
+// (<what>)" when a loss, parameter, observation or value becomes non-finite.
+SeedResult TrainSeed(const TrainContext& context, uint64_t seed);
+
+}  // namespace lemca::rl

@@ -1,0 +1,99 @@
+// Budgets: the shipped files load, `paper` is the paper's table, loading is strict.
+#include "engine/rl/budget.h"
+
+#include <catch2/catch.hpp>
+#include <string>
+
+#include "engine/core/check.h"
+
+using lemca::rl::Budget;
+using lemca::rl::LoadBudget;
+using lemca::rl::ParseBudget;
+
+namespace {
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseBudget(text, "b.yaml", "b");
+  } catch (const lemca::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// the smoke budget's text with one line replaced.
+std::string SmokeWith(const std::string& from, const std::string& to) {
+  const Budget smoke = LoadBudget("point-to-disk", "smoke");
+  std::string text = smoke.ToYaml();
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, from.size(), to);
+  return text;
+}
+
+}  // namespace
+
+TEST_CASE("the paper budget is the paper's hyperparameter table", "[rl][budget]") {
+  const Budget b = LoadBudget("point-to-disk", "paper");
+  CHECK(b.envs == 32768);
+  CHECK(b.rollout_steps == 16);
+  CHECK(b.distill_steps == 32);
+  CHECK(b.minibatch == 4096);
+  CHECK(b.critic_epochs == 3);
+  CHECK(b.actor_epochs == 1);
+  CHECK(b.monitor_epochs == 1);
+  CHECK(b.stage1_batches == 100);
+  CHECK(b.stage2_batches == 100);
+  CHECK(b.stage3_batches == 100);
+  CHECK(b.actor.depth == 3);
+  CHECK(b.actor.width == 64);
+  CHECK(b.critic.width == 256);
+  CHECK(b.monitor.width == 64);
+  CHECK(b.value_bins == 255);
+  CHECK(b.value_support == 20.0);
+  CHECK(b.gamma == 0.99);
+  CHECK(b.gae_lambda == 0.95);
+  CHECK(b.clip == 0.2);
+  CHECK(b.entropy == 1e-3);
+  CHECK(b.lr == 5e-4);
+  CHECK(b.beta1 == 0.9);
+  CHECK(b.beta2 == 0.999);
+  CHECK(b.weight_decay == 1e-4);
+  CHECK(b.grad_clip == 10.0);
+  CHECK(b.actor_warmup == 1000);
+  CHECK(b.actor_cooldown == 1000);
+  CHECK(b.critic_warmup == 1000);
+  CHECK(b.monitor_warmup == 100);
+  CHECK(b.seeds == 3);
+  CHECK(b.shaping_k == 0.0);
+}
+
+TEST_CASE("every shipped budget loads and round-trips through its yaml", "[rl][budget]") {
+  const auto names = lemca::rl::BudgetNames("point-to-disk");
+  CHECK(names == std::vector<std::string>{"cpu", "paper", "smoke"});
+  for (const auto& name : names) {
+    const Budget b = LoadBudget("point-to-disk", name);
+    const Budget c = ParseBudget(b.ToYaml(), "copy", name);
+    CHECK(c.ToYaml() == b.ToYaml());
+  }
+}
+
+TEST_CASE("budget loading is strict and names file:line:col", "[rl][budget]") {
+  CHECK(ErrorOf(SmokeWith("seeds: 1", "seedz: 1")) ==
+        "b.yaml:14:1: unknown key 'seedz' (did you mean 'seeds'?); known: rollout, epochs, "
+        "batches, networks, ppo, optimizer, schedule, evaluation, seeds, shaping_k");
+  CHECK(ErrorOf(SmokeWith("gamma: 0.99", "gamma: 1.5")) ==
+        "b.yaml:10:14: ppo.gamma: 1.5 is outside [0, 1]");
+  CHECK(ErrorOf(SmokeWith("envs: 256", "envs: 6.5")) ==
+        "b.yaml:1:17: rollout.envs: expected an integer, got 6.5");
+  CHECK(ErrorOf(SmokeWith("ppo: {", "ppo: {gama: 0.9, ")) ==
+        "b.yaml:10:7: ppo: unknown key 'gama' (did you mean 'gamma'?); known: gamma, "
+        "gae_lambda, clip, entropy");
+  CHECK(ErrorOf(SmokeWith("seeds: 1\n", "")) == "b.yaml:1:1: missing required key 'seeds'");
+  CHECK(ErrorOf(SmokeWith("minibatch: 2048", "minibatch: 99999")) ==
+        "b.yaml:1:63: rollout.minibatch: 99999 exceeds envs*steps (8192)");
+  CHECK(ErrorOf("") == "b.yaml: empty budget file");
+  CHECK_THAT(ErrorOf("rollout: [1, 2"), Catch::StartsWith("b.yaml:"));
+  CHECK_THROWS_WITH(LoadBudget("point-to-disk", "gpu"), Catch::Contains("unknown budget 'gpu'") &&
+                                                            Catch::Contains("cpu, paper, smoke"));
+}

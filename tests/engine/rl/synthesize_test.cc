@@ -1,0 +1,268 @@
+// End-to-end MSC-PPO at the smoke budget: synthesize + evaluate a two-mode point-to-disk
+// design, determinism across thread counts, bad input, and a learning signal.
+#include "engine/rl/synthesize.h"
+
+#include <tbb/global_control.h>
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <string>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/check.h"
+#include "engine/io/artifacts.h"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::WithinAbs;
+
+namespace {
+
+// sector radar far out, gps near the disk.
+constexpr const char* kTwoMode = R"(task: point-to-disk
+name: radar-then-gps
+rationale: |
+  Coarse sectors far out, precise GPS near the disk.
+modes:
+  approach:
+    sensors:
+      - {type: SectorRadar, sectors: 8, bands: [0.1]}
+  near:
+    sensors:
+      - {type: GPS, sigma_xy: 0.01}
+transitions:
+  - {from: approach, to: near, when: "r < 0.1"}
+  - {from: near, to: approach, when: "r >= 0.15"}
+initial:
+  - {mode: near, when: "r < 0.1"}
+  - {mode: approach}
+)";
+
+constexpr const char* kGps = R"(task: point-to-disk
+name: gps
+modes:
+  gps:
+    sensors:
+      - {type: GPS, sigma_xy: 1.0e-6}
+)";
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("lemca_rl_test_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+fs::path WriteDesign(const fs::path& dir, const std::string& name, const std::string& text) {
+  const fs::path p = dir / name;
+  lemca::WriteFileAtomic(p, text);
+  return p;
+}
+
+lemca::rl::SynthesisOptions Smoke() {
+  lemca::rl::SynthesisOptions o;
+  o.budget = "smoke";
+  o.quiet = true;
+  return o;
+}
+
+std::string ErrorOf(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const lemca::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// the two-mode design synthesized once at the smoke budget, shared by the tests below.
+const fs::path& TwoModeRun() {
+  static const fs::path out = [] {
+    const fs::path dir = TempDir("two_mode");
+    const fs::path design = WriteDesign(dir, "design_in.yaml", kTwoMode);
+    lemca::rl::Synthesize(design, Smoke(), dir / "run");
+    return dir / "run";
+  }();
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("smoke synthesis writes design, checkpoint and train log", "[rl][synthesize]") {
+  const fs::path run = TwoModeRun();
+  REQUIRE(fs::exists(run / "design.yaml"));
+
+  const lemca::io::Checkpoint c = lemca::io::ReadCheckpoint(run / "checkpoint.h5");
+  CHECK(c.String("/task") == "point-to-disk");
+  CHECK(c.Integer("/stage") == 3);
+  CHECK(c.Integer("/num_modes") == 2);
+  CHECK(c.String("/budget") == "smoke");
+  CHECK(c.design_fingerprint().size() == 16);
+  CHECK(c.Buffer("/modes/approach/actor/params").size() > 0);
+  CHECK(c.Buffer("/modes/near/monitor/params").size() > 0);
+  CHECK(c.Buffer("/critic/params").size() > 0);
+  CHECK(c.DoubleBuffer("/per_seed/J_mean").size() == 1);
+
+  // every stage logged; monitor accuracy is a fraction.
+  const lemca::io::TrainLog log = lemca::io::ReadTrainLog(run / "train.h5");
+  CHECK(log.mode_names == std::vector<std::string>{"approach", "near"});
+  int rows[4] = {0, 0, 0, 0};
+  for (const auto& r : log.rows) {
+    REQUIRE(r.stage >= 1);
+    REQUIRE(r.stage <= 3);
+    ++rows[r.stage];
+    if (r.stage == 2) {
+      CHECK(r.monitor_acc >= 0.0);
+      CHECK(r.monitor_acc <= 1.0);
+      CHECK(std::isfinite(r.monitor_loss));
+    }
+    if (r.stage != 2 && r.iter > 0) CHECK(std::isfinite(r.value_loss));
+  }
+  CHECK(rows[1] == 31);  // iteration 0 + 30 batches
+  CHECK(rows[2] == 4);
+  CHECK(rows[3] == 5);
+}
+
+TEST_CASE("smoke evaluation writes rollouts and metrics with sane values", "[rl][evaluate]") {
+  const fs::path run = TwoModeRun();
+  lemca::rl::EvaluationOptions o;
+  o.episodes = 40;
+  o.keep_observations = 3;
+  const lemca::rl::EvaluationResult r = lemca::rl::Evaluate(run, o);
+  CHECK(r.episodes == 40);
+  CHECK(r.J_mean >= 0.0);
+  CHECK(r.J_mean <= 500.0);
+  CHECK(r.mode_names == std::vector<std::string>{"approach", "near"});
+  CHECK_THAT(r.mode_occupancy[0] + r.mode_occupancy[1], WithinAbs(1.0, 1e-9));
+  CHECK(r.cost_structure == "CostlyGPS");
+
+  // metrics.h5: the SPEC §7 summary.
+  const lemca::io::MetricsSummary m = lemca::io::ReadMetrics(run / "metrics.h5");
+  CHECK(m.episodes == 40);
+  CHECK(m.J_mean == r.J_mean);
+  CHECK(m.cost_structure == "CostlyGPS");
+  CHECK(m.mode_names == r.mode_names);
+  CHECK(m.per_seed.size() == 1);
+
+  // rollouts.h5: every episode is a full horizon; costs follow the visited modes.
+  const lemca::io::RolloutsReader rollouts(run / "rollouts.h5");
+  REQUIRE(rollouts.count() == 40);
+  std::vector<double> mode_cost(2, -1.0);
+  double cost_sum = 0.0, steps = 0.0;
+  for (int64_t i : rollouts.indices()) {
+    const lemca::io::EpisodeRecord ep = rollouts.Read(i);
+    REQUIRE(ep.steps() == 500);
+    CHECK(ep.truncated);
+    CHECK(ep.actions.size() == 1000);
+    CHECK(ep.privileged.size() == 1500);
+    CHECK(ep.observations.empty() == (i >= 3));
+    for (float a : ep.actions) CHECK(std::abs(a) <= 1.0f);
+    for (int t = 0; t < ep.steps(); ++t) {
+      const int mode = ep.modes[t];
+      REQUIRE((mode == 0 || mode == 1));
+      // one price per mode.
+      if (mode_cost[mode] < 0) mode_cost[mode] = ep.costs[t];
+      CHECK(ep.costs[t] == Approx(mode_cost[mode]));
+    }
+    cost_sum += ep.total_cost;
+    steps += ep.steps();
+  }
+  CHECK(r.R_per_episode == Approx(cost_sum / 40));
+  CHECK(r.R_per_step == Approx(cost_sum / steps));
+
+  // another cost structure reprices the same controller.
+  o.cost_structure = "CheapGPS";
+  const lemca::rl::EvaluationResult cheap = lemca::rl::Evaluate(run, o);
+  CHECK(cheap.cost_structure == "CheapGPS");
+  CHECK(cheap.J_mean == r.J_mean);
+  CHECK(cheap.R_per_step != r.R_per_step);
+}
+
+TEST_CASE("synthesis is bit-identical on 1 and 2 threads", "[rl][determinism]") {
+  const fs::path dir = TempDir("threads");
+  const fs::path design = WriteDesign(dir, "d.yaml", kTwoMode);
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    lemca::rl::Synthesize(design, Smoke(), dir / "one");
+  }
+  {
+    tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+    lemca::rl::Synthesize(design, Smoke(), dir / "two");
+  }
+  const auto a = lemca::io::ReadCheckpoint(dir / "one" / "checkpoint.h5");
+  const auto b = lemca::io::ReadCheckpoint(dir / "two" / "checkpoint.h5");
+  REQUIRE(a.buffers.size() == b.buffers.size());
+  for (const auto& [key, values] : a.buffers) {
+    INFO(key);
+    CHECK(values == b.Buffer(key));
+  }
+  for (const auto& [key, values] : a.double_buffers) {
+    INFO(key);
+    CHECK(values == b.DoubleBuffer(key));
+  }
+  CHECK(a.Number("/J_eval") == b.Number("/J_eval"));
+}
+
+TEST_CASE("evaluate refuses a foreign design or a broken checkpoint", "[rl][evaluate]") {
+  const fs::path dir = TempDir("bad");
+  const fs::path gps = WriteDesign(dir, "gps.yaml", kGps);
+  lemca::rl::Synthesize(gps, Smoke(), dir / "run");
+  const fs::path run = dir / "run";
+  const std::string good_design = lemca::ReadFile(run / "design.yaml");
+  const std::string good_ckpt = lemca::ReadFile(run / "checkpoint.h5");
+  lemca::rl::EvaluationOptions o;
+  o.episodes = 4;
+
+  // a design of another task.
+  lemca::WriteFileAtomic(run / "design.yaml",
+                         "task: cartpole-swingup\nname: x\nmodes:\n  m:\n    sensors: []\n");
+  CHECK(ErrorOf([&] { lemca::rl::Evaluate(run, o); }) ==
+        (run / "design.yaml").string() + ": design is for task 'cartpole-swingup', but " +
+            (run / "checkpoint.h5").string() + " was trained for task 'point-to-disk'");
+
+  // another point-to-disk design: fingerprint mismatch.
+  lemca::WriteFileAtomic(run / "design.yaml", kTwoMode);
+  CHECK_THAT(ErrorOf([&] { lemca::rl::Evaluate(run, o); }),
+             Catch::Contains("checkpoint was trained for design"));
+  lemca::WriteFileAtomic(run / "design.yaml", good_design);
+
+  // not a checkpoint (another lemca format), truncated, garbage.
+  fs::copy_file(run / "train.h5", run / "checkpoint.h5", fs::copy_options::overwrite_existing);
+  CHECK_THAT(ErrorOf([&] { lemca::rl::Evaluate(run, o); }),
+             Catch::Contains("not a lemca checkpoint"));
+  lemca::WriteFileAtomic(run / "checkpoint.h5", good_ckpt.substr(0, good_ckpt.size() / 2));
+  CHECK_THAT(ErrorOf([&] { lemca::rl::Evaluate(run, o); }),
+             Catch::Contains("corrupt or truncated HDF5 file"));
+  lemca::WriteFileAtomic(run / "checkpoint.h5", std::string(4096, 'x'));
+  CHECK_THAT(ErrorOf([&] { lemca::rl::Evaluate(run, o); }),
+             Catch::Contains("corrupt or truncated HDF5 file"));
+  fs::remove(run / "checkpoint.h5");
+  CHECK_THAT(ErrorOf([&] { lemca::rl::Evaluate(run, o); }), Catch::Contains("no such checkpoint"));
+
+  // an unknown cost structure and budget.
+  lemca::WriteFileAtomic(run / "checkpoint.h5", good_ckpt);
+  o.cost_structure = "FreeGPS";
+  CHECK(ErrorOf([&] { lemca::rl::Evaluate(run, o); }) ==
+        "unknown cost structure 'FreeGPS' for task 'point-to-disk'; known: CostlyGPS, CheapGPS");
+  auto bad_budget = Smoke();
+  bad_budget.budget = "huge";
+  CHECK_THAT(ErrorOf([&] { lemca::rl::Synthesize(gps, bad_budget, dir / "x"); }),
+             Catch::Contains("unknown budget 'huge'"));
+}
+
+TEST_CASE("the smoke budget learns to reach the disk from GPS", "[rl][learning]") {
+  // 30 batches of 256x32 steps with potential shaping: the untrained policy (iteration 0)
+  // never reaches the disk, the trained one dwells in it for most of the episode.
+  const fs::path dir = TempDir("learn");
+  const fs::path gps = WriteDesign(dir, "gps.yaml", kGps);
+  lemca::rl::Synthesize(gps, Smoke(), dir / "run");
+  const auto log = lemca::io::ReadTrainLog(dir / "run" / "train.h5");
+  REQUIRE(log.rows.front().iter == 0);
+  const double untrained = log.rows.front().J_eval;
+  lemca::rl::EvaluationOptions eo;
+  eo.episodes = 64;
+  const auto r = lemca::rl::Evaluate(dir / "run", eo);
+  CHECK(untrained < 5.0);
+  CHECK(r.J_mean > 200.0);
+}

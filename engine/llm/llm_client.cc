@@ -172,6 +172,10 @@ ChatReply CurlLlmClient::Chat(const ChatRequest& request) {
       } else if (ex.code == CURLE_OPERATION_TIMEDOUT) {
         message = "LLM request to " + url + " timed out (timeout " + Seconds(config_.timeout_s) +
                   " s, connect " + Seconds(config_.connect_timeout_s) + " s): " + ex.curl_error;
+      } else if (ex.code == CURLE_WRITE_ERROR &&
+                 ex.body.size() + CURL_MAX_WRITE_SIZE > kMaxResponseBytes) {
+        message = "LLM request to " + url + " failed: the response exceeds " +
+                  std::to_string(kMaxResponseBytes >> 20) + " MB";
       } else {
         message = "LLM request to " + url + " failed: " + ex.curl_error;
       }

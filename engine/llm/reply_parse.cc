@@ -52,6 +52,18 @@ std::string Unquote(std::string v) {
   return text::Trim(v);
 }
 
+// std::regex recurses per character: lines longer than this are never markers, fences or
+// headers, and are not given to it (a 200 kB line would overflow the stack).
+constexpr size_t kMaxPatternLine = 1024;
+
+bool Matches(const std::string& line, std::smatch& m, const std::regex& re) {
+  return line.size() <= kMaxPatternLine && std::regex_match(line, m, re);
+}
+
+bool Matches(const std::string& line, const std::regex& re) {
+  return line.size() <= kMaxPatternLine && std::regex_match(line, re);
+}
+
 // the path of a diff header match.
 std::string DiffPath(const std::smatch& m) {
   for (int g = 1; g <= 3; ++g) {
@@ -63,9 +75,9 @@ std::string DiffPath(const std::smatch& m) {
 // the file a line names, or "" when it names none.
 std::string NamedFile(const std::string& line) {
   std::smatch m;
-  if (std::regex_match(line, m, kFileKeyLine)) return m[1].str();
-  if (std::regex_match(line, m, kDiffHeaderLine)) return DiffPath(m);
-  if (std::regex_match(line, m, kBarePathLine)) return m[1].str();
+  if (Matches(line, m, kFileKeyLine)) return m[1].str();
+  if (Matches(line, m, kDiffHeaderLine)) return DiffPath(m);
+  if (Matches(line, m, kBarePathLine)) return m[1].str();
   return "";
 }
 
@@ -143,9 +155,9 @@ ParsedReply ParseReply(const std::string& reply) {
   for (size_t idx = 0; idx < lines.size(); ++idx) {
     const std::string& line = lines[idx];
     const int lineno = static_cast<int>(idx) + 1;
-    const bool is_search = std::regex_match(line, kSearchLine);
-    const bool is_divider = std::regex_match(line, kDividerLine);
-    const bool is_replace = std::regex_match(line, kReplaceLine);
+    const bool is_search = Matches(line, kSearchLine);
+    const bool is_divider = Matches(line, kDividerLine);
+    const bool is_replace = Matches(line, kReplaceLine);
 
     // inside a block: collect until the next marker.
     if (state == State::kSearch) {
@@ -185,7 +197,7 @@ ParsedReply ParseReply(const std::string& reply) {
     if (is_search) {
       for (size_t back = 1; back <= 3 && back <= idx; ++back) {
         const std::string& above = lines[idx - back];
-        if (text::Trim(above).empty() || std::regex_match(above, kFenceLine)) continue;
+        if (text::Trim(above).empty() || Matches(above, kFenceLine)) continue;
         const std::string named = NamedFile(above);
         if (!named.empty() && !IsDesignFile(named)) {
           throw ReplyError(block_id(lineno) + " names another file (" + Quote(above) +
@@ -205,7 +217,7 @@ ParsedReply ParseReply(const std::string& reply) {
 
     // fences: shell blocks are refused, yaml blocks are candidates for a full design.
     std::smatch m;
-    if (std::regex_match(line, m, kFenceLine)) {
+    if (Matches(line, m, kFenceLine)) {
       if (!fence) {
         fence.emplace();
         fence->lang = Lower(m[2].str());
@@ -226,7 +238,7 @@ ParsedReply ParseReply(const std::string& reply) {
       fence->lines.push_back(line);
       continue;
     }
-    if (std::regex_match(line, m, kDiffHeaderLine)) {
+    if (Matches(line, m, kDiffHeaderLine)) {
       const std::string named = DiffPath(m);
       if (!IsDesignFile(named)) {
         throw ReplyError("reply line " + std::to_string(lineno) +
@@ -236,7 +248,7 @@ ParsedReply ParseReply(const std::string& reply) {
     }
 
     // NAME: and DESCRIPTION: lines (the first of each), descriptions may run on.
-    if (std::regex_match(line, m, kKeyLine)) {
+    if (Matches(line, m, kKeyLine)) {
       const std::string key = Lower(m[1].str());
       std::string* field = key == "name" ? &out.name : &out.description;
       open_description = nullptr;
@@ -325,9 +337,9 @@ std::string ParseDesignLog(const std::string& reply) {
   while (!lines.empty() && text::Trim(lines.front()).empty()) lines.erase(lines.begin());
   // one fence around the whole log is a wrapper, not content.
   std::smatch m;
-  if (lines.size() >= 2 && std::regex_match(lines.front(), m, kFenceLine) &&
+  if (lines.size() >= 2 && Matches(lines.front(), m, kFenceLine) &&
       (m[2].str().empty() || Lower(m[2].str()) == "markdown" || Lower(m[2].str()) == "md") &&
-      std::regex_match(lines.back(), kFenceLine)) {
+      Matches(lines.back(), kFenceLine)) {
     lines.erase(lines.begin());
     lines.pop_back();
   }

@@ -120,6 +120,8 @@ bool ApplyBlock(std::string* doc, const SearchReplaceBlock& block, int number) {
     size_t start;
     long shift;  // design indent - search indent
   };
+  std::vector<std::string> lines_loose;
+  for (const std::string& l : lines) lines_loose.push_back(Loose(l));
   std::vector<Match> matches;
   for (size_t s = 0; s + want.size() <= lines.size(); ++s) {
     bool ok = true;
@@ -127,7 +129,7 @@ bool ApplyBlock(std::string* doc, const SearchReplaceBlock& block, int number) {
     long shift = 0;
     for (size_t k = 0; k < want.size() && ok; ++k) {
       const std::string& have = lines[s + k];
-      if (Loose(have) != want_loose[k]) {
+      if (lines_loose[s + k] != want_loose[k]) {
         ok = false;
       } else if (!want_loose[k].empty()) {
         const long d =

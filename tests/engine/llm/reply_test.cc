@@ -166,6 +166,9 @@ TEST_CASE("garbage, empty and oversized replies are clear errors", "[llm][reply]
       ParseReply("<<<<<<< SEARCH\na\n<<<<<<< SEARCH\n"),
       Catch::StartsWith("block 1 (reply line 1): a new SEARCH marker at reply line 3"));
   CHECK_THROWS_WITH(ParseReply("=======\n"), Catch::Contains("outside a block"));
+  // one 200 kB line is plain text, not a stack overflow in the line patterns.
+  CHECK_THROWS_AS(ParseReply(std::string(200000, 'a')), ReplyError);
+  CHECK_THROWS_AS(ParseReply("NAME: " + std::string(200000, 'a')), ReplyError);
 }
 
 TEST_CASE("edits that change nothing are refused", "[llm][reply]") {

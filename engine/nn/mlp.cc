@@ -6,7 +6,6 @@
 #include <string>
 
 #include "engine/core/check.h"
-#include "engine/nn/eigen_maps.h"
 #include "engine/nn/layers.h"
 
 namespace lemca::nn {

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <ctime>
 
 #include "engine/core/atomic_file.h"
@@ -85,7 +86,11 @@ constexpr size_t kCompactBytes = 32 << 10;
 // the dataset creation property list for a shape and its options.
 Handle DatasetCreation(const Dims& shape, size_t element_size, const DatasetOptions& options) {
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
-  if (!options.compress && !options.extendible) {
+  // chunks must fit fixed dimensions: an empty fixed dataset is stored plainly.
+  const bool empty = std::any_of(shape.begin(), shape.end(), [](int64_t d) { return d == 0; });
+  const bool empty_inner =
+      std::any_of(shape.begin() + 1, shape.end(), [](int64_t d) { return d == 0; });
+  if ((!options.compress && !options.extendible) || (empty && !options.extendible) || empty_inner) {
     // small fixed datasets live inside their object header: one allocation, one read, and
     // covered by the header's checksum.
     if (static_cast<size_t>(Count(shape)) * element_size <= kCompactBytes) {

@@ -38,6 +38,8 @@ TEST_CASE("datasets of every element type round-trip with their shapes", "[io][h
     root.Write("big", big, {5000, 3}, {.compress = true});
     root.Write("grow", f, {6}, {.extendible = true});
     root.Write("empty", std::vector<float>{}, {0, 4});
+    root.Write("empty_packed", std::vector<float>{}, {0, 4}, {.compress = true});
+    root.Write("empty_grow", std::vector<float>{}, {0, 4}, {.extendible = true});
   });
 
   const File file = File::Open(path, kTest);
@@ -53,6 +55,8 @@ TEST_CASE("datasets of every element type round-trip with their shapes", "[io][h
   CHECK(file.Read<float>("big", {5000, 3}) == big);
   CHECK(file.Read<float>("grow") == f);
   CHECK(file.Read<float>("empty", {0, 4}).empty());
+  CHECK(file.Read<float>("empty_packed", {0, 4}).empty());
+  CHECK(file.Read<float>("empty_grow", {0, 4}).empty());
   // within a class, values widen: int32 as int64, float as double.
   CHECK(file.Read<int64_t>("ints32") == std::vector<int64_t>{-7, 0, 2147483647});
   CHECK(file.Read<double>("a/b/floats")[1] == -2.25);

@@ -126,7 +126,7 @@ TEST_CASE("p2d s=1 and bands=() drop their channels", "[tasks][p2d]") {
   CHECK(Cost(Radar(4), "CostlyGPS") == Approx(0.01 + 0.01 * 3.777203).margin(kTol));
 }
 
-TEST_CASE("p2d mode cost sums its sensors; blind mode costs zero", "[tasks][p2d]") {
+TEST_CASE("p2d mode cost sums its sensors and a blind mode costs zero", "[tasks][p2d]") {
   const PointToDiskInfo info;
   CHECK(info.ModeCost(MakeMode("blind", {}), "CostlyGPS") == 0.0);
   CHECK(info.ModeCost(MakeMode("blind", {}), "CheapGPS") == 0.0);

@@ -103,7 +103,7 @@ TEST_CASE("rf-dmc cost is linear in rays and pays 0.5 log2 h per ray", "[tasks][
   CHECK(Cost(Scan("E", 10, 5)) == Approx(36.009640));
 }
 
-TEST_CASE("rf-dmc blind mode costs zero; one RayScan per mode", "[tasks][rfdmc]") {
+TEST_CASE("rf-dmc blind mode costs zero and a mode has at most one RayScan", "[tasks][rfdmc]") {
   const lemca::FingerSpinInfo info;
   CHECK(info.ModeCost(MakeMode("blind", {}), "RayScan") == 0.0);
   CHECK(info.CheckMode(MakeMode("blind", {})).empty());

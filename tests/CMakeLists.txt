@@ -20,7 +20,9 @@ foreach(folder ${LEMCA_MODULES})
     target_include_directories(${test_name} PRIVATE ${CMAKE_SOURCE_DIR})
     target_compile_definitions(${test_name} PRIVATE LEMCA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                LEMCA_BINARY_DIR="${CMAKE_BINARY_DIR}")
-    catch_discover_tests(${test_name} TEST_PREFIX "${folder}: "
+    # --warn NoTests: a name ctest cannot pass through (e.g. one with ";") fails instead of
+    # passing without running anything.
+    catch_discover_tests(${test_name} TEST_PREFIX "${folder}: " EXTRA_ARGS --warn NoTests
                          PROPERTIES TIMEOUT 600)
   endif()
 endforeach()

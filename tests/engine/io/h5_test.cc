@@ -257,7 +257,7 @@ TEST_CASE("truncated, garbage, empty and missing files give clear errors", "[io]
   CHECK(ErrorOf([&] { File::Open(dir.path()); }) == dir.path().string() + ": is a directory");
 }
 
-TEST_CASE("damaged metadata is a corrupt-file error; damaged data never crashes", "[io][h5]") {
+TEST_CASE("damaged metadata is a corrupt-file error, damaged data never crashes", "[io][h5]") {
   TempDir dir("scribble");
   const auto good = dir / "good.h5";
   const std::string bytes = SampleFile(good);

@@ -130,7 +130,7 @@ TEST_CASE("AdamW minimises a quadratic", "[nn][adamw]") {
   CHECK(loss() < 1e-4 * start);
 }
 
-TEST_CASE("schedule restart keeps moments; reset clears them", "[nn][adamw]") {
+TEST_CASE("schedule restart keeps moments, reset clears them", "[nn][adamw]") {
   TinyNet net;
   net.grads[0] = 1.0f;
   AdamW opt({.lr = 1.0}, LrSchedule{.warmup_steps = 10}, {net.block()});

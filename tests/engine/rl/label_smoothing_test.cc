@@ -53,7 +53,7 @@ TEST_CASE("a two-mode switch is blended over +-3 steps and renormalised", "[rl]"
   for (int t = 0; t < 8; ++t) CHECK_THAT(y[t * 2] + y[t * 2 + 1], WithinAbs(1.0, 1e-6));
 }
 
-TEST_CASE("labels do not leak across an episode end; unlabelled rows are empty", "[rl]") {
+TEST_CASE("labels do not leak across an episode end, unlabelled rows are empty", "[rl]") {
   // episode ends after t=1; the new episode starts in mode 1.
   const auto y = Smooth({0, 0, 1, 1}, {0, 1, 0, 0});
   CHECK_THAT(y[1 * 2 + 0], WithinAbs(1.0, 1e-6));

@@ -150,7 +150,7 @@ std::vector<uint64_t> Trace(const P2d& p2d, const Design& design, BatchConfig co
   return trace;
 }
 
-TEST_CASE("same seed gives identical buffers on 1 and 2 threads; seeds differ") {
+TEST_CASE("same seed gives identical buffers on 1 and 2 threads, seeds differ") {
   P2d p2d;
   const Design design = p2d.Load(kMixed);
   BatchConfig config = Config(200, 7);  // chunks of 64: the last one is partial
@@ -197,7 +197,7 @@ TEST_CASE("the horizon truncates, keeps final_priv and auto-resets in the same s
   CHECK(std::count(env.truncated().begin(), env.truncated().end(), 1) == 0);
 }
 
-TEST_CASE("privileged transitions follow the design; a proportional controller dwells") {
+TEST_CASE("privileged transitions follow the design, a proportional controller dwells") {
   P2d p2d;
   const Design design = p2d.Load(kBraking);
   BatchEnv env(*p2d.task, p2d.info, design, Config(64, 1));
@@ -233,7 +233,7 @@ TEST_CASE("privileged transitions follow the design; a proportional controller d
   CHECK(j_mean < 473.0);  // nobody arrives before step 28 (README derivation)
 }
 
-TEST_CASE("transitions are tried in order; the first true one fires") {
+TEST_CASE("transitions are tried in order, the first true one fires") {
   P2d p2d;
   const Design design = p2d.Load(R"(task: point-to-disk
 name: order

@@ -124,6 +124,7 @@ std::string SummaryTable(const std::vector<DesignResult>& designs, double target
 std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
   RealFileSystem fs;
   RunTree tree(options.run_dir);
+  if (options.config_file) LoadRunConfig(*options.config_file);  // a bad config: no folder made
   fs.MakeDirs(tree.run());
   const FileLock lock(tree.run() / ".lemca" / "driver.lock", "run " + tree.run().string());
   RunConfig config = ResolveRunConfig(&fs, tree, options.config_file);

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -52,6 +53,38 @@ std::map<std::string, std::string> Queue(const std::vector<std::string>& ids, bo
   std::istringstream lines(c.output);
   std::string id, state;
   while (lines >> id >> state) states[id] = state;
+  return states;
+}
+
+// how slurm saw the tasks of an array job, from `scontrol -o show job` (kept for MinJobAge
+// after the end; no accounting needed): index -> state, reason, exit code.
+struct TaskState {
+  std::string state;   // COMPLETED, FAILED, CANCELLED, TIMEOUT, ...
+  std::string reason;  // e.g. DependencyNeverSatisfied
+  std::string exit_code;
+};
+std::map<int, TaskState> TaskStates(const std::string& array_id) {
+  std::map<int, TaskState> states;
+  const Captured c = RunAndCapture({"scontrol", "-o", "show", "job", array_id});
+  if (!c.result.ok()) return states;
+  std::istringstream lines(c.output);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream tokens(line);
+    std::string token;
+    int index = -1;
+    TaskState t;
+    while (tokens >> token) {
+      const size_t eq = token.find('=');
+      if (eq == std::string::npos) continue;
+      const std::string key = token.substr(0, eq), value = token.substr(eq + 1);
+      if (key == "ArrayTaskId") index = std::atoi(value.c_str());
+      if (key == "JobState") t.state = value;
+      if (key == "Reason") t.reason = value;
+      if (key == "ExitCode") t.exit_code = value;
+    }
+    if (index >= 0) states[index] = t;
+  }
   return states;
 }
 
@@ -195,12 +228,16 @@ std::vector<std::string> SlurmExecutor::Run(std::vector<Job> jobs) {
 
   std::vector<std::string> ids;
   std::map<const Job*, fs::path> log_of;
+  std::map<const Job*, std::pair<std::string, int>> task_of;  // job -> (array id, index)
   std::string after;
   for (const std::string& stage : order) {
     std::vector<fs::path> logs;
     after = Submit(stage, groups[stage], after, &logs);
     ids.push_back(after);
-    for (size_t k = 0; k < logs.size(); ++k) log_of[groups[stage][k]] = logs[k];
+    for (size_t k = 0; k < logs.size(); ++k) {
+      log_of[groups[stage][k]] = logs[k];
+      task_of[groups[stage][k]] = {after, static_cast<int>(k)};
+    }
     if (progress_) {
       progress_->Note("slurm: submitted " + stage + " as job array " + after + " (" +
                       std::to_string(groups[stage].size()) + " tasks)");
@@ -232,20 +269,34 @@ std::vector<std::string> SlurmExecutor::Run(std::vector<Job> jobs) {
   }
   fs_->Remove(submitted);
 
-  // judge by the artifacts alone.
+  // judge by the artifacts; slurm's view of a task only explains a failure.
   std::vector<std::string> errors;
+  std::map<std::string, std::map<int, TaskState>> states;
   for (const auto& [job, log] : log_of) {
     const Freshness f = CheckJob(*fs_, job->spec);
     const std::string label = job->spec.Label();
     if (f.fresh) {
       const auto record = ReadRecord(*fs_, job->spec.record);
-      if (progress_ && seen[job])
+      if (progress_ && seen[job]) {
         progress_->Finished(label, OutcomeName(record->outcome), job->heavy);
+      }
       continue;
     }
-    const std::string why =
-        fs_->IsFile(log) ? "did not complete under slurm (" + f.reason + "); log: " + log.string()
-                         : "not run by slurm (an earlier job of the chain failed)";
+    const auto& [array_id, index] = task_of[job];
+    if (!states.count(array_id)) states[array_id] = TaskStates(array_id);
+    const auto it = states[array_id].find(index);
+    const bool known = it != states[array_id].end();
+    const std::string task = "slurm task " + array_id + "_" + std::to_string(index);
+    std::string why;
+    if ((known && it->second.reason == "DependencyNeverSatisfied") ||
+        (!known && !fs_->IsFile(log))) {
+      why = "not run by slurm (an earlier job of the chain failed)";
+    } else if (known && it->second.state != "COMPLETED") {
+      why = task + " ended " + it->second.state + " (exit code " + it->second.exit_code +
+            "); log: " + log.string();
+    } else {
+      why = task + " did not complete its artifacts (" + f.reason + "); log: " + log.string();
+    }
     if (progress_ && seen[job]) progress_->Finished(label, "error", job->heavy);
     errors.push_back(label + ": " + why);
   }

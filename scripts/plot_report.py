@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/ usr / bin / python3
 """Plots of a lemca run report: reads the report's data.json, writes PNGs beside it.
 
 usage: /usr/bin/python3 scripts/plot_report.py REPORT_DIR/data.json REPORT_DIR
@@ -23,7 +23,7 @@ def plane(data, out):
     seeds = [d for d in ok if d["generation"] == 0]
     others = [d for d in ok if d["generation"] > 0]
     fig, ax = plt.subplots(figsize=(7.5, 5))
-    # the monolith frontier: seeds that no cheaper seed beats on J.
+#the monolith frontier : seeds that no cheaper seed beats on J.
     frontier, best_j = [], float("-inf")
     for d in sorted(seeds, key=lambda d: (d["R"], -d["J"])):
         if d["J"] > best_j:
@@ -118,7 +118,8 @@ def genealogy(data, out):
             (x0, y0), (x1, y1) = pos[parent], pos[(d["generation"], d["id"])]
             ax.annotate("", xy=(x1, y1), xytext=(x0, y0),
                         arrowprops=dict(arrowstyle="->", color="0.5", lw=0.8))
-    colors = {"ok": "tab:blue", "invalid": "tab:orange", "failed": "tab:red", "pending": "0.7"}
+    colors = {
+  "ok" : "tab:blue", "invalid" : "tab:orange", "failed" : "tab:red", "pending" : "0.7"}
     for d in designs:
         x, y = pos[(d["generation"], d["id"])]
         c = colors.get(d["status"], "0.7")

@@ -4,11 +4,13 @@
 #include <tbb/global_control.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
 
 #include "engine/core/check.h"
+#include "engine/core/spellcheck.h"
 #include "jobs/cli/command.h"
 #include "jobs/designer.h"
 #include "jobs/file_lock.h"
@@ -60,11 +62,14 @@ int RunStage(const StageArgs& a) {
 
   std::vector<std::string> designs = {""};
   if (stage.per_design()) {
+    std::vector<std::string> ids;
+    for (const auto& e : jobs::LoadPlan(fs, tree, a.gen).designs) ids.push_back(e.id);
+    designs = ids;
     if (!a.design.empty()) {
+      if (std::find(ids.begin(), ids.end(), a.design) == ids.end()) {
+        throw Error(tree.plan(a.gen).string() + ": " + UnknownName("design", a.design, ids));
+      }
       designs = {a.design};
-    } else {
-      designs.clear();
-      for (const auto& e : jobs::LoadPlan(fs, tree, a.gen).designs) designs.push_back(e.id);
     }
   } else if (!a.design.empty()) {
     throw Error("stage " + a.name + " is per generation; it takes no --design");
@@ -72,7 +77,6 @@ int RunStage(const StageArgs& a) {
   for (const std::string& id : designs) {
     jobs::StageContext ctx = base;
     ctx.design = id;
-    if (!id.empty()) jobs::LoadPlan(fs, tree, a.gen);  // a clear error when there is no plan
     const jobs::JobSpec spec = stage.Spec(ctx);
     const jobs::FileLock lock(spec.record.parent_path() / "lock", spec.Label());
     const jobs::JobRun run = jobs::RunJob(

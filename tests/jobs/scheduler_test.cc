@@ -149,6 +149,50 @@ TEST_CASE("a body that throws leaves no record so the job reruns", "[fast]") {
                     Catch::Contains("finished without writing out.txt"));
 }
 
+TEST_CASE("a shared output must exist but is never removed by a rerun", "[fast]") {
+  MemoryFileSystem fs;
+  fs.Write("in", "1");
+  JobSpec spec;
+  spec.stage = "summarize";
+  spec.record = ".lemca/summarize.json";
+  spec.inputs = {"in"};
+  spec.outputs = {"log.md"};
+  spec.shared_outputs = {"archive.h5"};
+  const JobBody body = [&]() {
+    fs.Write("log.md", "x");
+    fs.Write("archive.h5", fs.IsFile("archive.h5") ? fs.Read("archive.h5") + "+row" : "row");
+    return BodyResult{};
+  };
+  RunJob(&fs, spec, body, false);
+  fs.Write("in", "2");
+  RunJob(&fs, spec, body, false);
+  CHECK(fs.Read("archive.h5") == "row+row");
+  fs.Remove("archive.h5");
+  CHECK(CheckJob(fs, spec).reason == "output archive.h5 missing");
+}
+
+TEST_CASE("a rerun removes the temp files of a killed write", "[fast]") {
+  MemoryFileSystem fs;
+  fs.Write("in", "1");
+  fs.Write("d/.metrics.h5.tmp.123.456", "half");
+  fs.Write("d/.lemca/.evaluate.json.tmp.123.9", "half");
+  fs.Write("d/.other.tmp.1", "not ours");
+  JobSpec spec;
+  spec.stage = "evaluate";
+  spec.record = "d/.lemca/evaluate.json";
+  spec.inputs = {"in"};
+  spec.outputs = {"d/metrics.h5"};
+  RunJob(
+      &fs, spec,
+      [&]() {
+        fs.Write("d/metrics.h5", "m");
+        return BodyResult{};
+      },
+      false);
+  CHECK(fs.List("d") == std::vector<std::string>{".lemca", ".other.tmp.1", "metrics.h5"});
+  CHECK(fs.List("d/.lemca") == std::vector<std::string>{"evaluate.json"});
+}
+
 TEST_CASE("a failed job is a result and its dependents are recorded skipped", "[fast]") {
   MemoryFileSystem fs;
   fs.Write("d/design.yaml", "bad");

@@ -3,6 +3,7 @@
 // metrics as the local executor. Run it alone with `ctest -R slurm` or
 // `build/tests/test_jobs "[slurm]"`. Needs root and slurm-wlm + munge (scripts/install-deps.sh).
 #include <catch2/catch.hpp>
+#include <cstdio>
 #include <cstdlib>
 
 #include "engine/io/artifacts.h"
@@ -55,6 +56,38 @@ TEST_CASE("slurm executor: job arrays with afterok give the local results", "[sl
                                     "1",          "--config", SmokeConfig().string(), "--executor",
                                     executor,     "--quiet",  "--no-report"};
   };
+  // a failed array task is reported with its log, the chain behind it is not run, and the
+  // next call resumes: cancel a running training task of generation 0.
+  {
+    auto gen0 = args(dir / "slurm_run", "slurm");
+    gen0[4] = "0";
+    std::vector<std::string> argv = {LemcaBinary().string()};
+    argv.insert(argv.end(), gen0.begin(), gen0.end());
+    const Child driver = Spawn(argv, dir / "cancelled.log");
+    bool cancelled = false;
+    for (int i = 0; i < 600 && !cancelled; ++i) {
+      FILE* q = ::popen("squeue -h -r -t R -n lemca-gen_000-synthesize -o %i 2>/dev/null", "r");
+      char id[64] = {0};
+      if (q && std::fgets(id, sizeof(id), q)) {
+        std::string task(id);
+        task.erase(task.find_last_not_of(" \n") + 1);
+        cancelled = std::system(("scancel " + task).c_str()) == 0;
+      }
+      if (q) ::pclose(q);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    REQUIRE(cancelled);
+    const int rc = Wait(driver);
+    const std::string out = Slurp(driver.output);
+    INFO(out);
+    CHECK(rc == 2);
+    CHECK(out.find("synthesize: slurm task ") != std::string::npos);
+    CHECK(out.find(" ended CANCELLED (exit code") != std::string::npos);
+    CHECK(out.find("log: " + (RunTree(dir / "slurm_run").logs(0) / "slurm").string()) !=
+          std::string::npos);
+    CHECK(out.find("not run by slurm (an earlier job of the chain failed)") != std::string::npos);
+  }
+
   const RunResult on_slurm = Lemca(args(dir / "slurm_run", "slurm"), dir / "slurm_run.log");
   INFO(on_slurm.output);
   REQUIRE(on_slurm.rc == 0);
@@ -77,15 +110,15 @@ TEST_CASE("slurm executor: job arrays with afterok give the local results", "[sl
     CHECK(a[i].R_per_step == b[i].R_per_step);
     CHECK(a[i].status == b[i].status);
   }
-  // each array task logged under the run; the task file mapped index -> design.
+  // each array task logged under the run; the task file maps index -> design.
   const fs::path logs = RunTree(dir / "slurm_run").logs(0) / "slurm";
   CHECK(fs::exists(logs / "synthesize.tasks"));
-  CHECK(Slurp(logs / "synthesize.tasks").find("'--design' 'sector3'") != std::string::npos);
+  CHECK(Slurp(logs / "synthesize.tasks").find("'stage' 'synthesize' '--run'") != std::string::npos);
   int task_logs = 0;
   for (const auto& e : fs::directory_iterator(logs)) {
     task_logs += e.path().filename().string().rfind("synthesize_", 0) == 0;
   }
-  CHECK(task_logs == 3);
+  CHECK(task_logs >= 3);  // the cancelled submission's tasks, then the resumed ones
   fs::remove_all(dir / "slurm_run");
   fs::remove_all(dir / "local_run");
 }

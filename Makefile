@@ -3,12 +3,13 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 RUN ?= default
 CONFIG ?=
-EXECUTOR ?= local
+EXECUTOR ?=
 G ?= 3
 LEMCA := $(BUILD)/lemca
 RUN_DIR := artifacts/$(RUN)
 CONFIG_FLAG := $(if $(CONFIG),--config $(CONFIG),)
 DESIGN_FLAG := $(if $(D),--design $(D),)
+EXECUTOR_FLAG := $(if $(EXECUTOR),--executor $(EXECUTOR),)
 
 .PHONY: deps build test bench generation stage report format clean
 
@@ -28,7 +29,7 @@ bench: build
 	$(BUILD)/lemca_bench
 
 generation: build
-	$(LEMCA) generation --run $(RUN_DIR) --gen $(G) --executor $(EXECUTOR) $(CONFIG_FLAG)
+	$(LEMCA) generation --run $(RUN_DIR) --gen $(G) $(EXECUTOR_FLAG) $(CONFIG_FLAG)
 
 stage: build
 	$(LEMCA) stage $(S) --run $(RUN_DIR) --gen $(G) $(DESIGN_FLAG)

@@ -25,17 +25,40 @@ void Resize(std::vector<T>* v, size_t n) {
 
 }  // namespace
 
-RolloutCollector::RolloutCollector(BatchEnv* env, uint64_t seed) : env_(env) {
-  action_rngs_.reserve(env->num_envs());
-  for (int i = 0; i < env->num_envs(); ++i) action_rngs_.emplace_back(seed, kActionStream, i);
-  env_->Reset();
+RolloutCollector::RolloutCollector(const TaskEnv& task, const TaskInfo& info, const Design& design,
+                                   const BatchConfig& config, uint64_t seed) {
+  const int E = config.num_envs;
+  LEMCA_CHECK(E >= 1, "a rollout needs at least one environment");
+  const int G = std::min(kGroups, E);
+  first_.push_back(0);
+  for (int g = 0; g < G; ++g) {
+    BatchConfig c = config;
+    c.num_envs = E / G + (g < E % G ? 1 : 0);
+    c.seed = StreamKey(config.seed, static_cast<uint64_t>(g));
+    groups_.push_back(std::make_unique<BatchEnv>(task, info, design, c));
+    first_.push_back(first_.back() + c.num_envs);
+  }
+  num_envs_ = E;
+  action_rngs_.reserve(E);
+  for (int i = 0; i < E; ++i) action_rngs_.emplace_back(seed, kActionStream, i);
+
+  // stagger the episodes: group g starts g*H/G steps into its first one.
+  for (int g = 0; g < G; ++g) {
+    BatchEnv& env = *groups_[g];
+    env.Reset();
+    const std::vector<float> zero(static_cast<size_t>(env.num_envs()) * env.act_dim(), 0.0f);
+    const int skip = static_cast<int>(static_cast<int64_t>(g) * env.horizon() / G);
+    for (int k = 0; k < skip; ++k) env.Step(zero.data(), nullptr);
+  }
 }
 
 void RolloutCollector::Collect(const MscPolicy& policy, int steps, const RolloutOptions& options,
                                const std::string& where, Rollout* out) {
-  const int E = env_->num_envs(), W = env_->obs_dim(), A = env_->act_dim(), P = env_->priv_dim(),
-            N = env_->num_modes();
+  const BatchEnv& env0 = *groups_[0];
+  const int E = num_envs_, W = env0.obs_dim(), A = env0.act_dim(), P = env0.priv_dim(),
+            N = env0.num_modes();
   const int D = policy.net_obs_dim();
+  const int G = num_groups();
   LEMCA_CHECK(policy.shape().obs_dim == W && policy.shape().act_dim == A &&
                   policy.shape().priv_dim == P && policy.shape().num_modes == N,
               "policy shape does not match the environment");
@@ -68,7 +91,7 @@ void RolloutCollector::Collect(const MscPolicy& policy, int steps, const Rollout
 
   std::vector<int32_t> next(E);
   std::vector<int32_t> trunc_rows;
-  std::vector<float> trunc_priv, trunc_values;
+  std::vector<float> trunc_priv, trunc_values, final_priv(static_cast<size_t>(E) * P);
   const float k = static_cast<float>(options.shaping_k);
   const float gamma = static_cast<float>(options.gamma);
 
@@ -78,58 +101,71 @@ void RolloutCollector::Collect(const MscPolicy& policy, int steps, const Rollout
     float* priv = r.priv.data() + row0 * P;
     int32_t* modes = r.modes.data() + row0;
     float* actions = r.actions.data() + row0 * A;
+    float* raw_obs = r.raw_obs.data() + row0 * W;
+    float* raw_priv = r.raw_priv.data() + row0 * P;
 
-    // o_t, σ_t and s_t as the environment holds them.
-    std::copy(env_->obs().begin(), env_->obs().end(), r.raw_obs.begin() + row0 * W);
-    std::copy(env_->modes().begin(), env_->modes().end(), modes);
-    std::copy(env_->priv().begin(), env_->priv().end(), r.raw_priv.begin() + row0 * P);
-    if (!AllFinite(r.raw_obs.data() + row0 * W, static_cast<size_t>(E) * W)) {
+    // o_t, σ_t and s_t as the environments hold them.
+    for (int g = 0; g < G; ++g) {
+      const BatchEnv& env = *groups_[g];
+      std::copy(env.obs().begin(), env.obs().end(), raw_obs + static_cast<size_t>(first_[g]) * W);
+      std::copy(env.modes().begin(), env.modes().end(), modes + first_[g]);
+      std::copy(env.priv().begin(), env.priv().end(),
+                raw_priv + static_cast<size_t>(first_[g]) * P);
+    }
+    if (!AllFinite(raw_obs, static_cast<size_t>(E) * W)) {
       throw Error("NaN in " + where + " (observation)");
     }
-    if (!AllFinite(r.raw_priv.data() + row0 * P, static_cast<size_t>(E) * P)) {
+    if (!AllFinite(raw_priv, static_cast<size_t>(E) * P)) {
       throw Error("NaN in " + where + " (privileged state)");
     }
-    policy.NormalizeObs(r.raw_obs.data() + row0 * W, modes, E, obs);
-    policy.NormalizePriv(r.raw_priv.data() + row0 * P, E, priv);
+    policy.NormalizeObs(raw_obs, modes, E, obs);
+    policy.NormalizePriv(raw_priv, E, priv);
 
     // a_t ~ π_σt(o_t), V(s_t), and σ_{t+1} from the monitors in stage III.
     policy.Act(obs, modes, E, action_rngs_.data(), r.u.data() + row0 * A, actions,
                r.logp.data() + row0);
     if (options.values) policy.Values(priv, E, r.values.data() + row0);
-    if (options.monitors) {
-      policy.NextModes(obs, actions, modes, E, next.data());
-      env_->Step(actions, next.data());
-    } else {
-      env_->Step(actions, nullptr);
+    if (options.monitors) policy.NextModes(obs, actions, modes, E, next.data());
+    for (int g = 0; g < G; ++g) {
+      groups_[g]->Step(actions + static_cast<size_t>(first_[g]) * A,
+                       options.monitors ? next.data() + first_[g] : nullptr);
     }
     env_steps_ += E;
 
     // rewards (with training-only potential shaping), costs, episode ends.
-    const auto rewards = env_->rewards();
-    const auto costs = env_->costs();
-    const auto term = env_->terminated();
-    const auto trunc = env_->truncated();
-    const auto new_priv = env_->priv();
-    const auto final_priv = env_->final_priv();
     trunc_rows.clear();
-    for (int e = 0; e < E; ++e) {
-      const size_t i = row0 + e;
-      const bool done = term[e] || trunc[e];
-      float reward = rewards[e];
-      if (k != 0.0f) {
-        const float phi = -k * r.raw_priv[i * P];
-        const float phi_next = term[e] ? 0.0f : -k * (done ? final_priv[e * P] : new_priv[e * P]);
-        reward += gamma * phi_next - phi;
+    for (int g = 0; g < G; ++g) {
+      const BatchEnv& env = *groups_[g];
+      const auto rewards = env.rewards();
+      const auto costs = env.costs();
+      const auto term = env.terminated();
+      const auto trunc = env.truncated();
+      const auto new_priv = env.priv();
+      const auto fin = env.final_priv();
+      const auto new_modes = env.modes();
+      std::copy(fin.begin(), fin.end(), final_priv.begin() + static_cast<size_t>(first_[g]) * P);
+      for (int j = 0; j < env.num_envs(); ++j) {
+        const int e = first_[g] + j;
+        const size_t i = row0 + e;
+        const bool done = term[j] || trunc[j];
+        float reward = rewards[j];
+        if (k != 0.0f) {
+          const float phi = -k * raw_priv[static_cast<size_t>(e) * P];
+          const float phi_next = term[j] ? 0.0f
+                                         : -k * (done ? fin[static_cast<size_t>(j) * P]
+                                                      : new_priv[static_cast<size_t>(j) * P]);
+          reward += gamma * phi_next - phi;
+        }
+        r.rewards[i] = reward;
+        r.costs[i] = costs[j];
+        r.terminated[i] = term[j];
+        r.truncated[i] = trunc[j];
+        r.next_modes[i] = done ? -1 : new_modes[j];
+        r.task_reward_sum += rewards[j];
+        r.cost_sum += costs[j];
+        r.mode_steps[modes[e]] += 1.0;
+        if (trunc[j] && !term[j]) trunc_rows.push_back(e);
       }
-      r.rewards[i] = reward;
-      r.costs[i] = costs[e];
-      r.terminated[i] = term[e];
-      r.truncated[i] = trunc[e];
-      r.next_modes[i] = done ? -1 : env_->modes()[e];
-      r.task_reward_sum += rewards[e];
-      r.cost_sum += costs[e];
-      r.mode_steps[modes[e]] += 1.0;
-      if (trunc[e] && !term[e]) trunc_rows.push_back(e);
     }
     if (!AllFinite(r.rewards.data() + row0, E)) throw Error("NaN in " + where + " (reward)");
 
@@ -151,7 +187,11 @@ void RolloutCollector::Collect(const MscPolicy& policy, int steps, const Rollout
   if (!options.values) return;
 
   // V(s_S) after the last step, then advantages.
-  std::vector<float> last_priv(env_->priv().begin(), env_->priv().end());
+  std::vector<float> last_priv(static_cast<size_t>(E) * P);
+  for (int g = 0; g < G; ++g) {
+    const auto p = groups_[g]->priv();
+    std::copy(p.begin(), p.end(), last_priv.begin() + static_cast<size_t>(first_[g]) * P);
+  }
   policy.NormalizePriv(last_priv.data(), E, last_priv.data());
   policy.Values(last_priv.data(), E, r.values.data() + SE);
   if (!AllFinite(r.values.data(), r.values.size())) throw Error("NaN in " + where + " (value)");

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "engine/core/rng.h"
@@ -54,21 +56,35 @@ struct RolloutOptions {
   double shaping_k = 0.0;  // Φ(s) = -k priv[0] (point-to-disk: priv[0] = |x|)
 };
 
-// Collects rollouts from one BatchEnv (reset once at construction), with one action stream
-// per environment derived from (seed, env).
+// Collects rollouts from G groups of environments whose episodes are staggered: group g is
+// advanced g·H/G steps (zero actions) before the first batch, so a batch of S << H steps mixes
+// every phase of an episode instead of showing all E environments at the same step (all
+// environments of one BatchEnv reset together and stay in lockstep for a fixed horizon).
+// Row e of a batch is environment e of the concatenated groups. Each group's environments
+// draw from (StreamKey(config.seed, g), env); actions from one stream per row.
 class RolloutCollector {
  public:
-  RolloutCollector(BatchEnv* env, uint64_t seed);
+  static constexpr int kGroups = 8;
+
+  // `config.num_envs` environments in min(kGroups, num_envs) groups. The task, info and
+  // design must outlive the collector.
+  RolloutCollector(const TaskEnv& task, const TaskInfo& info, const Design& design,
+                   const BatchConfig& config, uint64_t seed);
 
   // Fills `out` with `steps` steps; throws lemca::Error "NaN in <where> (...)" when an
   // observation, privileged state, reward or value is not finite.
   void Collect(const MscPolicy& policy, int steps, const RolloutOptions& options,
                const std::string& where, Rollout* out);
 
+  int num_envs() const { return num_envs_; }
+  int num_groups() const { return static_cast<int>(groups_.size()); }
+  const BatchEnv& group(int g) const { return *groups_[g]; }
   int64_t env_steps() const { return env_steps_; }
 
  private:
-  BatchEnv* env_;
+  std::vector<std::unique_ptr<BatchEnv>> groups_;
+  std::vector<int> first_;  // (G + 1) first row of each group
+  int num_envs_ = 0;
   std::vector<Rng> action_rngs_;  // (E)
   int64_t env_steps_ = 0;
 };

@@ -50,21 +50,21 @@ class SeedTrainer {
       : ctx_(ctx),
         b_(ctx.budget),
         seed_(seed),
-        env_(*ctx.task_env, *ctx.info, *ctx.design, EnvConfig(b_.envs, kTrainEnvStream, true)),
+        collector_(*ctx.task_env, *ctx.info, *ctx.design, EnvConfig(b_.envs, kTrainEnvStream, true),
+                   StreamKey(seed, kRolloutStream)),
         eval_env_(*ctx.task_env, *ctx.info, *ctx.design,
                   EnvConfig(b_.eval_episodes, kEvalEnvStream, false)),
-        policy_(std::make_unique<MscPolicy>(
-            PolicyShape{env_.num_modes(), env_.obs_dim(), env_.act_dim(), env_.priv_dim()}, b_,
-            seed)),
+        policy_(std::make_unique<MscPolicy>(PolicyShape{eval_env_.num_modes(), eval_env_.obs_dim(),
+                                                        eval_env_.act_dim(), eval_env_.priv_dim()},
+                                            b_, seed)),
         learner_(policy_.get(), b_),
-        collector_(&env_, StreamKey(seed, kRolloutStream)),
         update_rng_(seed, kUpdateStream) {}
 
   SeedResult Run() {
     result_.seed = seed_;
     result_.monitor_acc = -1.0;
     StageOne();
-    if (env_.num_modes() > 1) StageTwo();
+    if (eval_env_.num_modes() > 1) StageTwo();
     StageThree();
     result_.env_steps = collector_.env_steps();
     return std::move(result_);
@@ -226,10 +226,10 @@ class SeedTrainer {
       SmoothingInputs in;
       in.steps = batch_.steps;
       in.envs = batch_.envs;
-      in.num_modes = env_.num_modes();
+      in.num_modes = eval_env_.num_modes();
       in.labels = batch_.next_modes.data();
       in.episode_end = ends.data();
-      targets.assign(batch_.rows() * env_.num_modes(), 0.0f);
+      targets.assign(batch_.rows() * eval_env_.num_modes(), 0.0f);
       SmoothModeLabels(in, kernel, targets.data());
 
       // accuracy on the fresh batch before learning from it.
@@ -252,11 +252,10 @@ class SeedTrainer {
   const TrainContext& ctx_;
   const Budget& b_;
   uint64_t seed_;
-  BatchEnv env_;
+  RolloutCollector collector_;
   BatchEnv eval_env_;
   std::unique_ptr<MscPolicy> policy_;
   Learner learner_;
-  RolloutCollector collector_;
   Rng update_rng_;
   Rollout batch_;
   SeedResult result_;

@@ -1,0 +1,106 @@
+// lemca stage NAME --run DIR --gen G [--design ID]: reruns one stage from its artifacts,
+// even when its fingerprint says it is done (--if-stale: only when it is not). A
+// per-design stage without --design runs for every design of the generation.
+#include <tbb/global_control.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+
+#include "engine/core/check.h"
+#include "engine/core/spellcheck.h"
+#include "jobs/cli/command.h"
+#include "jobs/designer.h"
+#include "jobs/file_lock.h"
+#include "jobs/generation.h"
+#include "jobs/stage.h"
+#include "tasks/task_registry.h"
+
+namespace lemca::cli {
+namespace {
+
+struct StageArgs {
+  std::string name;
+  std::string run;
+  int gen = 0;
+  std::string design;
+  bool if_stale = false;
+  bool quiet = false;
+};
+
+// LEMCA_THREADS (set by the executors) caps this process's TBB threads.
+std::unique_ptr<tbb::global_control> ThreadLimit() {
+  const char* env = std::getenv("LEMCA_THREADS");
+  if (!env || !*env) return nullptr;
+  const int n = std::atoi(env);
+  if (n < 1)
+    throw Error(std::string("LEMCA_THREADS must be a positive integer, got '") + env + "'");
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               static_cast<size_t>(n));
+}
+
+int RunStage(const StageArgs& a) {
+  const auto threads = ThreadLimit();
+  jobs::RealFileSystem fs;
+  const jobs::RunTree tree(a.run);
+  const jobs::RunConfig config = jobs::LoadFrozenConfig(fs, tree);
+  const jobs::Stage& stage = jobs::GetStage(a.name);
+  std::unique_ptr<jobs::Designer> designer;
+  if (stage.name() == "propose" || stage.name() == "summarize") {
+    designer = jobs::MakeDesigner(config, nullptr);
+  }
+  jobs::StageContext base;
+  base.tree = tree;
+  base.config = &config;
+  base.task = &GetTaskInfo(config.task);
+  base.generation = a.gen;
+  base.fs = &fs;
+  base.designer = designer.get();
+  base.quiet = a.quiet;
+
+  std::vector<std::string> designs = {""};
+  if (stage.per_design()) {
+    std::vector<std::string> ids;
+    for (const auto& e : jobs::LoadPlan(fs, tree, a.gen).designs) ids.push_back(e.id);
+    designs = ids;
+    if (!a.design.empty()) {
+      if (std::find(ids.begin(), ids.end(), a.design) == ids.end()) {
+        throw Error(tree.plan(a.gen).string() + ": " + UnknownName("design", a.design, ids));
+      }
+      designs = {a.design};
+    }
+  } else if (!a.design.empty()) {
+    throw Error("stage " + a.name + " is per generation; it takes no --design");
+  }
+  for (const std::string& id : designs) {
+    jobs::StageContext ctx = base;
+    ctx.design = id;
+    const jobs::JobSpec spec = stage.Spec(ctx);
+    const jobs::FileLock lock(spec.record.parent_path() / "lock", spec.Label());
+    const jobs::JobRun run = jobs::RunJob(
+        &fs, spec, [&]() { return stage.Run(ctx); }, /*force=*/!a.if_stale);
+    std::cout << spec.Label() << ": " << (run.ran ? "" : "fresh, ")
+              << jobs::OutcomeName(run.record.outcome)
+              << (run.record.message.empty() ? "" : " (" + run.record.message + ")") << "\n";
+  }
+  return 0;
+}
+
+const Registrar kStage(
+    "stage", "rerun one stage of a generation from its artifacts", [](CLI::App* sub) {
+      auto args = std::make_shared<StageArgs>();
+      sub->add_option("NAME", args->name,
+                      "select | propose | validate | synthesize | evaluate | summarize | survive")
+          ->required();
+      sub->add_option("--run", args->run, "run folder, e.g. artifacts/default")->required();
+      sub->add_option("--gen", args->gen, "generation")->required();
+      sub->add_option("--design", args->design, "design id (per-design stages)");
+      sub->add_flag("--if-stale", args->if_stale, "skip when the stage's fingerprint matches");
+      sub->add_flag("--quiet", args->quiet, "no training progress on stderr");
+      return [args]() { return RunStage(*args); };
+    });
+
+}  // namespace
+}  // namespace lemca::cli

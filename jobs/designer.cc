@@ -1,0 +1,42 @@
+#include "jobs/designer.h"
+
+#include <cstdlib>
+
+#include "engine/core/check.h"
+#include "jobs/offline_designer.h"
+
+namespace lemca::jobs {
+namespace {
+
+bool HaveEndpoint() {
+  const char* url = std::getenv("LEMCA_LLM_BASE_URL");
+  return url != nullptr && *url != '\0';
+}
+
+}  // namespace
+
+std::string ResolveDesignerKind(const RunConfig& config) {
+  if (config.designer == "auto") return HaveEndpoint() ? "llm" : "offline";
+  return config.designer;
+}
+
+std::unique_ptr<Designer> MakeDesigner(const RunConfig& config, std::string* announcement) {
+  const std::string kind = ResolveDesignerKind(config);
+  if (kind == "offline") {
+    if (announcement) {
+      *announcement = config.designer == "auto" ? "designer: offline (no LEMCA_LLM_BASE_URL set)"
+                                                : "designer: offline";
+    }
+    return std::make_unique<OfflineDesigner>();
+  }
+  if (!HaveEndpoint()) {
+    throw Error(
+        "designer: llm needs an OpenAI-compatible endpoint in LEMCA_LLM_BASE_URL (and "
+        "LEMCA_LLM_MODEL); set them, or use designer: offline or auto in the run config");
+  }
+  throw Error(
+      "designer: llm is not built yet in this version of lemca; use designer: offline "
+      "(or unset LEMCA_LLM_BASE_URL with designer: auto)");
+}
+
+}  // namespace lemca::jobs

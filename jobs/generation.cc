@@ -1,0 +1,195 @@
+#include "jobs/generation.h"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "engine/core/check.h"
+#include "engine/core/yaml_io.h"
+#include "jobs/designer.h"
+#include "jobs/executor.h"
+#include "jobs/file_lock.h"
+#include "jobs/progress.h"
+#include "jobs/stage.h"
+#include "tasks/task_registry.h"
+
+namespace lemca::jobs {
+namespace {
+
+std::string Fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
+  return buf;
+}
+
+std::string Pad(const std::string& s, size_t width) {
+  return s.size() >= width ? s + " " : s + std::string(width - s.size(), ' ');
+}
+
+// the jobs of one generation after select: four per design, then summarize and survive.
+std::vector<Job> BuildJobs(const StageContext& base, const GenerationPlan& plan,
+                           const fs::path& lemca, int threads) {
+  const fs::path run_abs = fs::absolute(base.tree.run());
+  std::vector<Job> jobs;
+  auto add = [&](const Stage& stage, const std::string& design, std::vector<int> deps) {
+    StageContext ctx = base;
+    ctx.design = design;
+    Job j;
+    j.spec = stage.Spec(ctx);
+    j.deps = std::move(deps);
+    const Stage* s = &stage;
+    j.body = [s, ctx]() { return s->Run(ctx); };
+    j.heavy = stage.heavy();
+    j.command = {lemca.string()};
+    for (const auto& a : StageArgs(j, run_abs)) j.command.push_back(a);
+    j.env = {{"LEMCA_THREADS", std::to_string(threads)}};
+    j.log = base.tree.logs(base.generation) /
+            ((design.empty() ? std::string("generation") : design) + "." + j.spec.stage + ".log");
+    jobs.push_back(std::move(j));
+    return static_cast<int>(jobs.size()) - 1;
+  };
+  std::vector<int> evaluations;
+  for (const PlanEntry& e : plan.designs) {
+    int prev = add(GetStage("propose"), e.id, {});
+    prev = add(GetStage("validate"), e.id, {prev});
+    prev = add(GetStage("synthesize"), e.id, {prev});
+    evaluations.push_back(add(GetStage("evaluate"), e.id, {prev}));
+  }
+  const int summarize = add(GetStage("summarize"), "", evaluations);
+  add(GetStage("survive"), "", {summarize});
+  return jobs;
+}
+
+}  // namespace
+
+fs::path DefaultConfigFile(const fs::path& run_dir) {
+  const fs::path runs = fs::path(TaskDir("point-to-disk")) / "runs";
+  const fs::path named = runs / (run_dir.filename().string() + ".yaml");
+  std::error_code ec;
+  if (!run_dir.filename().empty() && fs::is_regular_file(named, ec)) return named;
+  return runs / "default.yaml";
+}
+
+RunConfig LoadFrozenConfig(const FileSystem& fs, const RunTree& tree) {
+  if (!fs.IsFile(tree.run_yaml())) {
+    throw Error(tree.run().string() +
+                ": not a run folder (no run.yaml); start the run with "
+                "`lemca generation --run " +
+                tree.run().string() + " --gen 0`");
+  }
+  return ParseRunConfig(fs.Read(tree.run_yaml()), tree.run_yaml().string());
+}
+
+RunConfig ResolveRunConfig(FileSystem* fs, const RunTree& tree,
+                           const std::optional<fs::path>& config_file) {
+  if (fs->IsFile(tree.run_yaml())) {
+    RunConfig frozen = LoadFrozenConfig(*fs, tree);
+    if (config_file) {
+      const RunConfig given = LoadRunConfig(*config_file);
+      const auto diffs = DiffRunConfigs(frozen, given);
+      if (!diffs.empty()) {
+        std::string msg = tree.run_yaml().string() +
+                          ": this run was started with another config; " + config_file->string() +
+                          " differs in:";
+        for (const auto& d : diffs) msg += "\n  " + d;
+        msg += "\nuse a new --run folder for the new config, or drop --config to continue the run";
+        throw Error(msg);
+      }
+      frozen.executor = given.executor;  // where work runs is not frozen
+    }
+    return frozen;
+  }
+  const fs::path file = config_file ? *config_file : DefaultConfigFile(tree.run());
+  RunConfig config = LoadRunConfig(file);
+  fs->Write(tree.run_yaml(), SaveRunConfig(config));
+  return config;
+}
+
+std::string SummaryTable(const std::vector<DesignResult>& designs, double target) {
+  std::string t = Pad("id", 22) + Pad("parent", 22) + Pad("J", 10) + Pad("R/step", 11) +
+                  Pad("feasible", 10) + "status\n";
+  for (const DesignResult& r : designs) {
+    const bool ok = r.status == "ok" && r.metrics;
+    const bool feasible = ok && Feasible(ToCandidate(r), target);
+    std::string status = r.status;
+    if (!r.reason.empty()) status += ": " + r.reason.substr(0, r.reason.find('\n')).substr(0, 80);
+    t += Pad(r.id, 22) + Pad(r.parent.empty() ? "-" : r.parent, 22) +
+         Pad(ok ? Fixed(r.metrics->J_mean, 1) : "-", 10) +
+         Pad(ok ? Fixed(r.metrics->R_per_step, 5) : "-", 11) +
+         Pad(ok ? (feasible ? "yes" : "no") : "-", 10) + status + "\n";
+  }
+  return t;
+}
+
+std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
+  RealFileSystem fs;
+  RunTree tree(options.run_dir);
+  if (options.config_file) LoadRunConfig(*options.config_file);  // a bad config: no folder made
+  fs.MakeDirs(tree.run());
+  const FileLock lock(tree.run() / ".lemca" / "driver.lock", "run " + tree.run().string());
+  RunConfig config = ResolveRunConfig(&fs, tree, options.config_file);
+  if (!options.executor.empty()) config.executor.kind = options.executor;
+  LEMCA_CHECK(config.executor.kind == "local" || config.executor.kind == "slurm",
+              "unknown executor '" + config.executor.kind + "' (local or slurm)");
+  const int last = options.generation >= 0 ? options.generation : config.generations;
+  const TaskInfo& task = GetTaskInfo(config.task);
+  std::string announcement;
+  std::unique_ptr<Designer> designer = MakeDesigner(config, &announcement);
+
+  Progress progress(options.progress);
+  progress.Note(announcement);
+  progress.Note("run " + tree.run().string() + ": " + config.task + " [" + config.cost_structure +
+                "], target J >= " + FormatNumber(config.target) + ", budget " + config.budget +
+                ", executor " + config.executor.kind + ", generations 0.." + std::to_string(last));
+
+  std::vector<GenerationOutcome> outcomes;
+  for (int g = 0; g <= last; ++g) {
+    const auto start = std::chrono::steady_clock::now();
+    StageContext base;
+    base.tree = tree;
+    base.config = &config;
+    base.task = &task;
+    base.generation = g;
+    base.fs = &fs;
+    base.designer = designer.get();
+
+    // select runs here: the plan names the designs every later job is about.
+    const Stage& select = GetStage("select");
+    RunJob(
+        &fs, select.Spec(base), [&]() { return select.Run(base); }, false);
+    const GenerationPlan plan = LoadPlan(fs, tree, g);
+
+    std::unique_ptr<Executor> executor;
+    if (config.executor.kind == "slurm") {
+      executor = std::make_unique<SlurmExecutor>(&fs, config.executor.slurm, tree.logs(g) / "slurm",
+                                                 &progress);
+    } else {
+      executor = std::make_unique<LocalExecutor>(&fs, config.executor.max_parallel, &progress);
+    }
+    const int designs = static_cast<int>(plan.designs.size());
+    progress.BeginGeneration(g, 2 * designs, executor->Parallelism(designs));
+    std::vector<Job> jobs =
+        BuildJobs(base, plan, options.lemca_binary, executor->ThreadsPerJob(designs));
+    const std::vector<std::string> errors = executor->Run(std::move(jobs));
+    if (!errors.empty()) {
+      std::string msg = "generation " + std::to_string(g) + ": " + std::to_string(errors.size()) +
+                        " job(s) did not finish:";
+      for (const auto& e : errors) msg += "\n  " + e;
+      msg += "\nrerun the same command to resume (finished work is kept)";
+      throw Error(msg);
+    }
+
+    GenerationOutcome outcome;
+    outcome.generation = g;
+    for (const PlanEntry& e : plan.designs)
+      outcome.designs.push_back(LoadDesignResult(fs, tree, e, g));
+    outcome.wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    progress.Note("generation " + std::to_string(g) + " (" + Fixed(outcome.wall_s, 1) + " s):\n" +
+                  SummaryTable(outcome.designs, config.target));
+    outcomes.push_back(std::move(outcome));
+  }
+  return outcomes;
+}
+
+}  // namespace lemca::jobs

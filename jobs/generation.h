@@ -1,0 +1,53 @@
+// The generation driver behind `lemca generation` (SPEC §8): resolves and freezes the run
+// config, then runs generation G, first any earlier generation that is missing. Each
+// generation: select here, then propose/validate/synthesize/evaluate per design and
+// summarize/survive on the chosen executor. Done work is skipped by fingerprint, so a
+// rerun of a finished generation does nothing, and a killed run resumes where it stopped.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "jobs/file_system.h"
+#include "jobs/run_config.h"
+#include "jobs/tree.h"
+
+namespace lemca::jobs {
+
+struct DriverOptions {
+  std::filesystem::path run_dir;
+  int generation = -1;  // -1: the config's `generations`
+  std::optional<std::filesystem::path> config_file;
+  std::string executor;                // "" = the config's executor.kind
+  std::filesystem::path lemca_binary;  // the executable children run (`lemca stage`)
+  bool progress = true;                // live progress on stderr
+};
+
+// The config file a new run uses when none is given: tasks/point-to-disk/runs/<run name>.yaml
+// when it exists (so `make generation RUN=smoke` picks the smoke config), else default.yaml.
+std::filesystem::path DefaultConfigFile(const std::filesystem::path& run_dir);
+
+// The run's config: the frozen run.yaml when there is one (a given config must equal it,
+// else an error lists the differing keys), else the given or default config, frozen now.
+RunConfig ResolveRunConfig(FileSystem* fs, const RunTree& tree,
+                           const std::optional<std::filesystem::path>& config_file);
+
+// The frozen config of an existing run; throws when the run has none.
+RunConfig LoadFrozenConfig(const FileSystem& fs, const RunTree& tree);
+
+struct GenerationOutcome {
+  int generation = 0;
+  std::vector<DesignResult> designs;
+  double wall_s = 0.0;  // second
+};
+
+// Runs generations 0..G as needed; returns every generation's outcome (done ones included).
+// Throws lemca::Error listing the jobs that errored.
+std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options);
+
+// The summary table of a generation: id, parent, J, R, feasible, status.
+std::string SummaryTable(const std::vector<DesignResult>& designs, double target);
+
+}  // namespace lemca::jobs

@@ -1,0 +1,15 @@
+// The run report (SPEC §9): artifacts/<run>/report/ with index.html (opens offline), the
+// performance-resource plane (seeds as the monolith frontier, designs coloured by generation,
+// the target line), the best design per generation, mode occupancy and the genealogy as PNGs
+// (scripts/plot_report.py with Debian's matplotlib), and every design's YAML and diff.
+#pragma once
+
+#include <filesystem>
+
+namespace lemca::jobs {
+
+// Writes the report of the run at `run_dir` and returns the report folder. Without
+// matplotlib the page is still written, with a note where the plots would be.
+std::filesystem::path WriteReport(const std::filesystem::path& run_dir);
+
+}  // namespace lemca::jobs

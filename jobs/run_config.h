@@ -1,0 +1,86 @@
+// The run config (YAML, strict): what a run searches for and how. The first use of a run
+// folder freezes it into artifacts/<run>/run.yaml; a later, different config is refused with
+// the keys that differ. Executor settings are not frozen: they change where work runs, not
+// what it computes.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace lemca::jobs {
+
+// The paper's designer-loop hyperparameters (Algorithm 3, its table).
+struct GaParams {
+  int population = 20;         // N
+  int offspring = 3;           // N_new per generation
+  int tournament = 5;          // T
+  int inspirations = 3;        // K
+  double explore = 0.2;        // rho: probability of the explore objective
+  int validation_retries = 1;  // max_retries of the LLM designer
+};
+
+struct SlurmParams {
+  std::string partition;  // "" = the cluster's default
+  int cpus_per_task = 2;
+  std::string mem = "4G";  // --mem per task
+  std::string time = "04:00:00";
+  std::vector<std::string> extra;  // more sbatch options, e.g. "--account=x"
+};
+
+struct ExecutorParams {
+  std::string kind = "local";  // local | slurm
+  int max_parallel = 0;        // local: concurrent children; 0 = nproc
+  SlurmParams slurm;
+};
+
+struct RunConfig {
+  std::string task = "point-to-disk";
+  std::string cost_structure;     // resolved: the task's default when omitted
+  double target = 0.0;            // epsilon: J_target
+  std::string designer = "auto";  // auto | offline | llm
+  std::string variant =
+      "ga+log";                // ga+log | ga | refine-best+log | refine-latest+log | single-chat
+  std::string budget = "cpu";  // tasks/<task>/budgets/<budget>.yaml
+  int synthesis_seeds = 0;     // MSC-PPO seeds per design; 0 = the budget's
+  int generations = 3;         // default --gen
+  uint64_t seed = 1;           // selection, proposals and synthesis derive from it
+  GaParams ga;
+  int eval_episodes = 1000;
+  uint64_t eval_seed = 12345;
+  std::vector<std::string> seeds;  // seed designs, relative to the task folder; [] = seeds/*.yaml
+  ExecutorParams executor;
+  std::string source;  // the file it came from (not part of the config)
+
+  bool uses_log() const { return variant != "ga" && variant != "single-chat"; }
+};
+
+extern const std::vector<std::string> kVariants;
+extern const std::vector<std::string> kDesigners;
+
+// Parses and checks a run config (unknown keys, domains, task, cost structure, budget file);
+// throws lemca::Error "file:line:col: message".
+RunConfig ParseRunConfig(std::string_view text, const std::string& path);
+RunConfig LoadRunConfig(const std::filesystem::path& path);
+
+// Canonical YAML with every key (what run.yaml holds).
+std::string SaveRunConfig(const RunConfig& config);
+
+// Every setting as "dotted.key" -> canonical value text, in file order.
+std::vector<std::pair<std::string, std::string>> FlattenRunConfig(const RunConfig& config,
+                                                                  bool with_executor = true);
+
+// The frozen settings that differ: "target: 300 (frozen) != 200 (given)"; executor ignored.
+std::vector<std::string> DiffRunConfigs(const RunConfig& frozen, const RunConfig& given);
+
+// The seed design files of a run, absolute, in order.
+std::vector<std::filesystem::path> SeedFiles(const RunConfig& config);
+
+// The budget file of a run: tasks/<task>/budgets/<budget>.yaml.
+std::filesystem::path BudgetFile(const RunConfig& config);
+
+}  // namespace lemca::jobs

@@ -1,0 +1,155 @@
+// propose: gen 0 copies a seed design; gen g >= 1 asks the designer for an offspring of the
+// planned parent and inspirations (design.yaml + proposal/).
+#include <initializer_list>
+
+#include "engine/core/check.h"
+#include "engine/core/rng.h"
+#include "engine/core/yaml_io.h"
+#include "engine/design/validate.h"
+#include "jobs/stages/stages.h"
+#include "tasks/task_registry.h"
+
+namespace lemca::jobs {
+namespace {
+
+using stage_util::DesignDirOf;
+using stage_util::EntryOf;
+
+DesignerInput InputOf(const StageContext& c, const Candidate& cand) {
+  DesignerInput in;
+  in.id = cand.id;
+  in.generation = cand.generation;
+  in.dir = DesignDirOf(c.tree, cand);
+  in.yaml = c.fs->Read(in.dir / "design.yaml");
+  const auto lookup = [](std::string_view name) -> const TaskInfo& { return GetTaskInfo(name); };
+  const Validation v = ValidateDesignText(in.yaml, (in.dir / "design.yaml").string(), lookup);
+  if (!v.ok()) throw Error("design " + cand.id + " no longer validates:\n" + v.Message());
+  in.design = v.design;
+  in.metrics = ReadDesignMetrics(in.dir / "metrics.h5");
+  in.feasible = Feasible(cand, c.config->target);
+  return in;
+}
+
+class Propose : public Stage {
+ public:
+  std::string_view name() const override { return "propose"; }
+  bool per_design() const override { return true; }
+
+  JobSpec Spec(const StageContext& c) const override {
+    const PlanEntry e = EntryOf(c);
+    const fs::path dir = c.tree.design(c.generation, c.design);
+    JobSpec s;
+    s.stage = "propose";
+    s.generation = c.generation;
+    s.design = c.design;
+    s.record = RunTree::Record(dir, "propose");
+    s.outputs = {dir / "design.yaml"};
+    s.scratch = {dir / "proposal"};
+    s.upstream = {RunTree::Record(c.tree.gen(c.generation), "select")};
+    if (e.objective == "seed") {
+      s.inputs = {fs::path(TaskDir(c.config->task)) / e.seed};
+      return s;
+    }
+    s.inputs = {c.tree.plan(c.generation)};
+    std::vector<Candidate> shown = {e.parent};
+    shown.insert(shown.end(), e.inspirations.begin(), e.inspirations.end());
+    for (const Candidate& cand : shown) {
+      s.inputs.push_back(DesignDirOf(c.tree, cand) / "design.yaml");
+      s.digested.push_back(stage_util::MetricsInput(DesignDirOf(c.tree, cand) / "metrics.h5"));
+    }
+    if (c.config->uses_log()) s.inputs.push_back(c.tree.design_log(c.generation - 1));
+    s.config = {{"designer", c.designer ? std::string(c.designer->kind()) : "?"},
+                {"designer.fingerprint", c.designer ? c.designer->Fingerprint() : "?"},
+                {"cost_structure", c.config->cost_structure},
+                {"target", FormatNumber(c.config->target)},
+                {"seed", std::to_string(c.config->seed)}};
+    return s;
+  }
+
+  BodyResult Run(const StageContext& c) const override {
+    const PlanEntry e = EntryOf(c);
+    const fs::path dir = c.tree.design(c.generation, c.design);
+    if (e.objective == "seed") {
+      c.fs->Write(dir / "design.yaml", c.fs->Read(fs::path(TaskDir(c.config->task)) / e.seed));
+      return {};
+    }
+    LEMCA_CHECK(c.designer != nullptr, "stage propose needs a designer");
+    const GenerationPlan plan = LoadPlan(*c.fs, c.tree, c.generation);
+    uint64_t k = 0;
+    while (k < plan.designs.size() && plan.designs[k].id != c.design) ++k;
+    Rng rng(c.config->seed, kProposeStream, static_cast<uint64_t>(c.generation), k);
+
+    ProposalContext pc;
+    pc.task = c.task;
+    pc.config = c.config;
+    pc.generation = c.generation;
+    pc.offspring_id = c.design;
+    pc.parent = InputOf(c, e.parent);
+    for (const Candidate& insp : e.inspirations) pc.inspirations.push_back(InputOf(c, insp));
+    if (c.config->uses_log()) pc.design_log = c.fs->Read(c.tree.design_log(c.generation - 1));
+    pc.objective = e.objective;
+    pc.rng = &rng;
+    pc.proposal_dir = dir / "proposal";
+    pc.run_dir = c.tree.run();
+    c.fs->MakeDirs(pc.proposal_dir);
+    const Proposal p = c.designer->Propose(pc);
+    // an empty proposal still leaves a design file: validation then records why.
+    const std::string yaml =
+        p.yaml.empty() ? "# no design was proposed: " + p.rationale + "\n" : p.yaml;
+    c.fs->Write(dir / "design.yaml", yaml);
+    return {};
+  }
+};
+
+class Validate : public Stage {
+ public:
+  std::string_view name() const override { return "validate"; }
+  bool per_design() const override { return true; }
+
+  JobSpec Spec(const StageContext& c) const override {
+    const fs::path dir = c.tree.design(c.generation, c.design);
+    JobSpec s;
+    s.stage = "validate";
+    s.generation = c.generation;
+    s.design = c.design;
+    s.record = RunTree::Record(dir, "validate");
+    s.inputs = {dir / "design.yaml"};
+    s.upstream = {RunTree::Record(dir, "propose")};
+    s.outputs = {dir / "validation.txt"};
+    s.config = {{"task", c.config->task}};
+    return s;
+  }
+
+  BodyResult Run(const StageContext& c) const override {
+    const fs::path dir = c.tree.design(c.generation, c.design);
+    const fs::path file = dir / "design.yaml";
+    const auto lookup = [](std::string_view name) -> const TaskInfo& { return GetTaskInfo(name); };
+    Validation v = ValidateDesignText(c.fs->Read(file), file.string(), lookup);
+    if (v.ok() && v.design.task != c.config->task) {
+      v.diagnostics.push_back({file.string(), v.design.marks["task"],
+                               "design is for task '" + v.design.task + "' but the run is for '" +
+                                   c.config->task + "'"});
+    }
+    if (v.ok()) {
+      c.fs->Write(dir / "validation.txt", "ok\n");
+      return {};
+    }
+    const std::string message = v.Message();
+    c.fs->Write(dir / "validation.txt", message + "\n");
+    return {Outcome::kFailed, "invalid: " + message.substr(0, message.find('\n'))};
+  }
+};
+
+}  // namespace
+
+const Stage& ProposeStage() {
+  static const Propose stage;
+  return stage;
+}
+
+const Stage& ValidateStage() {
+  static const Validate stage;
+  return stage;
+}
+
+}  // namespace lemca::jobs

@@ -1,0 +1,29 @@
+// The stage objects (one file per stage family); the registry in stage_registry.cc lists them.
+#pragma once
+
+#include "jobs/stage.h"
+
+namespace lemca::jobs {
+
+const Stage& SelectStage();
+const Stage& ProposeStage();
+const Stage& ValidateStage();
+const Stage& SynthesizeStage();
+const Stage& EvaluateStage();
+const Stage& SummarizeStage();
+const Stage& SurviveStage();
+
+// Stage helpers shared by the stage files.
+namespace stage_util {
+
+// The plan entry of the context's design; throws naming the plan when it has none.
+PlanEntry EntryOf(const StageContext& c);
+// The folder of a candidate's design in the tree.
+fs::path DesignDirOf(const RunTree& tree, const Candidate& c);
+// Design-file path as it appears in messages.
+fs::path DesignFile(const StageContext& c);
+// A metrics.h5 as a fingerprint input, by its values (MetricsDigest).
+DigestedInput MetricsInput(const fs::path& metrics_h5);
+
+}  // namespace stage_util
+}  // namespace lemca::jobs

@@ -1,0 +1,78 @@
+// The artifacts tree of one run (SPEC §7) and what the pipeline knows about each design:
+// paths in one place, and the per-design result read back from its files.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "jobs/file_system.h"
+
+namespace lemca::jobs {
+
+class RunTree {
+ public:
+  explicit RunTree(fs::path run_dir) : run_(std::move(run_dir)) {}
+
+  const fs::path& run() const { return run_; }
+  fs::path run_yaml() const { return run_ / "run.yaml"; }
+  fs::path archive() const { return run_ / "archive.h5"; }
+  fs::path report_dir() const { return run_ / "report"; }
+  fs::path gen(int g) const { return run_ / GenName(g); }
+  fs::path plan(int g) const { return gen(g) / "plan.yaml"; }
+  fs::path population(int g) const { return gen(g) / "population.yaml"; }
+  fs::path design_log(int g) const { return gen(g) / "design_log.md"; }
+  fs::path designs(int g) const { return gen(g) / "designs"; }
+  fs::path design(int g, const std::string& id) const { return designs(g) / id; }
+  fs::path logs(int g) const { return gen(g) / "logs"; }
+  // job records: <dir>/.lemca/<stage>.json
+  static fs::path Record(const fs::path& dir, const std::string& stage) {
+    return dir / ".lemca" / (stage + ".json");
+  }
+
+  static std::string GenName(int g);  // "gen_000"
+
+ private:
+  fs::path run_;
+};
+
+// What was measured for one design (read back from metrics.h5).
+struct DesignMetrics {
+  double J_mean = 0.0;
+  double J_std = 0.0;
+  double R_per_step = 0.0;
+  double R_per_step_std = 0.0;
+  double R_per_episode = 0.0;
+  int episodes = 0;
+  std::string cost_structure;
+  std::vector<std::string> mode_names;
+  std::vector<double> mode_occupancy;  // fraction of steps per mode
+  std::optional<double> J_oracle_ratio;
+  std::optional<double> success_rate;  // clutter-nav
+  std::optional<double> inv_cpt90;     // clutter-nav
+};
+
+// Reads metrics.h5 (engine/io); throws lemca::Error naming the file when it is not one.
+DesignMetrics ReadDesignMetrics(const fs::path& metrics_h5);
+
+// The measured values of a metrics.h5 as canonical text (what a fingerprint hashes: the
+// file's bytes also hold when it was written).
+std::string MetricsDigest(const fs::path& metrics_h5);
+
+// A design of the run and how far it got.
+struct DesignResult {
+  std::string id;
+  int generation = 0;
+  std::string parent;  // "" for seeds
+  int parent_generation = -1;
+  std::string status = "pending";  // ok | invalid | failed | pending
+  std::string reason;              // why invalid/failed
+  std::string name;                // from the design file
+  std::string rationale;
+  std::optional<DesignMetrics> metrics;  // when status is ok
+  double wall_s = 0.0;                   // synthesize + evaluate time, second
+};
+
+}  // namespace lemca::jobs

@@ -1,0 +1,155 @@
+#!/ usr / bin / python3
+"""Plots of a lemca run report: reads the report's data.json, writes PNGs beside it.
+
+usage: /usr/bin/python3 scripts/plot_report.py REPORT_DIR/data.json REPORT_DIR
+(Debian's python3-matplotlib; lemca report calls this.)
+"""
+import json
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def rank_key(d, target):
+    return (max(target - d["J"], 0.0), d["R"])
+
+
+def plane(data, out):
+    target = data["target"]
+    ok = [d for d in data["designs"] if d["status"] == "ok"]
+    seeds = [d for d in ok if d["generation"] == 0]
+    others = [d for d in ok if d["generation"] > 0]
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+#the monolith frontier : seeds that no cheaper seed beats on J.
+    frontier, best_j = [], float("-inf")
+    for d in sorted(seeds, key=lambda d: (d["R"], -d["J"])):
+        if d["J"] > best_j:
+            frontier.append(d)
+            best_j = d["J"]
+    if frontier:
+        ax.step([d["R"] for d in frontier], [d["J"] for d in frontier], where="post",
+                color="0.5", lw=1, ls="--", label="monolith frontier")
+    ax.scatter([d["R"] for d in seeds], [d["J"] for d in seeds], marker="s", c="0.45",
+               s=36, label="seeds (gen 0)", zorder=3)
+    last = max([d["generation"] for d in ok] + [1])
+    if others:
+        sc = ax.scatter([d["R"] for d in others], [d["J"] for d in others],
+                        c=[d["generation"] for d in others], cmap="viridis", vmin=0.5,
+                        vmax=last + 0.5, s=40, edgecolors="k", linewidths=0.4, zorder=4)
+        fig.colorbar(sc, ax=ax, label="generation", ticks=range(1, last + 1))
+    ax.axhline(target, color="tab:red", lw=1, label="target J = %g" % target)
+    if ok:
+        best = min(ok, key=lambda d: rank_key(d, target))
+        ax.scatter([best["R"]], [best["J"]], marker="*", s=220, c="tab:red", zorder=5,
+                   label="returned: " + best["id"])
+    ax.set_xlabel("R: resource cost per step (%s)" % data["cost_structure"])
+    ax.set_ylabel("J: performance")
+    ax.set_title("%s: performance-resource plane" % data["task"])
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    fig.savefig(out + "/plane.png", dpi=110)
+    plt.close(fig)
+
+
+def best_per_generation(data, out):
+    rows = data["best_per_generation"]
+    fig, ax = plt.subplots(figsize=(6.5, 3.6))
+    gens = [r["generation"] for r in rows if r.get("R") is not None]
+    ax.plot(gens, [r["R"] for r in rows if r.get("R") is not None], "o-", color="tab:blue")
+    for r in rows:
+        if r.get("R") is not None:
+            ax.annotate(r["id"], (r["generation"], r["R"]), fontsize=7, xytext=(3, 3),
+                        textcoords="offset points")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("R per step of the best design so far")
+    ax.set_title("best design per generation (feasible first)")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out + "/best.png", dpi=110)
+    plt.close(fig)
+
+
+def occupancy(data, out):
+    target = data["target"]
+    ok = sorted([d for d in data["designs"] if d["status"] == "ok" and d["occupancy"]],
+                key=lambda d: rank_key(d, target))[:12]
+    fig, ax = plt.subplots(figsize=(7.5, 0.45 * max(len(ok), 1) + 1.2))
+    cmap = plt.get_cmap("tab10")
+    names = []
+    for i, d in enumerate(ok):
+        left = 0.0
+        for name, frac in zip(d["mode_names"], d["occupancy"]):
+            if name not in names:
+                names.append(name)
+            ax.barh(i, frac, left=left, color=cmap(names.index(name) % 10), edgecolor="w")
+            if frac > 0.08:
+                ax.text(left + frac / 2, i, name, ha="center", va="center", fontsize=7)
+            left += frac
+    ax.set_yticks(range(len(ok)))
+    ax.set_yticklabels([d["id"] for d in ok], fontsize=8)
+    ax.invert_yaxis()
+    ax.set_xlim(0, 1)
+    ax.set_xlabel("fraction of steps in each mode")
+    ax.set_title("mode occupancy (best designs first)")
+    fig.tight_layout()
+    fig.savefig(out + "/occupancy.png", dpi=110)
+    plt.close(fig)
+
+
+def genealogy(data, out):
+    designs = data["designs"]
+    by_gen = {}
+    for d in designs:
+        by_gen.setdefault(d["generation"], []).append(d)
+    pos = {}
+    for g, ds in by_gen.items():
+        for i, d in enumerate(ds):
+            pos[(g, d["id"])] = (g, i - (len(ds) - 1) / 2.0)
+    width = max(by_gen.keys() or [0]) + 1
+    height = max([len(v) for v in by_gen.values()] + [1])
+    fig, ax = plt.subplots(figsize=(2.2 * width + 2, 0.42 * height + 1.5))
+    for d in designs:
+        parent = (d.get("parent_generation", -1), d.get("parent", ""))
+        if parent in pos:
+            (x0, y0), (x1, y1) = pos[parent], pos[(d["generation"], d["id"])]
+            ax.annotate("", xy=(x1, y1), xytext=(x0, y0),
+                        arrowprops=dict(arrowstyle="->", color="0.5", lw=0.8))
+    colors = {
+  "ok" : "tab:blue", "invalid" : "tab:orange", "failed" : "tab:red", "pending" : "0.7"}
+    for d in designs:
+        x, y = pos[(d["generation"], d["id"])]
+        c = colors.get(d["status"], "0.7")
+        if d["status"] == "ok" and d["feasible"]:
+            c = "tab:green"
+        ax.scatter([x], [y], c=c, s=50, zorder=3)
+        label = d["id"] + ("" if d["status"] != "ok" else "  J %.0f R %.3g" % (d["J"], d["R"]))
+        ax.text(x + 0.06, y, label, fontsize=7, va="center")
+    ax.set_xticks(sorted(by_gen.keys()))
+    ax.set_xlabel("generation")
+    ax.set_yticks([])
+    ax.set_xlim(-0.3, width - 0.2 + 0.9)
+    ax.set_title("genealogy (parent -> offspring; green feasible, blue infeasible, "
+                 "orange invalid, red failed)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out + "/genealogy.png", dpi=110)
+    plt.close(fig)
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    with open(sys.argv[1]) as f:
+        data = json.load(f)
+    out = sys.argv[2]
+    plane(data, out)
+    best_per_generation(data, out)
+    occupancy(data, out)
+    genealogy(data, out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,131 @@
+// MSC-PPO benchmarks (SPEC §11): where a training batch spends its time (batch-engine steps,
+// policy inference, the phasic update) on 1 and 2 threads, and the wall time to synthesize one
+// point-to-disk design at the cpu budget. Filter with `lemca_bench rl_breakdown` or
+// `lemca_bench rl_synthesize` (the latter runs for minutes).
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+
+#include "engine/design/validate.h"
+#include "engine/rl/budget.h"
+#include "engine/rl/learner.h"
+#include "engine/rl/policy.h"
+#include "engine/rl/rollout.h"
+#include "engine/rl/synthesize.h"
+#include "engine/sim/batch_env.h"
+#include "tasks/runtime_registry.h"
+#include "tasks/task_registry.h"
+#include "tests/bench/bench.h"
+
+namespace lemca::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path SeedDesign(const char* name) {
+  return fs::path(LEMCA_SOURCE_DIR) / "tasks/point-to-disk/seeds" / name;
+}
+
+double Seconds(const std::function<void()>& fn) {
+  const auto t0 = std::chrono::steady_clock::now();
+  fn();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// One cpu-budget training batch (E x S rows) split into its parts, per env step.
+Result Breakdown(const char* design_name, int threads) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  const TaskInfo* info = nullptr;
+  const Design design = LoadAndValidate(
+      SeedDesign(design_name), [](std::string_view n) -> const TaskInfo& { return GetTaskInfo(n); },
+      &info);
+  const rl::Budget budget = rl::LoadBudget("point-to-disk", "cpu");
+  const auto task = MakeTaskEnv("point-to-disk");
+  BatchConfig config;
+  config.num_envs = budget.envs;
+  config.seed = 1;
+  BatchEnv env(*task, *info, design, config);
+  rl::MscPolicy policy({env.num_modes(), env.obs_dim(), env.act_dim(), env.priv_dim()}, budget, 1);
+  rl::Learner learner(&policy, budget);
+  rl::RolloutCollector collector(*task, *info, design, config, 2);
+  rl::Rollout batch;
+  rl::RolloutOptions options;
+  options.shaping_k = budget.shaping_k;
+  const int reps = 3;
+  learner.BeginStage(static_cast<int64_t>(budget.envs) * budget.rollout_steps, 1, reps + 1);
+  Rng rng(3);
+
+  // warm-up (allocations, first-touch), then best of a few batches.
+  collector.Collect(policy, budget.rollout_steps, options, "bench", &batch);
+  learner.UpdatePpo(batch, &rng);
+  double collect = 1e300, update = 1e300, sim = 1e300;
+  std::vector<float> actions(static_cast<size_t>(env.num_envs()) * env.act_dim(), 0.3f);
+  for (int r = 0; r < reps; ++r) {
+    collect = std::min(collect, Seconds([&] {
+                         collector.Collect(policy, budget.rollout_steps, options, "bench", &batch);
+                       }));
+    update = std::min(update, Seconds([&] { learner.UpdatePpo(batch, &rng); }));
+    sim = std::min(sim, Seconds([&] {
+                     for (int t = 0; t < budget.rollout_steps; ++t)
+                       env.Step(actions.data(), nullptr);
+                   }));
+  }
+  const double steps = static_cast<double>(budget.envs) * budget.rollout_steps;
+  Result res;
+  res.metrics["threads"] = threads;
+  res.metrics["env_steps_per_batch"] = steps;
+  res.metrics["sim_us_per_step"] = 1e6 * sim / steps;
+  res.metrics["inference_us_per_step"] = 1e6 * (collect - sim) / steps;
+  res.metrics["update_us_per_step"] = 1e6 * update / steps;
+  res.metrics["train_samples_per_s"] = steps / (collect + update);
+  res.metrics["sim_fraction"] = sim / (collect + update);
+  res.metrics["update_fraction"] = update / (collect + update);
+  res.notes["design"] = design_name;
+  res.notes["what"] =
+      "one cpu-budget batch: batch-engine steps alone, rollout minus sim (actor + critic "
+      "inference, normalisation, buffers), the phasic update (3 critic + 1 actor epochs)";
+  return res;
+}
+
+std::vector<Result> BreakdownBench() {
+  std::vector<Result> out;
+  for (const char* d : {"gps_1e-6.yaml", "sector7.yaml"}) {
+    const Result one = Breakdown(d, 1);
+    Result two = Breakdown(d, 2);
+    two.metrics["scaling_1_to_2"] =
+        two.metrics.at("train_samples_per_s") / one.metrics.at("train_samples_per_s");
+    out.push_back(one);
+    out.push_back(two);
+  }
+  return out;
+}
+
+// the whole synthesis (stages I-III, evaluations, checkpoints) of one seed design.
+std::vector<Result> SynthesizeBench() {
+  const fs::path out = fs::temp_directory_path() / "lemca_bench_rl_synthesize";
+  fs::remove_all(out);
+  rl::SynthesisOptions options;
+  options.quiet = true;
+  const rl::Budget budget = rl::LoadBudget("point-to-disk", "cpu");
+  const rl::SynthesisResult r = rl::Synthesize(SeedDesign("gps_1e-6.yaml"), options, out);
+  const double per_seed_steps =
+      static_cast<double>(budget.envs) *
+      (static_cast<double>(budget.rollout_steps) * (budget.stage1_batches + budget.stage3_batches));
+  Result res;
+  res.metrics["wall_s"] = r.wall_s;
+  res.metrics["seeds"] = budget.seeds;
+  res.metrics["train_env_steps"] = per_seed_steps * budget.seeds;
+  res.metrics["train_samples_per_s"] = per_seed_steps * budget.seeds / r.wall_s;
+  res.metrics["best_J"] = r.best_J;
+  res.notes["design"] = "gps_1e-6 (single mode: no stage II)";
+  fs::remove_all(out);
+  return {res};
+}
+
+const BenchRegistrar kBreakdown("rl_breakdown", BreakdownBench);
+const BenchRegistrar kSynthesize("rl_synthesize_cpu", SynthesizeBench);
+
+}  // namespace
+}  // namespace lemca::bench

@@ -1,0 +1,122 @@
+// Run configs: strict parsing with file:line:col errors, the frozen run.yaml and the refusal
+// of a later, different config.
+#include "jobs/run_config.h"
+
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/check.h"
+#include "jobs/file_system.h"
+#include "jobs/generation.h"
+#include "tasks/task_registry.h"
+
+namespace lemca::jobs {
+namespace {
+
+const std::string kMinimal = "task: point-to-disk\ntarget: 300\nbudget: smoke\n";
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("lemca_run_config_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("the shipped run configs parse", "[fast]") {
+  const fs::path runs = fs::path(TaskDir("point-to-disk")) / "runs";
+  const RunConfig smoke = LoadRunConfig(runs / "smoke.yaml");
+  CHECK(smoke.budget == "smoke");
+  CHECK(smoke.designer == "offline");
+  CHECK(smoke.seeds.size() == 3);
+  CHECK(SeedFiles(smoke).front().filename() == "sector3.yaml");
+  // the default: the paper's designer-loop hyperparameters, CostlyGPS, target 300.
+  const std::string text = ReadFile(runs / "default.yaml");
+  CHECK(text.find("budget: cpu") != std::string::npos);
+  if (fs::exists(fs::path(TaskDir("point-to-disk")) / "budgets" / "cpu.yaml")) {
+    const RunConfig def = LoadRunConfig(runs / "default.yaml");
+    CHECK(def.cost_structure == "CostlyGPS");
+    CHECK(def.target == 300);
+    CHECK(def.designer == "auto");
+    CHECK(def.ga.population == 20);
+    CHECK(def.ga.offspring == 3);
+    CHECK(def.ga.tournament == 5);
+    CHECK(def.ga.inspirations == 3);
+    CHECK(def.ga.explore == 0.2);
+    CHECK(def.ga.validation_retries == 1);
+    CHECK(SeedFiles(def).size() == 10);
+  }
+}
+
+TEST_CASE("run config defaults and canonical round trip", "[fast]") {
+  const RunConfig c = ParseRunConfig(kMinimal, "run.yaml");
+  CHECK(c.cost_structure == "CostlyGPS");  // the task's first cost structure
+  CHECK(c.variant == "ga+log");
+  CHECK(c.executor.kind == "local");
+  const RunConfig back = ParseRunConfig(SaveRunConfig(c), "frozen.yaml");
+  CHECK(FlattenRunConfig(back) == FlattenRunConfig(c));
+}
+
+TEST_CASE("run config errors name the file and line and column and cause", "[fast]") {
+  CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "varaint: ga\n", "r.yaml"),
+                    "r.yaml:4:1: unknown key 'varaint' (did you mean 'variant'?); known: task, "
+                    "target, cost_structure, designer, variant, budget, synthesis, generations, "
+                    "seed, ga, evaluation, seeds, executor");
+  CHECK_THROWS_WITH(
+      ParseRunConfig(kMinimal + "variant: ga+logg\n", "r.yaml"),
+      Catch::StartsWith("r.yaml:4:10: variant: unknown value 'ga+logg' (did you mean 'ga+log'?)"));
+  CHECK_THROWS_WITH(ParseRunConfig("task: point-to-disk\n", "r.yaml"),
+                    "r.yaml:1:1: missing required key 'target'");
+  CHECK_THROWS_WITH(
+      ParseRunConfig(kMinimal + "cost_structure: CostlyGSP\n", "r.yaml"),
+      Catch::StartsWith(
+          "r.yaml:4:17: cost_structure: unknown value 'CostlyGSP' (did you mean 'CostlyGPS'?)"));
+  CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "ga: {offspring: 30}\n", "r.yaml"),
+                    "r.yaml:4:17: ga.offspring (30) must not exceed ga.population (20)");
+  CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "ga: {explore: 1.5}\n", "r.yaml"),
+                    Catch::StartsWith("r.yaml:4:15: ga.explore:"));
+  CHECK_THROWS_WITH(ParseRunConfig("task: point-to-disk\ntarget: 300\nbudget: fast\n", "r.yaml"),
+                    Catch::StartsWith("r.yaml:3:9: budget: unknown budget 'fast'"));
+  CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "seeds: [seeds/nope.yaml]\n", "r.yaml"),
+                    Catch::StartsWith("r.yaml:4:9: seeds: no seed design 'seeds/nope.yaml'"));
+  CHECK_THROWS_WITH(ParseRunConfig("", "r.yaml"), "r.yaml: empty run config");
+}
+
+TEST_CASE("the first config is frozen and a different one is refused with the differing keys",
+          "[fast]") {
+  const fs::path dir = TempDir("freeze");
+  const fs::path first = dir / "first.yaml", second = dir / "second.yaml",
+                 third = dir / "third.yaml";
+  WriteFileAtomic(first, kMinimal);
+  WriteFileAtomic(second, "task: point-to-disk\ntarget: 200\nbudget: smoke\nseed: 9\n");
+  WriteFileAtomic(third, kMinimal + "executor: {kind: slurm}\n");
+  RealFileSystem fs;
+  const RunTree tree(dir / "run");
+
+  const RunConfig frozen = ResolveRunConfig(&fs, tree, first);
+  REQUIRE(fs.IsFile(tree.run_yaml()));
+  CHECK(frozen.target == 300);
+  // the same run without --config continues with the frozen one.
+  CHECK(ResolveRunConfig(&fs, tree, std::nullopt).target == 300);
+  // another config: refused, naming each differing key.
+  try {
+    ResolveRunConfig(&fs, tree, second);
+    FAIL("a different config was accepted");
+  } catch (const Error& e) {
+    CHECK(std::string(e.what()) ==
+          tree.run_yaml().string() + ": this run was started with another config; " +
+              second.string() +
+              " differs in:\n  target: 300 (frozen) != 200 (given)\n  seed: 1 "
+              "(frozen) != 9 (given)\nuse a new --run folder for the new config, or drop "
+              "--config to continue the run");
+  }
+  // executor settings are not frozen.
+  CHECK(ResolveRunConfig(&fs, tree, third).executor.kind == "slurm");
+  fs::remove_all(dir);
+}
+
+}  // namespace lemca::jobs

@@ -1,0 +1,386 @@
+// The job model against fakes (ninja's style): fingerprints, skipping done work, reruns of
+// exactly the dependents of a changed input, child failures judged by their artifacts.
+#include "jobs/scheduler.h"
+
+#include <catch2/catch.hpp>
+#include <deque>
+#include <map>
+#include <set>
+
+#include "engine/core/check.h"
+#include "jobs/file_system.h"
+#include "jobs/job.h"
+
+namespace lemca::jobs {
+namespace {
+
+// a stage of the fake pipeline: reads `input`, writes `output` with the input's contents
+// plus a tag, and counts its runs.
+struct FakeStage {
+  fs::path input, output, record;
+  std::string tag;
+};
+
+JobSpec SpecOf(const FakeStage& s, const std::vector<fs::path>& upstream = {}) {
+  JobSpec spec;
+  spec.stage = s.tag;
+  spec.record = s.record;
+  spec.inputs = {s.input};
+  spec.upstream = upstream;
+  spec.outputs = {s.output};
+  spec.config = {{"tag", s.tag}};
+  return spec;
+}
+
+JobBody BodyOf(FileSystem* fs, const FakeStage& s, std::map<std::string, int>* runs) {
+  return [fs, s, runs]() {
+    ++(*runs)[s.record.string()];
+    fs->Write(s.output, fs->Read(s.input) + "+" + s.tag);
+    return BodyResult{};
+  };
+}
+
+// a command runner that "runs" a child by doing its job on the in-memory tree, or fails it.
+class FakeCommandRunner : public CommandRunner {
+ public:
+  explicit FakeCommandRunner(int parallelism) : parallelism_(parallelism) {}
+  int CanRunMore() const override { return parallelism_ - static_cast<int>(running_.size()); }
+  void Start(const Command& c) override {
+    started.push_back(c.argv.back());
+    running_.push_back(c);
+    max_running = std::max(max_running, static_cast<int>(running_.size()));
+  }
+  std::optional<CommandResult> Wait() override {
+    if (running_.empty()) return std::nullopt;
+    const Command c = running_.front();
+    running_.pop_front();
+    CommandResult r;
+    r.id = c.id;
+    const std::string name = c.argv.back();
+    if (killed.count(name)) {
+      r.signal = 9;
+    } else if (!silent.count(name)) {
+      act(c.id);
+    }
+    return r;
+  }
+  void Abort() override { running_.clear(); }
+
+  std::function<void(int id)> act;  // what the child does
+  std::set<std::string> killed;     // children that die by SIGKILL
+  std::set<std::string> silent;     // children that exit 0 without doing anything
+  std::vector<std::string> started;
+  int max_running = 0;
+
+ private:
+  int parallelism_;
+  std::deque<Command> running_;
+};
+
+}  // namespace
+
+TEST_CASE("a job runs once and is fresh until an input or setting or output changes", "[fast]") {
+  MemoryFileSystem fs;
+  fs.Write("in.txt", "a");
+  const FakeStage s{"in.txt", "out.txt", ".lemca/s.json", "s"};
+  std::map<std::string, int> runs;
+  JobSpec spec = SpecOf(s);
+
+  CHECK(CheckJob(fs, spec).reason == "no record");
+  REQUIRE(RunJob(&fs, spec, BodyOf(&fs, s, &runs), false).ran);
+  CHECK(fs.Read("out.txt") == "a+s");
+  CHECK(CheckJob(fs, spec).fresh);
+  CHECK_FALSE(RunJob(&fs, spec, BodyOf(&fs, s, &runs), false).ran);
+  CHECK(runs[".lemca/s.json"] == 1);
+
+  // a changed input names itself.
+  fs.Write("in.txt", "b");
+  CHECK(CheckJob(fs, spec).reason == "input:in.txt changed");
+  REQUIRE(RunJob(&fs, spec, BodyOf(&fs, s, &runs), false).ran);
+  CHECK(fs.Read("out.txt") == "b+s");
+
+  // a changed setting, a deleted output, a torn record.
+  spec.config = {{"tag", "other"}};
+  CHECK(CheckJob(fs, spec).reason == "config:tag changed");
+  spec = SpecOf(s);
+  fs.Remove("out.txt");
+  CHECK(CheckJob(fs, spec).reason == "output out.txt missing");
+  RunJob(&fs, spec, BodyOf(&fs, s, &runs), false);
+  fs.Write(".lemca/s.json", "{\"stage\": \"s\", \"fingerpr");
+  CHECK(CheckJob(fs, spec).reason == "no record");
+  CHECK(runs[".lemca/s.json"] == 3);
+}
+
+TEST_CASE("a forced job reruns and starts from clean outputs", "[fast]") {
+  MemoryFileSystem fs;
+  fs.Write("in.txt", "a");
+  FakeStage s{"in.txt", "out.txt", ".lemca/s.json", "s"};
+  std::map<std::string, int> runs;
+  JobSpec spec = SpecOf(s);
+  spec.scratch = {"tmp"};
+  RunJob(&fs, spec, BodyOf(&fs, s, &runs), false);
+  fs.Write("tmp/partial.bin", "junk");
+  bool saw_clean = false;
+  RunJob(
+      &fs, spec,
+      [&]() {
+        saw_clean =
+            !fs.Exists("out.txt") && !fs.Exists("tmp/partial.bin") && !fs.Exists(".lemca/s.json");
+        fs.Write("out.txt", "again");
+        return BodyResult{};
+      },
+      true);
+  CHECK(saw_clean);
+  CHECK(CheckJob(fs, spec).fresh);
+}
+
+TEST_CASE("a body that throws leaves no record so the job reruns", "[fast]") {
+  MemoryFileSystem fs;
+  fs.Write("in.txt", "a");
+  FakeStage s{"in.txt", "out.txt", ".lemca/s.json", "s"};
+  JobSpec spec = SpecOf(s);
+  CHECK_THROWS_AS(RunJob(
+                      &fs, spec, []() -> BodyResult { throw Error("disk full"); }, false),
+                  Error);
+  CHECK_FALSE(fs.Exists(".lemca/s.json"));
+  // a body that claims success without its outputs is an error too.
+  CHECK_THROWS_WITH(RunJob(
+                        &fs, spec, []() { return BodyResult{}; }, false),
+                    Catch::Contains("finished without writing out.txt"));
+}
+
+TEST_CASE("a shared output must exist but is never removed by a rerun", "[fast]") {
+  MemoryFileSystem fs;
+  fs.Write("in", "1");
+  JobSpec spec;
+  spec.stage = "summarize";
+  spec.record = ".lemca/summarize.json";
+  spec.inputs = {"in"};
+  spec.outputs = {"log.md"};
+  spec.shared_outputs = {"archive.h5"};
+  const JobBody body = [&]() {
+    fs.Write("log.md", "x");
+    fs.Write("archive.h5", fs.IsFile("archive.h5") ? fs.Read("archive.h5") + "+row" : "row");
+    return BodyResult{};
+  };
+  RunJob(&fs, spec, body, false);
+  fs.Write("in", "2");
+  RunJob(&fs, spec, body, false);
+  CHECK(fs.Read("archive.h5") == "row+row");
+  fs.Remove("archive.h5");
+  CHECK(CheckJob(fs, spec).reason == "output archive.h5 missing");
+}
+
+TEST_CASE("a rerun removes the temp files of a killed write", "[fast]") {
+  MemoryFileSystem fs;
+  fs.Write("in", "1");
+  fs.Write("d/.metrics.h5.tmp.123.456", "half");
+  fs.Write("d/.lemca/.evaluate.json.tmp.123.9", "half");
+  fs.Write("d/.other.tmp.1", "not ours");
+  JobSpec spec;
+  spec.stage = "evaluate";
+  spec.record = "d/.lemca/evaluate.json";
+  spec.inputs = {"in"};
+  spec.outputs = {"d/metrics.h5"};
+  RunJob(
+      &fs, spec,
+      [&]() {
+        fs.Write("d/metrics.h5", "m");
+        return BodyResult{};
+      },
+      false);
+  CHECK(fs.List("d") == std::vector<std::string>{".lemca", ".other.tmp.1", "metrics.h5"});
+  CHECK(fs.List("d/.lemca") == std::vector<std::string>{"evaluate.json"});
+}
+
+TEST_CASE("a failed job is a result and its dependents are recorded skipped", "[fast]") {
+  MemoryFileSystem fs;
+  fs.Write("d/design.yaml", "bad");
+  JobSpec validate;
+  validate.stage = "validate";
+  validate.record = "d/.lemca/validate.json";
+  validate.inputs = {"d/design.yaml"};
+  validate.outputs = {"d/validation.txt"};
+  JobSpec train;
+  train.stage = "synthesize";
+  train.record = "d/.lemca/synthesize.json";
+  train.inputs = {"d/design.yaml"};
+  train.upstream = {validate.record};
+  train.outputs = {"d/checkpoint.h5"};
+  const auto v = RunJob(
+      &fs, validate,
+      [&]() {
+        fs.Write("d/validation.txt", "line 3: bad\n");
+        return BodyResult{Outcome::kFailed, "invalid: line 3: bad"};
+      },
+      false);
+  CHECK(v.record.outcome == Outcome::kFailed);
+  bool trained = false;
+  const auto t = RunJob(
+      &fs, train,
+      [&]() {
+        trained = true;
+        return BodyResult{};
+      },
+      false);
+  CHECK_FALSE(trained);
+  CHECK(t.record.outcome == Outcome::kSkipped);
+  CHECK(t.record.message == "validate failed: invalid: line 3: bad");
+  // both are done: a failure is not retried while nothing changed.
+  CHECK(CheckJob(fs, validate).fresh);
+  CHECK(CheckJob(fs, train).fresh);
+  // the fixed design reruns both.
+  fs.Write("d/design.yaml", "good");
+  CHECK(CheckJob(fs, validate).reason == "input:d/design.yaml changed");
+}
+
+// two designs, a three-stage chain each: only the chain of a changed design reruns.
+TEST_CASE("the scheduler skips done work and reruns exactly the dependents of a change", "[fast]") {
+  MemoryFileSystem fs;
+  fs.Write("a/design.yaml", "A");
+  fs.Write("b/design.yaml", "B");
+  std::map<std::string, int> runs;
+  auto build = [&](Scheduler* sched) {
+    for (const std::string d : {"a", "b"}) {
+      const FakeStage s1{d + "/design.yaml", d + "/validation.txt", d + "/.lemca/validate.json",
+                         "validate"};
+      const FakeStage s2{d + "/validation.txt", d + "/checkpoint.h5", d + "/.lemca/synthesize.json",
+                         "synthesize"};
+      const FakeStage s3{d + "/checkpoint.h5", d + "/metrics.h5", d + "/.lemca/evaluate.json",
+                         "evaluate"};
+      Job j1{SpecOf(s1), {}, BodyOf(&fs, s1, &runs)};
+      const int i1 = sched->Add(j1);
+      Job j2{SpecOf(s2, {s1.record}), {i1}, BodyOf(&fs, s2, &runs)};
+      const int i2 = sched->Add(j2);
+      Job j3{SpecOf(s3, {s2.record}), {i2}, BodyOf(&fs, s3, &runs)};
+      sched->Add(j3);
+    }
+  };
+  FakeCommandRunner runner(2);
+  {
+    Scheduler sched(&fs, &runner);
+    build(&sched);
+    REQUIRE(sched.Run());
+  }
+  CHECK(fs.Read("b/metrics.h5") == "B+validate+synthesize+evaluate");
+  CHECK(runs.size() == 6);
+  {
+    Scheduler sched(&fs, &runner);
+    build(&sched);
+    REQUIRE(sched.Run());
+    for (const auto& r : sched.results()) CHECK(r.state == JobResult::State::kFresh);
+  }
+  fs.Write("a/design.yaml", "A2");
+  {
+    Scheduler sched(&fs, &runner);
+    build(&sched);
+    REQUIRE(sched.Run());
+  }
+  CHECK(runs["a/.lemca/evaluate.json"] == 2);
+  CHECK(runs["b/.lemca/validate.json"] == 1);
+  CHECK(runs["b/.lemca/evaluate.json"] == 1);
+  CHECK(fs.writes("b/metrics.h5") == 1);
+  CHECK(fs.Read("a/metrics.h5") == "A2+validate+synthesize+evaluate");
+}
+
+TEST_CASE("children run at most `parallelism` at a time and are judged by their artifacts",
+          "[fast]") {
+  MemoryFileSystem fs;
+  std::vector<FakeStage> stages;
+  for (int i = 0; i < 5; ++i) {
+    const std::string d = "d" + std::to_string(i);
+    fs.Write(d + "/in", d);
+    stages.push_back({d + "/in", d + "/out", d + "/.lemca/train.json", "train"});
+  }
+  FakeCommandRunner runner(2);
+  std::map<std::string, int> runs;
+  runner.act = [&](int id) {
+    RunJob(&fs, SpecOf(stages[id]), BodyOf(&fs, stages[id], &runs), true);
+  };
+  runner.killed = {"d1"};
+  runner.silent = {"d3"};
+  Scheduler sched(&fs, &runner);
+  for (int i = 0; i < 5; ++i) {
+    Job j;
+    j.spec = SpecOf(stages[i]);
+    j.command = {"lemca", "stage", "train", "d" + std::to_string(i)};
+    j.log = "logs/d" + std::to_string(i) + ".log";
+    j.heavy = true;
+    sched.Add(j);
+  }
+  // an in-process job after d1 is blocked when d1 dies.
+  Job after;
+  after.spec = SpecOf({"d1/out", "d1/next", "d1/.lemca/next.json", "next"});
+  after.deps = {1};
+  after.body = [] { return BodyResult{}; };
+  sched.Add(after);
+
+  CHECK_FALSE(sched.Run());
+  CHECK(runner.max_running == 2);
+  CHECK(runner.started.size() == 5);
+  CHECK(sched.results()[0].state == JobResult::State::kRan);
+  CHECK(sched.results()[5].state == JobResult::State::kBlocked);
+  const auto errors = sched.Errors();
+  REQUIRE(errors.size() == 2);
+  CHECK(errors[0] == "gen 0 train: killed by signal 9 (Killed); log: logs/d1.log");
+  CHECK(errors[1] ==
+        "gen 0 train: finished but its artifacts are incomplete (no record); log: logs/d3.log");
+
+  // the rerun starts only what is not done.
+  runner.killed.clear();
+  runner.silent.clear();
+  runner.started.clear();
+  Scheduler again(&fs, &runner);
+  for (int i = 0; i < 5; ++i) {
+    Job j;
+    j.spec = SpecOf(stages[i]);
+    j.command = {"lemca", "stage", "train", "d" + std::to_string(i)};
+    again.Add(j);
+  }
+  CHECK(again.Run());
+  CHECK(runner.started == std::vector<std::string>{"d1", "d3"});
+}
+
+TEST_CASE("a child whose upstream failed is recorded skipped without a process", "[fast]") {
+  MemoryFileSystem fs;
+  fs.Write("d/design.yaml", "x");
+  JobSpec validate;
+  validate.stage = "validate";
+  validate.record = "d/.lemca/validate.json";
+  validate.inputs = {"d/design.yaml"};
+  RunJob(
+      &fs, validate,
+      [] {
+        return BodyResult{Outcome::kFailed, "invalid: nope"};
+      },
+      false);
+  FakeCommandRunner runner(1);
+  Scheduler sched(&fs, &runner);
+  Job train;
+  train.spec.stage = "synthesize";
+  train.spec.record = "d/.lemca/synthesize.json";
+  train.spec.upstream = {validate.record};
+  train.spec.outputs = {"d/checkpoint.h5"};
+  train.command = {"lemca", "stage", "synthesize", "d"};
+  sched.Add(train);
+  CHECK(sched.Run());
+  CHECK(runner.started.empty());
+  CHECK(sched.results()[0].outcome == Outcome::kSkipped);
+}
+
+TEST_CASE("the in-memory filesystem lists and removes trees and counts writes", "[fast]") {
+  MemoryFileSystem fs;
+  fs.Write("run/gen_000/designs/a/design.yaml", "x");
+  fs.Write("run/gen_000/designs/b/design.yaml", "y");
+  fs.Write("run/gen_000/plan.yaml", "z");
+  CHECK(fs.List("run/gen_000") == std::vector<std::string>{"designs", "plan.yaml"});
+  CHECK(fs.Exists("run/gen_000/designs"));
+  CHECK_FALSE(fs.IsFile("run/gen_000/designs"));
+  fs.Remove("run/gen_000/designs/a");
+  CHECK(fs.List("run/gen_000/designs") == std::vector<std::string>{"b"});
+  CHECK_THROWS_WITH(fs.Read("nope"), "nope: cannot open: No such file or directory");
+  CHECK(HashHex("abc") != HashHex("abd"));
+  CHECK(HashHex("").size() == 16);
+}
+
+}  // namespace lemca::jobs

@@ -1,0 +1,126 @@
+// The Slurm executor against a real single-node Slurm that the test starts and stops itself
+// (scripts/slurm_local.sh, state under a scratch folder): the smoke run gives the same
+// metrics as the local executor. Run it alone with `ctest -R slurm` or
+// `build/tests/test_jobs "[slurm]"`. Needs root and slurm-wlm + munge (scripts/install-deps.sh).
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <cstdlib>
+
+#include "engine/io/artifacts.h"
+#include "jobs/tree.h"
+#include "tests/jobs/run_util.h"
+
+namespace lemca::jobs {
+namespace {
+
+using namespace lemca::jobs::testing;
+
+struct LocalSlurm {
+  explicit LocalSlurm(const fs::path& base) : base_(base) {
+    ::setenv("SLURM_BASE", base.c_str(), 1);
+    ::setenv("SLURM_CONF", (base / "etc" / "slurm.conf").c_str(), 1);
+    ::setenv("SLURM_FRESH", "1", 1);
+    script_ = (SourceDir() / "scripts" / "slurm_local.sh").string();
+    up_ = std::system(("bash " + script_ + " up > " +
+                       (base.parent_path() / "slurm_up.log").string() + " 2>&1")
+                          .c_str()) == 0;
+  }
+  ~LocalSlurm() {
+    std::system(("bash " + script_ + " down > " +
+                 (base_.parent_path() / "slurm_down.log").string() + " 2>&1")
+                    .c_str());
+  }
+  bool up_ = false;
+  fs::path base_;
+  std::string script_;
+};
+
+}  // namespace
+
+TEST_CASE("slurm executor: job arrays with afterok give the local results", "[slurm][e2e]") {
+  if (::geteuid() != 0 || !fs::exists("/usr/sbin/slurmctld") || !fs::exists("/usr/sbin/munged")) {
+    WARN("skipped: the slurm test needs root and slurm-wlm + munge (scripts/install-deps.sh)");
+    return;
+  }
+  REQUIRE(fs::exists(LemcaBinary()));
+  const fs::path dir = ScratchDir("slurm");
+  const auto start = std::chrono::steady_clock::now();
+  LocalSlurm slurm(dir / "slurm");
+  INFO(Slurp(dir / "slurm_up.log"));
+  REQUIRE(slurm.up_);
+  const double up_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  auto args = [&](const fs::path& run, const char* executor) {
+    return std::vector<std::string>{"generation", "--run",    run.string(),           "--gen",
+                                    "1",          "--config", SmokeConfig().string(), "--executor",
+                                    executor,     "--quiet",  "--no-report"};
+  };
+  // a failed array task is reported with its log, the chain behind it is not run, and the
+  // next call resumes: cancel a running training task of generation 0.
+  {
+    auto gen0 = args(dir / "slurm_run", "slurm");
+    gen0[4] = "0";
+    std::vector<std::string> argv = {LemcaBinary().string()};
+    argv.insert(argv.end(), gen0.begin(), gen0.end());
+    const Child driver = Spawn(argv, dir / "cancelled.log");
+    bool cancelled = false;
+    for (int i = 0; i < 600 && !cancelled; ++i) {
+      FILE* q = ::popen("squeue -h -r -t R -n lemca-gen_000-synthesize -o %i 2>/dev/null", "r");
+      char id[64] = {0};
+      if (q && std::fgets(id, sizeof(id), q)) {
+        std::string task(id);
+        task.erase(task.find_last_not_of(" \n") + 1);
+        cancelled = std::system(("scancel " + task).c_str()) == 0;
+      }
+      if (q) ::pclose(q);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    REQUIRE(cancelled);
+    const int rc = Wait(driver);
+    const std::string out = Slurp(driver.output);
+    INFO(out);
+    CHECK(rc == 2);
+    CHECK(out.find("synthesize: slurm task ") != std::string::npos);
+    CHECK(out.find(" ended CANCELLED (exit code") != std::string::npos);
+    CHECK(out.find("log: " + (RunTree(dir / "slurm_run").logs(0) / "slurm").string()) !=
+          std::string::npos);
+    CHECK(out.find("not run by slurm (an earlier job of the chain failed)") != std::string::npos);
+  }
+
+  const RunResult on_slurm = Lemca(args(dir / "slurm_run", "slurm"), dir / "slurm_run.log");
+  INFO(on_slurm.output);
+  REQUIRE(on_slurm.rc == 0);
+  const RunResult local = Lemca(args(dir / "local_run", "local"), dir / "local_run.log");
+  INFO(local.output);
+  REQUIRE(local.rc == 0);
+  WARN("slurm bring-up " << up_s << " s; smoke G=1 on slurm " << on_slurm.wall_s << " s, local "
+                         << local.wall_s << " s");
+
+  // the same designs with the same numbers, whichever executor ran them.
+  const auto a = io::ReadArchive(RunTree(dir / "slurm_run").archive());
+  const auto b = io::ReadArchive(RunTree(dir / "local_run").archive());
+  REQUIRE(a.size() == 5);
+  REQUIRE(b.size() == a.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    INFO(a[i].design_id);
+    CHECK(a[i].design_id == b[i].design_id);
+    CHECK(a[i].parent_id == b[i].parent_id);
+    CHECK(a[i].J_mean == b[i].J_mean);
+    CHECK(a[i].R_per_step == b[i].R_per_step);
+    CHECK(a[i].status == b[i].status);
+  }
+  // each array task logged under the run; the task file maps index -> design.
+  const fs::path logs = RunTree(dir / "slurm_run").logs(0) / "slurm";
+  CHECK(fs::exists(logs / "synthesize.tasks"));
+  CHECK(Slurp(logs / "synthesize.tasks").find("'stage' 'synthesize' '--run'") != std::string::npos);
+  int task_logs = 0;
+  for (const auto& e : fs::directory_iterator(logs)) {
+    task_logs += e.path().filename().string().rfind("synthesize_", 0) == 0;
+  }
+  CHECK(task_logs >= 3);  // the cancelled submission's tasks, then the resumed ones
+  fs::remove_all(dir / "slurm_run");
+  fs::remove_all(dir / "local_run");
+}
+
+}  // namespace lemca::jobs

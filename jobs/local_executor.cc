@@ -26,7 +26,8 @@ std::vector<std::string> LocalExecutor::Run(std::vector<Job> jobs) {
   for (const Job& j : jobs) heavy += j.heavy;
   std::map<int, std::string> labels;  // command id -> label, for relayed lines
   SubprocessRunner runner(Parallelism(heavy), [&](int id, const std::string& line) {
-    if (progress_) progress_->Update(labels[id], line);
+    // the child's own closing line ("<label>: ok") is reported by the scheduler instead.
+    if (progress_ && line.rfind(labels[id] + ":", 0) != 0) progress_->Update(labels[id], line);
   });
   Scheduler scheduler(fs_, &runner);
   for (Job& j : jobs) {

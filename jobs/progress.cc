@@ -58,6 +58,7 @@ void Progress::Clear() {
 void Progress::Redraw() {
   if (!enabled_ || !tty_) return;
   Clear();
+  if (live_.empty()) return;  // nothing running: no live block
   std::string block = Header().substr(0, kWidth) + "\n";
   drawn_ = 1;
   for (const auto& [label, line] : live_) {

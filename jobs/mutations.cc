@@ -174,14 +174,14 @@ std::string Perturb(Design* d, const MutationContext& c) {
 void DrawSplit(const MutationContext& c, std::string* var, std::string* lhs, std::string* op,
                double* t) {
   const auto hints = ThresholdHints(*c.task);
-  if (!hints.empty() && c.rng->Uniform() < 0.6) {
+  if (!hints.empty() && c.rng->Uniform() < 0.7) {
     const ThresholdHint& h = hints[c.rng->Below(hints.size())];
-    static const double kScales[] = {0.5, 0.75, 1.0, 1.0, 1.0, 1.5, 2.0};
+    static const double kScales[] = {0.5, 0.75, 1.0, 1.0, 1.0, 1.5};
     const VariableSpec* v = FindVariable(*c.task, h.variable);
     *var = h.variable;
     *lhs = h.variable;
     *op = h.op;
-    *t = RoundSignificant(std::clamp(h.value * kScales[c.rng->Below(7)], v->lo, v->hi));
+    *t = RoundSignificant(std::clamp(h.value * kScales[c.rng->Below(6)], v->lo, v->hi));
     return;
   }
   std::vector<double> w;
@@ -223,7 +223,9 @@ std::string Split(Design* d, const MutationContext& c) {
   std::string what;
   MutationContext directed = c;
   directed.direction = c.direction > 0 ? 1 : -1;
-  const bool blind = c.direction <= 0 && c.rng->Uniform() < 0.55;
+  // a region where cheaper sensing is wanted is most often made blind.
+  const bool blind =
+      c.direction < 0 ? c.rng->Uniform() < 0.7 : c.direction == 0 && c.rng->Uniform() < 0.5;
   if (!blind && DirectedVariant(parent_mode, directed, &variant, &what)) {
     fresh.sensors = variant.sensors;
     sensing = "copy of '" + parent_mode.name + "' with " + what;
@@ -255,7 +257,7 @@ std::string Split(Design* d, const MutationContext& c) {
   // above) becomes an edge of the outer mode's list parameters (band edges) whose domain
   // covers it.
   const VariableSpec* split_var = FindVariable(*c.task, var);
-  if (split_var && split_var->lo >= 0.0 && lhs == var && c.rng->Uniform() < 0.7) {
+  if (split_var && split_var->lo >= 0.0 && lhs == var && c.rng->Uniform() < 0.9) {
     for (SensorSpec& s : d->modes[mi].sensors) {
       const SensorType* type = TypeOf(*c.task, s.type);
       if (!type) continue;

@@ -258,10 +258,13 @@ TEST_CASE("from a feasible monolith the designer finds cheaper blind-inside two-
     }
     cheaper += min_cost < parent_cost;
   }
+  WARN("from sector10_sigma0.2 (feasible): " << blind << "/" << trials
+                                             << " blind-inside two-mode proposals, " << cheaper
+                                             << "/" << trials << " with a cheaper mode");
   // improving a feasible parent means cheaper sensing somewhere, nearly always.
   CHECK(cheaper >= trials * 8 / 10);
-  // and about one proposal in ten is the blind-inside two-mode design.
-  CHECK(blind >= trials / 20);
+  // and about one proposal in three is the blind-inside two-mode design (20/60 measured).
+  CHECK(blind >= trials / 5);
   fs::remove_all(dir);
 }
 

@@ -10,9 +10,9 @@ namespace lemca::jobs {
 
 class FileLock {
  public:
-  // Takes the lock (waiting up to 30 s for a holder that is exiting) or throws lemca::Error "<what>
-  // is busy: another lemca process holds <path>".
-  FileLock(const std::filesystem::path& path, const std::string& what);
+  // Takes the lock, waiting up to `wait_s` for a holder that is exiting, or throws
+  // lemca::Error "<what> is busy: another lemca process holds <path>".
+  FileLock(const std::filesystem::path& path, const std::string& what, double wait_s);
   ~FileLock();
   FileLock(const FileLock&) = delete;
   FileLock& operator=(const FileLock&) = delete;

@@ -126,7 +126,8 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
   RunTree tree(options.run_dir);
   if (options.config_file) LoadRunConfig(*options.config_file);  // a bad config: no folder made
   fs.MakeDirs(tree.run());
-  const FileLock lock(tree.run() / ".lemca" / "driver.lock", "run " + tree.run().string());
+  const FileLock lock(tree.run() / ".lemca" / "driver.lock", "run " + tree.run().string(),
+                      /*wait_s=*/1.0);
   RunConfig config = ResolveRunConfig(&fs, tree, options.config_file);
   if (!options.executor.empty()) config.executor.kind = options.executor;
   LEMCA_CHECK(config.executor.kind == "local" || config.executor.kind == "slurm",

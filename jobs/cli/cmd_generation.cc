@@ -7,6 +7,8 @@
 #include "jobs/cli/command.h"
 #include "jobs/generation.h"
 #include "jobs/report.h"
+#include "jobs/selection.h"
+#include "jobs/stage.h"
 
 namespace lemca::cli {
 namespace {
@@ -46,6 +48,24 @@ const Registrar kGeneration(
         const jobs::RunConfig config = jobs::LoadRunConfig(jobs::RunTree(args->run).run_yaml());
         std::cout << "generation " << last.generation << " of " << args->run << "\n"
                   << jobs::SummaryTable(last.designs, config.target);
+        // the design the run returns: the archive's argmin so far.
+        const jobs::DesignResult* best = nullptr;
+        for (const auto& outcome : outcomes) {
+          for (const auto& r : outcome.designs) {
+            if (r.status != "ok" || !r.metrics) continue;
+            if (!best ||
+                jobs::RanksBefore(jobs::ToCandidate(r), jobs::ToCandidate(*best), config.target)) {
+              best = &r;
+            }
+          }
+        }
+        if (best) {
+          std::cout << "best: " << best->id << " (gen " << best->generation << ") J "
+                    << best->metrics->J_mean << " R/step " << best->metrics->R_per_step
+                    << (jobs::Feasible(jobs::ToCandidate(*best), config.target) ? " feasible"
+                                                                                : " infeasible")
+                    << "\n";
+        }
         if (!args->no_report) {
           try {
             std::cout << "report: " << (jobs::WriteReport(args->run) / "index.html").string()

@@ -78,7 +78,8 @@ int RunStage(const StageArgs& a) {
     jobs::StageContext ctx = base;
     ctx.design = id;
     const jobs::JobSpec spec = stage.Spec(ctx);
-    const jobs::FileLock lock(spec.record.parent_path() / "lock", spec.Label());
+    const jobs::FileLock lock(spec.record.parent_path() / "lock", spec.Label(),
+                              /*wait_s=*/30.0);
     const jobs::JobRun run = jobs::RunJob(
         &fs, spec, [&]() { return stage.Run(ctx); }, /*force=*/!a.if_stale);
     std::cout << spec.Label() << ": " << (run.ran ? "" : "fresh, ")

@@ -2,12 +2,15 @@
 // exactly the dependents of a changed input, child failures judged by their artifacts.
 #include "jobs/scheduler.h"
 
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <deque>
 #include <map>
 #include <set>
 
 #include "engine/core/check.h"
+#include "jobs/file_lock.h"
 #include "jobs/file_system.h"
 #include "jobs/job.h"
 
@@ -381,6 +384,21 @@ TEST_CASE("the in-memory filesystem lists and removes trees and counts writes", 
   CHECK_THROWS_WITH(fs.Read("nope"), "nope: cannot open: No such file or directory");
   CHECK(HashHex("abc") != HashHex("abd"));
   CHECK(HashHex("").size() == 16);
+}
+
+}  // namespace lemca::jobs
+
+namespace lemca::jobs {
+
+TEST_CASE("a held lock makes a second holder fail with a clear message", "[fast]") {
+  const fs::path path = fs::temp_directory_path() / ("lemca_lock_" + std::to_string(::getpid()));
+  {
+    const FileLock first(path, "run r", 0.0);
+    CHECK_THROWS_WITH(FileLock(path, "run r", 0.2),
+                      "run r is busy: another lemca process holds " + path.string());
+  }
+  CHECK_NOTHROW(FileLock(path, "run r", 0.0));
+  fs::remove(path);
 }
 
 }  // namespace lemca::jobs

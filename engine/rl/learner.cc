@@ -23,6 +23,17 @@ nn::AdamConfig AdamFor(const Budget& b) {
   return c;
 }
 
+// one optimizer step; false when the gradient is not finite (the optimizer refuses it and
+// leaves the parameters as they were).
+bool SafeStep(StagedOptimizer* opt, int64_t tick) {
+  try {
+    const nn::AdamStats s = opt->Step(tick);
+    return std::isfinite(s.grad_norm);
+  } catch (const Error&) {
+    return false;
+  }
+}
+
 // row indices of one minibatch.
 std::span<const int32_t> Slice(const std::vector<int32_t>& perm, int mb, int m) {
   return std::span<const int32_t>(perm.data() + static_cast<size_t>(mb) * m, m);
@@ -118,10 +129,14 @@ void Learner::UpdateCritic(const Rollout& b, Rng* rng, UpdateStats* stats) {
                                            dlogits);
           },
           &caches_, &out_, &dout_);
-      const nn::AdamStats s = critic_opt_.Step(critic_tick_++);
-      if (!std::isfinite(loss) || !std::isfinite(s.grad_norm)) {
+      if (!std::isfinite(loss)) {
         stats->finite = false;
         stats->bad = "critic loss";
+        return;
+      }
+      if (!SafeStep(&critic_opt_, critic_tick_++)) {
+        stats->finite = false;
+        stats->bad = "critic gradient";
         return;
       }
       loss_sum += loss;
@@ -189,11 +204,15 @@ void Learner::UpdateActors(const Rollout& b, Rng* rng, UpdateStats* stats) {
               return parts[c].loss;
             },
             &caches_, &out_, &dout_);
-        const nn::AdamStats s = actor_opt_[mode].Step(actor_tick_);
         for (const auto& part : parts) total += part;
-        if (!std::isfinite(total.loss) || !std::isfinite(s.grad_norm)) {
+        if (!std::isfinite(total.loss)) {
           stats->finite = false;
           stats->bad = "actor loss";
+          return;
+        }
+        if (!SafeStep(&actor_opt_[mode], actor_tick_)) {
+          stats->finite = false;
+          stats->bad = "actor gradient";
           return;
         }
       }
@@ -264,10 +283,14 @@ UpdateStats Learner::UpdateMonitors(const Rollout& b, const std::vector<float>& 
                                              end - begin, nm, norm, dlogits);
             },
             &caches_, &out_, &dout_);
-        const nn::AdamStats s = monitor_opt_[mode].Step(monitor_tick_);
-        if (!std::isfinite(mb_loss) || !std::isfinite(s.grad_norm)) {
+        if (!std::isfinite(mb_loss)) {
           stats.finite = false;
           stats.bad = "monitor loss";
+          return stats;
+        }
+        if (!SafeStep(&monitor_opt_[mode], monitor_tick_)) {
+          stats.finite = false;
+          stats.bad = "monitor gradient";
           return stats;
         }
       }

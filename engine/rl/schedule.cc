@@ -1,6 +1,7 @@
 #include "engine/rl/schedule.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace lemca::rl {
 
@@ -21,7 +22,8 @@ void StagedOptimizer::Rebuild(const nn::LrSchedule& schedule) {
 
 void StagedOptimizer::BeginStage(int64_t total_steps) {
   total_ = total_steps;
-  cool_start_ = cooloff_ > 0 ? std::max(warmup_, total_ - cooloff_) : total_;
+  cool_start_ =
+      cooloff_ > 0 ? std::max(warmup_, total_ - cooloff_) : std::numeric_limits<int64_t>::max();
   if (cooling_ || opt_.schedule().warmup_steps != warmup_) {
     Rebuild(nn::LrSchedule{warmup_, 0, 0.0});
   }

@@ -36,7 +36,7 @@ class StagedOptimizer {
   nn::ParamBlock block_;
   nn::AdamW opt_;
   int64_t total_ = 0;
-  int64_t cool_start_ = 0;  // first tick of the cool-off (total_ when none)
+  int64_t cool_start_ = 0;  // first tick of the cool-off (int64 max when none)
   bool cooling_ = false;
 };
 

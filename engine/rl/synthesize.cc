@@ -35,13 +35,13 @@ std::string OracleDesignYaml(std::string_view task) {
 SynthesisResult Run(Design design, const TaskInfo& info, const SynthesisOptions& options,
                     const fs::path& out_dir) {
   const auto start = Clock::now();
+  const std::unique_ptr<TaskEnv> task_env = MakeTaskEnv(info.name());
   const Budget budget = LoadBudget(info.name(), options.budget);
   const int seeds = options.seeds > 0 ? options.seeds : budget.seeds;
   const std::string cost = ResolveCostStructure(info, options.cost_structure);
   if (budget.shaping_k != 0.0 && info.name() != "point-to-disk") {
     throw Error(budget.path + ": shaping_k is defined for point-to-disk only (Φ = -k |x|)");
   }
-  const std::unique_ptr<TaskEnv> task_env = MakeTaskEnv(info.name());
 
   // the canonical design beside its results.
   fs::create_directories(out_dir);

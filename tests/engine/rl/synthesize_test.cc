@@ -249,6 +249,17 @@ TEST_CASE("evaluate refuses a foreign design or a broken checkpoint", "[rl][eval
   bad_budget.budget = "huge";
   CHECK_THAT(ErrorOf([&] { lemca::rl::Synthesize(gps, bad_budget, dir / "x"); }),
              Catch::Contains("unknown budget 'huge'"));
+
+  // a task without a simulation runtime, and an invalid design: nothing is written.
+  const fs::path cartpole =
+      fs::path(LEMCA_SOURCE_DIR) / "tasks/cartpole-swingup/seeds/A_h2_n360.yaml";
+  CHECK(ErrorOf([&] { lemca::rl::Synthesize(cartpole, Smoke(), dir / "cp"); }) ==
+        "task 'cartpole-swingup' has no simulation runtime yet (built: point-to-disk)");
+  const fs::path invalid = WriteDesign(dir, "invalid.yaml", std::string(kGps) + "colour: red\n");
+  CHECK_THAT(ErrorOf([&] { lemca::rl::Synthesize(invalid, Smoke(), dir / "inv"); }),
+             Catch::Contains("invalid.yaml:7:1"));
+  CHECK(!fs::exists(dir / "cp"));
+  CHECK(!fs::exists(dir / "inv"));
 }
 
 TEST_CASE("the smoke budget learns to reach the disk from GPS", "[rl][learning]") {

@@ -1,0 +1,152 @@
+// The phasic update on hand-built batches: a mode without rows keeps its actor, a non-finite
+// value target is reported, and the per-stage learning-rate clock.
+#include "engine/rl/learner.h"
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "engine/rl/budget.h"
+#include "engine/rl/policy.h"
+#include "engine/rl/rollout.h"
+#include "engine/rl/schedule.h"
+
+using Catch::Matchers::WithinAbs;
+
+namespace {
+
+// S x E rows of random observations in mode `mode`, with a consistent log-prob.
+lemca::rl::Rollout Batch(const lemca::rl::MscPolicy& policy, int mode) {
+  const auto& shape = policy.shape();
+  lemca::rl::Rollout r;
+  r.steps = 4;
+  r.envs = 128;
+  r.obs_dim = policy.net_obs_dim();
+  r.raw_dim = shape.obs_dim;
+  r.act_dim = shape.act_dim;
+  r.priv_dim = shape.priv_dim;
+  const size_t n = r.rows();
+  lemca::Rng rng(5, 6);
+  r.obs.resize(n * r.obs_dim);
+  for (auto& v : r.obs) v = static_cast<float>(rng.Normal());
+  r.priv.resize(n * r.priv_dim);
+  for (auto& v : r.priv) v = static_cast<float>(rng.Normal());
+  r.modes.assign(n, mode);
+  r.u.resize(n * r.act_dim);
+  r.actions.resize(n * r.act_dim);
+  r.logp.resize(n);
+  std::vector<lemca::Rng> rngs;
+  for (size_t i = 0; i < n; ++i) rngs.emplace_back(7, i);
+  policy.Act(r.obs.data(), r.modes.data(), static_cast<int>(n), rngs.data(), r.u.data(),
+             r.actions.data(), r.logp.data());
+  r.advantages.resize(n);
+  r.returns.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    r.advantages[i] = static_cast<float>(rng.Normal());
+    r.returns[i] = static_cast<float>(10.0 * rng.Uniform());
+  }
+  r.next_modes.assign(n, mode);
+  return r;
+}
+
+lemca::rl::Budget SmallBudget() {
+  lemca::rl::Budget b = lemca::rl::LoadBudget("point-to-disk", "smoke");
+  b.minibatch = 128;
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("only the actors of modes present in a minibatch are updated", "[rl][learner]") {
+  const lemca::rl::Budget b = SmallBudget();
+  lemca::rl::MscPolicy policy({2, 6, 2, 3}, b, 1);
+  const lemca::rl::MscPolicy before = policy;
+  lemca::rl::Learner learner(&policy, b);
+  learner.BeginStage(512, 512, 1);
+  lemca::Rng rng(1);
+  const auto stats = learner.UpdatePpo(Batch(policy, 0), &rng);
+  REQUIRE(stats.finite);
+  CHECK(std::isfinite(stats.value_loss));
+  CHECK(std::isfinite(stats.policy_loss));
+  auto same = [](const lemca::nn::Mlp& a, const lemca::nn::Mlp& c) {
+    return std::equal(a.params().begin(), a.params().end(), c.params().begin());
+  };
+  CHECK_FALSE(same(policy.actors()[0], before.actors()[0]));
+  CHECK(same(policy.actors()[1], before.actors()[1]));
+  CHECK_FALSE(same(policy.critic(), before.critic()));
+  CHECK(same(policy.monitors()[0], before.monitors()[0]));  // stage II only
+}
+
+TEST_CASE("monitors learn their own mode's rows toward the smoothed targets", "[rl][learner]") {
+  const lemca::rl::Budget b = SmallBudget();
+  lemca::rl::MscPolicy policy({2, 6, 2, 3}, b, 1);
+  const lemca::rl::MscPolicy before = policy;
+  lemca::rl::Learner learner(&policy, b);
+  learner.BeginStage(512, 512, 1);
+  lemca::Rng rng(1);
+  auto batch = Batch(policy, 1);
+  std::vector<float> targets(batch.rows() * 2, 0.0f);
+  for (int64_t i = 0; i < batch.rows(); ++i) targets[i * 2 + 0] = 1.0f;  // always switch to 0
+  auto picks_zero = [&] {
+    std::vector<int32_t> next(batch.rows());
+    policy.NextModes(batch.obs.data(), batch.actions.data(), batch.modes.data(),
+                     static_cast<int>(batch.rows()), next.data());
+    return std::count(next.begin(), next.end(), 0) / static_cast<double>(next.size());
+  };
+  const double untrained = picks_zero();
+  double first = 0.0, last = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    const auto s = learner.UpdateMonitors(batch, targets, &rng);
+    REQUIRE(s.finite);
+    if (k == 0) first = s.monitor_loss;
+    last = s.monitor_loss;
+  }
+  CHECK(last < 0.5 * first);
+  CHECK(std::equal(policy.monitors()[0].params().begin(), policy.monitors()[0].params().end(),
+                   before.monitors()[0].params().begin()));
+  CHECK(untrained < 0.9);
+  CHECK(picks_zero() > 0.95);
+}
+
+TEST_CASE("a non-finite value target is reported as a critic NaN", "[rl][learner]") {
+  const lemca::rl::Budget b = SmallBudget();
+  lemca::rl::MscPolicy policy({1, 6, 2, 3}, b, 1);
+  lemca::rl::Learner learner(&policy, b);
+  learner.BeginStage(512, 512, 1);
+  lemca::Rng rng(1);
+  auto batch = Batch(policy, 0);
+  batch.returns[17] = std::numeric_limits<float>::quiet_NaN();
+  const auto stats = learner.UpdatePpo(batch, &rng);
+  CHECK_FALSE(stats.finite);
+  CHECK(std::string(stats.bad) == "critic loss");
+}
+
+TEST_CASE("each stage warms up, holds, and cools off over its last steps", "[rl][schedule]") {
+  lemca::rl::MscPolicy policy({1, 2, 1, 1}, SmallBudget(), 1);
+  lemca::nn::AdamConfig config;
+  lemca::rl::StagedOptimizer opt(config, 10, 10, policy.critic().block());
+  opt.BeginStage(100);
+  CHECK_THAT(opt.Factor(0), WithinAbs(0.1, 1e-12));
+  CHECK_THAT(opt.Factor(9), WithinAbs(1.0, 1e-12));
+  CHECK_THAT(opt.Factor(50), WithinAbs(1.0, 1e-12));
+  CHECK_THAT(opt.Factor(89), WithinAbs(1.0, 1e-12));
+  // the cosine over the last 10 ticks runs one tick long: 0.5 (1 + cos(π (t - 89) / 11)).
+  CHECK_THAT(opt.Factor(90), WithinAbs(0.5 * (1 + std::cos(std::numbers::pi / 11)), 1e-12));
+  CHECK_THAT(opt.Factor(99), WithinAbs(0.5 * (1 + std::cos(std::numbers::pi * 10 / 11)), 1e-12));
+  // a new stage restarts the warm-up; steps in it follow the stage's clock.
+  for (int t = 0; t < 100; ++t) {
+    const auto s = opt.Step(t);
+    CHECK_THAT(s.lr, WithinAbs(config.lr * opt.Factor(t), 1e-12));
+  }
+  opt.BeginStage(30);
+  CHECK_THAT(opt.Factor(0), WithinAbs(0.1, 1e-12));
+  CHECK_THAT(opt.Step(0).lr, WithinAbs(config.lr * 0.1, 1e-12));
+  CHECK_THAT(opt.Factor(20), WithinAbs(0.5 * (1 + std::cos(std::numbers::pi / 11)), 1e-12));
+  // without a cool-off the peak holds, even past the stage's expected length.
+  lemca::rl::StagedOptimizer flat(config, 10, 0, policy.critic().block());
+  flat.BeginStage(30);
+  CHECK_THAT(flat.Factor(29), WithinAbs(1.0, 1e-12));
+  CHECK_THAT(flat.Step(500).lr, WithinAbs(config.lr, 1e-12));
+}

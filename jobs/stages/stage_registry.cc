@@ -60,7 +60,8 @@ DesignResult LoadDesignResult(const FileSystem& fs, const RunTree& tree, const P
   if (evaluate) r.wall_s += evaluate->wall_s;
   if (validate && validate->outcome != Outcome::kOk) {
     r.status = "invalid";
-    r.reason = validate->message;
+    r.reason = validate->message.rfind("invalid: ", 0) == 0 ? validate->message.substr(9)
+                                                            : validate->message;
   } else if (synthesize && synthesize->outcome == Outcome::kFailed) {
     r.status = "failed";
     r.reason = "synthesize: " + synthesize->message;

@@ -142,6 +142,41 @@ TEST_CASE("a smoke run writes the SPEC tree and reruns and single stages and the
   REQUIRE(follow.rc == 0);
   CHECK(Changed(after_stage, Snap(run, {"report/"})).empty());
 
+  // a hand-broken design: only its own chain and the summaries rerun; it is recorded
+  // invalid with the validator's message, nothing is trained for it, the generation goes on.
+  const fs::path broken = tree.design(1, "g001_o1");
+  {
+    std::ofstream out(broken / "design.yaml");
+    out << "task: point-to-disk\nname: broken\nmodes:\n  m:\n    sensors: [{type: Sonar}]\n";
+  }
+  const Snapshot before_break = Snap(run, {"report/"});
+  const RunResult rebroken = Lemca(args, dir / "broken.log");
+  INFO(rebroken.output);
+  REQUIRE(rebroken.rc == 0);
+  CHECK(rebroken.output.find("g001_o1               sector") != std::string::npos);
+  CHECK(rebroken.output.find("invalid: ") != std::string::npos);
+  for (const auto& f : Changed(before_break, Snap(run, {"report/"}))) {
+    INFO(f);
+    const bool allowed = f.rfind("gen_001/designs/g001_o1/", 0) == 0 ||
+                         f == "gen_001/.lemca/summarize.json" ||
+                         f == "gen_001/.lemca/survive.json" || f == "gen_001/design_log.md" ||
+                         f == "gen_001/population.yaml" || f == "archive.h5";
+    CHECK(allowed);
+  }
+  CHECK(Slurp(broken / "validation.txt").find("design.yaml:5:") != std::string::npos);
+  CHECK_FALSE(fs::exists(broken / "checkpoint.h5"));
+  CHECK(Slurp(broken / ".lemca" / "synthesize.json").find("\"outcome\": \"skipped\"") !=
+        std::string::npos);
+  bool seen_invalid = false;
+  for (const auto& row : io::ReadArchive(tree.archive())) {
+    if (row.design_id != "g001_o1") continue;
+    seen_invalid = true;
+    CHECK_FALSE(row.valid);
+    CHECK(row.status.rfind("invalid: ", 0) == 0);
+  }
+  CHECK(seen_invalid);
+  CHECK(Slurp(tree.population(1)).find("g001_o1") == std::string::npos);
+
   // the report: an offline page with the plots beside it.
   const RunResult report = Lemca({"report", run.string()}, dir / "report.log");
   INFO(report.output);

@@ -64,6 +64,7 @@ def best_per_generation(data, out):
         if r.get("R") is not None:
             ax.annotate(r["id"], (r["generation"], r["R"]), fontsize=7, xytext=(3, 3),
                         textcoords="offset points")
+    ax.set_xticks(gens)
     ax.set_xlabel("generation")
     ax.set_ylabel("R per step of the best design so far")
     ax.set_title("best design per generation (feasible first)")

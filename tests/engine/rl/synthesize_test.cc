@@ -137,6 +137,13 @@ TEST_CASE("smoke evaluation writes rollouts and metrics with sane values", "[rl]
   CHECK_THAT(r.mode_occupancy[0] + r.mode_occupancy[1], WithinAbs(1.0, 1e-9));
   CHECK(r.cost_structure == "CostlyGPS");
 
+  // J_oracle from tasks/point-to-disk/oracle.yaml.
+  const auto oracle = lemca::rl::LoadOracleReference("point-to-disk");
+  REQUIRE(oracle);
+  CHECK(oracle->budget == "cpu");
+  REQUIRE(r.J_oracle_ratio);
+  CHECK(*r.J_oracle_ratio == Approx(r.J_mean / oracle->J_mean));
+
   // metrics.h5: the SPEC §7 summary.
   const lemca::io::MetricsSummary m = lemca::io::ReadMetrics(run / "metrics.h5");
   CHECK(m.episodes == 40);
@@ -144,6 +151,8 @@ TEST_CASE("smoke evaluation writes rollouts and metrics with sane values", "[rl]
   CHECK(m.cost_structure == "CostlyGPS");
   CHECK(m.mode_names == r.mode_names);
   CHECK(m.per_seed.size() == 1);
+  REQUIRE(m.J_oracle_ratio);
+  CHECK(*m.J_oracle_ratio == *r.J_oracle_ratio);
 
   // rollouts.h5: every episode is a full horizon; costs follow the visited modes.
   const lemca::io::RolloutsReader rollouts(run / "rollouts.h5");

@@ -117,8 +117,9 @@ class SeedTrainer {
   void Tick(int stage, int iter, int total) {
     if (ctx_.done_batches != nullptr) ++*ctx_.done_batches;
     if (ctx_.progress != nullptr) {
+      // the last batch of a stage always prints, so a log shows every stage end.
       ctx_.progress->Update(Label(stage), iter, total, collector_.env_steps(), last_j_,
-                            ctx_.done_batches ? *ctx_.done_batches : 0);
+                            ctx_.done_batches ? *ctx_.done_batches : 0, iter == total);
     }
   }
 

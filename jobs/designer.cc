@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "engine/core/check.h"
+#include "jobs/llm_designer.h"
 #include "jobs/offline_designer.h"
 
 namespace lemca::jobs {
@@ -29,14 +30,7 @@ std::unique_ptr<Designer> MakeDesigner(const RunConfig& config, std::string* ann
     }
     return std::make_unique<OfflineDesigner>();
   }
-  if (!HaveEndpoint()) {
-    throw Error(
-        "designer: llm needs an OpenAI-compatible endpoint in LEMCA_LLM_BASE_URL (and "
-        "LEMCA_LLM_MODEL); set them, or use designer: offline or auto in the run config");
-  }
-  throw Error(
-      "designer: llm is not built yet in this version of lemca; use designer: offline "
-      "(or unset LEMCA_LLM_BASE_URL with designer: auto)");
+  return MakeLlmDesigner(config, announcement);
 }
 
 }  // namespace lemca::jobs

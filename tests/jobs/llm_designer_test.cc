@@ -1,0 +1,348 @@
+// The LLM designer's propose stage end to end against a scripted OpenAI-compatible server on
+// 127.0.0.1 (the real curl client, RefineDesign, validation and artifacts): a good diff is
+// accepted with its name, a diff that does not apply is retried with the exact error, a
+// reply that fails twice leaves an invalid offspring with its reason, every call is saved
+// under proposal/, and the api key is nowhere on disk.
+#include "jobs/llm_designer.h"
+
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "engine/core/atomic_file.h"
+#include "engine/design/validate.h"
+#include "engine/io/artifacts.h"
+#include "engine/llm/local_chat_server.h"
+#include "jobs/designer.h"
+#include "tasks/task_registry.h"
+
+namespace lemca::jobs {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kKey = "sk-lemca-test-9f3b7c21d0e4";
+
+const TaskInfo& Lookup(std::string_view n) { return GetTaskInfo(n); }
+
+fs::path Scratch(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("lemca_llmd_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// env for one test, undone at scope exit.
+struct Endpoint {
+  explicit Endpoint(const std::string& url) {
+    ::setenv("LEMCA_LLM_BASE_URL", url.c_str(), 1);
+    ::setenv("LEMCA_LLM_MODEL", "local-model", 1);
+    ::setenv("LEMCA_LLM_API_KEY", kKey, 1);
+    ::setenv("LEMCA_LLM_BACKOFF_BASE_S", "0.01", 1);
+    ::setenv("LEMCA_LLM_TIMEOUT_S", "20", 1);
+  }
+  ~Endpoint() {
+    for (const char* v : {"LEMCA_LLM_BASE_URL", "LEMCA_LLM_MODEL", "LEMCA_LLM_API_KEY",
+                          "LEMCA_LLM_BACKOFF_BASE_S", "LEMCA_LLM_TIMEOUT_S"}) {
+      ::unsetenv(v);
+    }
+  }
+};
+
+RunConfig Config() {
+  RunConfig c;
+  c.task = "point-to-disk";
+  c.cost_structure = "CostlyGPS";
+  c.target = 300;
+  c.designer = "llm";
+  return c;
+}
+
+// a parent from a seed with a metrics.h5 of distinctive numbers, read back like the stage does.
+DesignerInput Parent(const fs::path& run) {
+  DesignerInput in;
+  in.id = "d03";
+  in.generation = 0;
+  in.dir = run / "gen_000" / "designs" / "d03";
+  fs::create_directories(in.dir);
+  in.yaml = ReadFile(fs::path(TaskDir("point-to-disk")) / "seeds" / "sector5_sigma0.2.yaml");
+  WriteFileAtomic(in.dir / "design.yaml", in.yaml);
+  const Validation v = ValidateDesignText(in.yaml, "design.yaml", Lookup);
+  REQUIRE(v.ok());
+  in.design = v.design;
+  io::MetricsSummary m;
+  m.task = "point-to-disk";
+  m.cost_structure = "CostlyGPS";
+  m.J_mean = 287.125;
+  m.J_std = 41.5;
+  m.R_per_step_mean = 0.0731;
+  m.R_per_step_std = 0.0042;
+  m.R_per_episode_mean = 36.55;
+  m.episodes = 1000;
+  m.mode_names = {"monolith"};
+  m.mode_occupancy = {1.0};
+  io::WriteMetrics(in.dir / "metrics.h5", m);
+  in.metrics = ReadDesignMetrics(in.dir / "metrics.h5");
+  in.feasible = false;
+  return in;
+}
+
+ProposalContext Context(const fs::path& run, const RunConfig& config, const DesignerInput& parent,
+                        const std::string& id) {
+  ProposalContext c;
+  c.task = &GetTaskInfo("point-to-disk");
+  c.config = &config;
+  c.generation = 1;
+  c.offspring_id = id;
+  c.parent = parent;
+  DesignerInput insp = parent;
+  insp.id = "d07";
+  insp.design.name = "seven-sector reference";
+  insp.metrics.J_mean = 311.5;
+  c.inspirations = {insp};
+  c.design_log = "- sector radars with 7 sectors reached J 310 at R 0.05\n";
+  c.objective = "improve";
+  c.proposal_dir = run / "gen_001" / "designs" / id / "proposal";
+  c.run_dir = run;
+  return c;
+}
+
+const std::string kGood =
+    "NAME: sector7 monolith\n"
+    "DESCRIPTION: seven sectors resolve the bearing better\n"
+    "<<<<<<< SEARCH\n"
+    "      - {type: SectorRadar, sectors: 5,\n"
+    "=======\n"
+    "      - {type: SectorRadar, sectors: 7,\n"
+    ">>>>>>> REPLACE\n";
+
+const std::string kMisses =
+    "NAME: sector9\nDESCRIPTION: more sectors\n"
+    "<<<<<<< SEARCH\n      sectors: 99\n=======\n      sectors: 9\n>>>>>>> REPLACE\n";
+
+const std::string kInvalid =
+    "NAME: negative\nDESCRIPTION: broken\n"
+    "<<<<<<< SEARCH\nsectors: 5\n=======\nsectors: -3\n>>>>>>> REPLACE\n";
+
+// every regular file under `dir` that contains `needle`.
+std::vector<fs::path> FilesContaining(const fs::path& dir, const std::string& needle) {
+  std::vector<fs::path> hits;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file() && ReadFile(e.path()).find(needle) != std::string::npos) {
+      hits.push_back(e.path());
+    }
+  }
+  return hits;
+}
+
+}  // namespace
+
+TEST_CASE("llm designer: a good diff is accepted and every call is saved", "[fast]") {
+  const fs::path run = Scratch("good");
+  LocalChatServer server;
+  Endpoint env(server.base_url());
+  const RunConfig config = Config();
+  std::string announcement;
+  std::unique_ptr<Designer> designer = MakeDesigner(config, &announcement);
+  CHECK(designer->kind() == "llm");
+  CHECK(announcement.find("designer: llm") == 0);
+  CHECK(announcement.find(kKey) == std::string::npos);
+
+  server.Push(Completion(kGood));
+  const DesignerInput parent = Parent(run);
+  const ProposalContext c = Context(run, config, parent, "g001_o0");
+  const Proposal p = designer->Propose(c);
+
+  CHECK(p.name == "sector7 monolith");
+  CHECK(p.rationale == "seven sectors resolve the bearing better");
+  const Validation v = ValidateDesignText(p.yaml, "design.yaml", Lookup);
+  REQUIRE(v.ok());
+  CHECK(v.design.name == "sector7 monolith");
+  CHECK(v.design.rationale.find("seven sectors") != std::string::npos);
+  CHECK(v.design.modes[0].sensors[0].numbers.at("sectors") == 7);
+
+  // the prompt: task card, the parent's metrics read from metrics.h5, inspiration, log.
+  const std::string prompt = ReadFile(c.proposal_dir / "call_1.prompt.md");
+  const std::string card = ReadFile(fs::path(TaskDir("point-to-disk")) / "task_card.md");
+  CHECK(prompt.find(card.substr(0, 200)) != std::string::npos);
+  CHECK(prompt.find("287.125") != std::string::npos);
+  CHECK(prompt.find("0.0731") != std::string::npos);
+  CHECK(prompt.find("36.55") != std::string::npos);
+  CHECK(prompt.find("Reference design 1: seven-sector reference") != std::string::npos);
+  CHECK(prompt.find("311.5") != std::string::npos);
+  CHECK(prompt.find("reached J 310 at R 0.05") != std::string::npos);
+  CHECK(prompt.find("J >= 300") != std::string::npos);
+  const auto messages = nlohmann::json::parse(ReadFile(c.proposal_dir / "call_1.messages.json"));
+  REQUIRE(messages.size() == 2);
+  CHECK(messages[0]["role"] == "system");
+  CHECK(ReadFile(c.proposal_dir / "call_1.reply.md") == kGood);
+  const auto meta = nlohmann::json::parse(ReadFile(c.proposal_dir / "call_1.json"));
+  CHECK(meta["model"] == "local-model");
+  CHECK(meta["prompt_tokens"] == 100);
+  CHECK(meta["completion_tokens"] == 50);
+  CHECK(meta["retry_round"] == 0);
+  CHECK(meta["accepted"] == true);
+  CHECK(meta["latency_s"].get<double>() > 0.0);
+  CHECK(ReadFile(c.proposal_dir / "diff.patch").find("+      - {type: SectorRadar, sectors: 7,") !=
+        std::string::npos);
+  const auto usage = nlohmann::json::parse(ReadFile(c.proposal_dir / "usage.json"));
+  CHECK(usage["total_tokens"] == 150);
+
+  // the key went over the wire and nowhere else.
+  REQUIRE(server.requests().size() == 1);
+  CHECK(server.requests()[0].headers.at("authorization") == std::string("Bearer ") + kKey);
+  CHECK(FilesContaining(run, kKey).empty());
+  fs::remove_all(run);
+}
+
+TEST_CASE("llm designer: a diff that does not apply is retried with the error", "[fast]") {
+  const fs::path run = Scratch("retry");
+  LocalChatServer server;
+  Endpoint env(server.base_url());
+  const RunConfig config = Config();
+  std::unique_ptr<Designer> designer = MakeDesigner(config, nullptr);
+  server.Push(Completion(kMisses));
+  server.Push(Completion(kGood));
+  const ProposalContext c = Context(run, config, Parent(run), "g001_o1");
+  const Proposal p = designer->Propose(c);
+  CHECK(p.name == "sector7 monolith");
+  CHECK(ValidateDesignText(p.yaml, "design.yaml", Lookup).ok());
+
+  // the second call carried the failed reply and the exact error.
+  const auto first = nlohmann::json::parse(ReadFile(c.proposal_dir / "call_1.json"));
+  CHECK(first["accepted"] == false);
+  const std::string error = first["error"];
+  CHECK(error.find("sectors: 99") != std::string::npos);
+  const auto second = nlohmann::json::parse(ReadFile(c.proposal_dir / "call_2.messages.json"));
+  REQUIRE(second.size() == 4);
+  CHECK(second[2]["role"] == "assistant");
+  CHECK(second[2]["content"] == kMisses);
+  CHECK(second[3]["content"].get<std::string>().find(error) != std::string::npos);
+  CHECK(nlohmann::json::parse(ReadFile(c.proposal_dir / "call_2.json"))["retry_round"] == 1);
+  CHECK(nlohmann::json::parse(ReadFile(c.proposal_dir / "usage.json"))["calls"] == 2);
+  CHECK(FilesContaining(run, kKey).empty());
+  fs::remove_all(run);
+}
+
+TEST_CASE("llm designer: a reply that fails twice leaves an invalid offspring", "[fast]") {
+  const fs::path run = Scratch("invalid");
+  LocalChatServer server;
+  Endpoint env(server.base_url());
+  const RunConfig config = Config();
+  std::unique_ptr<Designer> designer = MakeDesigner(config, nullptr);
+  server.Push(Completion(kMisses));
+  server.Push(Completion(kInvalid));
+  const ProposalContext c = Context(run, config, Parent(run), "g001_o2");
+  const Proposal p = designer->Propose(c);
+  CHECK(server.pending() == 0);
+  CHECK(server.requests().size() == 2);  // max_retries = 1: no third call
+  // the last candidate applied but does not validate: validation will say why.
+  CHECK(p.yaml.find("sectors: -3") != std::string::npos);
+  CHECK_FALSE(ValidateDesignText(p.yaml, "design.yaml", Lookup).ok());
+  CHECK(p.rationale.find("failed 2 time(s)") != std::string::npos);
+  CHECK(ReadFile(c.proposal_dir / "outcome.md").find("result: invalid") != std::string::npos);
+  CHECK(ReadFile(c.proposal_dir / "diff.patch").empty());
+  CHECK(FilesContaining(run, kKey).empty());
+  fs::remove_all(run);
+}
+
+TEST_CASE("llm designer: replies that never apply leave no design and say why", "[fast]") {
+  const fs::path run = Scratch("noapply");
+  LocalChatServer server;
+  Endpoint env(server.base_url());
+  const RunConfig config = Config();
+  std::unique_ptr<Designer> designer = MakeDesigner(config, nullptr);
+  server.Push(Completion(kMisses));
+  server.Push(Completion(kMisses));
+  const ProposalContext c = Context(run, config, Parent(run), "g001_o4");
+  const Proposal p = designer->Propose(c);
+  CHECK(p.yaml.empty());
+  CHECK(p.rationale.find("failed 2 time(s)") != std::string::npos);
+  CHECK(p.rationale.find("sectors: 99") != std::string::npos);
+  CHECK(p.rationale.find('\n') == std::string::npos);
+  CHECK(fs::exists(c.proposal_dir / "call_2.reply.md"));
+  fs::remove_all(run);
+}
+
+TEST_CASE("llm designer: endpoint failures stop the stage with a clear error", "[fast]") {
+  const fs::path run = Scratch("down");
+  LocalChatServer server;
+  Endpoint env(server.base_url());
+  ::setenv("LEMCA_LLM_MAX_RETRIES", "1", 1);
+  const RunConfig config = Config();
+  std::unique_ptr<Designer> designer = MakeDesigner(config, nullptr);
+  ::unsetenv("LEMCA_LLM_MAX_RETRIES");
+  server.Push(ErrorResponse(500, "server_error", "boom"));
+  server.Push(ErrorResponse(500, "server_error", "boom again"));
+  const ProposalContext c = Context(run, config, Parent(run), "g001_o3");
+  try {
+    designer->Propose(c);
+    FAIL("no error");
+  } catch (const Error& e) {
+    CHECK(std::string(e.what()).find("llm endpoint failed while proposing g001_o3") == 0);
+    CHECK(std::string(e.what()).find(kKey) == std::string::npos);
+  }
+  CHECK(ReadFile(c.proposal_dir / "outcome.md").find("endpoint error") != std::string::npos);
+  CHECK(FilesContaining(run, kKey).empty());
+  fs::remove_all(run);
+}
+
+TEST_CASE("llm designer: the design log is one compaction call, saved", "[fast]") {
+  const fs::path run = Scratch("summary");
+  LocalChatServer server;
+  Endpoint env(server.base_url());
+  const RunConfig config = Config();
+  std::unique_ptr<Designer> designer = MakeDesigner(config, nullptr);
+  const DesignerInput parent = Parent(run);
+  DesignResult r;
+  r.id = parent.id;
+  r.generation = 0;
+  r.status = "ok";
+  r.name = parent.design.name;
+  r.metrics = parent.metrics;
+  SummaryContext c;
+  c.task = &GetTaskInfo("point-to-disk");
+  c.config = &config;
+  c.generation = 0;
+  c.new_designs = {r};
+  c.archive = {r};
+  c.save_dir = run / "gen_000" / "summary";
+  server.Push(
+      Completion("<think>scratch</think>\n# Design log\n\n- five sectors: J 287 at R 0.073\n"));
+  const std::string log = designer->Summarize(c);
+  CHECK(log.find("- five sectors: J 287 at R 0.073") != std::string::npos);
+  CHECK(log.find("scratch") == std::string::npos);
+  const std::string prompt = ReadFile(c.save_dir / "call_1.prompt.md");
+  CHECK(prompt.find("sector5_sigma0.2") != std::string::npos);
+  CHECK(prompt.find("287.125") != std::string::npos);
+  CHECK(prompt.find("sigma_theta: 0.2") != std::string::npos);  // the design file itself
+  CHECK(fs::exists(c.save_dir / "call_1.json"));
+  CHECK(FilesContaining(run, kKey).empty());
+  fs::remove_all(run);
+}
+
+TEST_CASE("designer factory: offline without an endpoint, llm needs one", "[fast]") {
+  ::unsetenv("LEMCA_LLM_BASE_URL");
+  RunConfig config = Config();
+  config.designer = "auto";
+  std::string announcement;
+  CHECK(MakeDesigner(config, &announcement)->kind() == "offline");
+  CHECK(announcement == "designer: offline (no LEMCA_LLM_BASE_URL set)");
+  config.designer = "llm";
+  CHECK_THROWS_WITH(MakeDesigner(config, nullptr),
+                    Catch::Contains("designer: llm needs an OpenAI-compatible endpoint"));
+  {
+    Endpoint env("http://127.0.0.1:9/v1");
+    config.designer = "auto";
+    CHECK(MakeDesigner(config, &announcement)->kind() == "llm");
+    CHECK(announcement.find("key") != std::string::npos);
+    CHECK(announcement.find(kKey) == std::string::npos);
+  }
+}
+
+}  // namespace lemca::jobs

@@ -21,7 +21,8 @@ std::string ResolveDesignerKind(const RunConfig& config) {
   return config.designer;
 }
 
-std::unique_ptr<Designer> MakeDesigner(const RunConfig& config, std::string* announcement) {
+std::unique_ptr<Designer> MakeDesigner(const RunConfig& config, std::string* announcement,
+                                       const std::filesystem::path& run_dir) {
   const std::string kind = ResolveDesignerKind(config);
   if (kind == "offline") {
     if (announcement) {
@@ -30,7 +31,7 @@ std::unique_ptr<Designer> MakeDesigner(const RunConfig& config, std::string* ann
     }
     return std::make_unique<OfflineDesigner>();
   }
-  return MakeLlmDesigner(config, announcement);
+  return MakeLlmDesigner(config, announcement, run_dir);
 }
 
 }  // namespace lemca::jobs

@@ -75,8 +75,10 @@ class Designer {
 // The designer a run config asks for. `designer: auto` is the LLM designer when
 // LEMCA_LLM_BASE_URL is set, else the offline one; `designer: llm` without an endpoint is an
 // error. `announcement` gets the line to print at start ("designer: offline (no
-// LEMCA_LLM_BASE_URL set)").
-std::unique_ptr<Designer> MakeDesigner(const RunConfig& config, std::string* announcement);
+// LEMCA_LLM_BASE_URL set)"). With `run_dir`, an LLM designer's usage meter starts from what
+// the run's artifacts say was already spent (jobs/llm_usage.h), so its budget cap is the run's.
+std::unique_ptr<Designer> MakeDesigner(const RunConfig& config, std::string* announcement,
+                                       const std::filesystem::path& run_dir = {});
 
 // The kind MakeDesigner would pick ("offline" | "llm"), without building it.
 std::string ResolveDesignerKind(const RunConfig& config);

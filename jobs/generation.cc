@@ -9,6 +9,7 @@
 #include "jobs/designer.h"
 #include "jobs/executor.h"
 #include "jobs/file_lock.h"
+#include "jobs/llm_usage.h"
 #include "jobs/progress.h"
 #include "jobs/stage.h"
 #include "tasks/task_registry.h"
@@ -135,7 +136,7 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
   const int last = options.generation >= 0 ? options.generation : config.generations;
   const TaskInfo& task = GetTaskInfo(config.task);
   std::string announcement;
-  std::unique_ptr<Designer> designer = MakeDesigner(config, &announcement);
+  std::unique_ptr<Designer> designer = MakeDesigner(config, &announcement, tree.run());
 
   Progress progress(options.progress);
   progress.Note(announcement);
@@ -172,11 +173,25 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
     std::vector<Job> jobs =
         BuildJobs(base, plan, options.lemca_binary, executor->ThreadsPerJob(designs));
     const std::vector<std::string> errors = executor->Run(std::move(jobs));
+    // what the designer's calls cost, also when some job stopped (a budget stop says so).
+    const bool llm = designer->kind() == "llm";
+    WriteUsageTotals(tree, g, llm);
     if (!errors.empty()) {
       std::string msg = "generation " + std::to_string(g) + ": " + std::to_string(errors.size()) +
                         " job(s) did not finish:";
-      for (const auto& e : errors) msg += "\n  " + e;
-      msg += "\nrerun the same command to resume (finished work is kept)";
+      bool budget = false;
+      for (const auto& e : errors) {
+        msg += "\n  " + e;
+        budget = budget || e.find("llm usage budget reached") != std::string::npos;
+      }
+      if (budget) {
+        msg += "\nthe run's LLM usage budget is spent (" + DescribeUsage(RunUsage(tree)) +
+               ", see " + (tree.run() / "usage.json").string() +
+               "); raise LEMCA_LLM_BUDGET_TOKENS or LEMCA_LLM_BUDGET_USD and rerun the same "
+               "command to resume (finished work is kept)";
+      } else {
+        msg += "\nrerun the same command to resume (finished work is kept)";
+      }
       throw Error(msg);
     }
 

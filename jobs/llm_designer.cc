@@ -12,6 +12,7 @@
 #include "engine/llm/designer_prompts.h"
 #include "engine/llm/refine.h"
 #include "engine/llm/reply.h"
+#include "jobs/llm_usage.h"
 #include "tasks/task_registry.h"
 
 namespace lemca::jobs {
@@ -276,7 +277,8 @@ std::string LlmDesigner::Summarize(const SummaryContext& c) {
   return Scrub(log, config_.api_key);
 }
 
-std::unique_ptr<Designer> MakeLlmDesigner(const RunConfig& config, std::string* announcement) {
+std::unique_ptr<Designer> MakeLlmDesigner(const RunConfig& config, std::string* announcement,
+                                          const std::filesystem::path& run_dir) {
   const std::optional<LlmConfig> llm = LlmConfig::FromEnv();
   if (!llm) {
     throw Error(
@@ -288,8 +290,16 @@ std::unique_ptr<Designer> MakeLlmDesigner(const RunConfig& config, std::string* 
         "variant: single-chat is not supported by the LLM designer in this version; use "
         "ga+log, ga, refine-best+log or refine-latest+log");
   }
-  if (announcement) *announcement = "designer: llm (" + llm->Describe() + ")";
-  return std::make_unique<LlmDesigner>(*llm, LoadPromptDir(DefaultPromptDir()));
+  auto designer = std::make_unique<LlmDesigner>(*llm, LoadPromptDir(DefaultPromptDir()));
+  UsageTotals earlier;
+  std::error_code ec;
+  if (!run_dir.empty() && fs::is_directory(run_dir, ec)) earlier = RunUsage(RunTree(run_dir));
+  designer->SeedUsage(earlier);
+  if (announcement) {
+    *announcement = "designer: llm (" + llm->Describe() + ")";
+    if (earlier.calls > 0) *announcement += "; this run has used " + DescribeUsage(earlier);
+  }
+  return designer;
 }
 
 }  // namespace lemca::jobs

@@ -44,6 +44,9 @@ class LlmDesigner : public Designer {
   std::string Summarize(const SummaryContext& context) override;
 
   const UsageMeter& meter() const { return meter_; }
+  // Counts usage spent before this designer existed (earlier processes of the run) against
+  // the budget cap.
+  void SeedUsage(const UsageTotals& earlier) { meter_.Add(earlier); }
 
  private:
   // A client for one stage: the injected one, or a fresh curl client.
@@ -59,9 +62,11 @@ class LlmDesigner : public Designer {
 std::string TargetText(const RunConfig& config);
 
 // The LLM half of MakeDesigner: an LlmDesigner from LEMCA_LLM_* and the prompt folder
-// (DefaultPromptDir). Throws lemca::Error before any work when LEMCA_LLM_BASE_URL is unset,
-// a variable is malformed, or the variant is one this designer does not support.
-// `announcement` gets "designer: llm (<LlmConfig::Describe()>)".
-std::unique_ptr<Designer> MakeLlmDesigner(const RunConfig& config, std::string* announcement);
+// (DefaultPromptDir). Throws lemca::Error before any work when LEMCA_LLM_BASE_URL is unset
+// or a variable is malformed. With `run_dir`, the meter is seeded with RunUsage(run_dir).
+// `announcement` gets "designer: llm (<LlmConfig::Describe()>)", plus "; this run has used
+// <usage>" when the run already spent some.
+std::unique_ptr<Designer> MakeLlmDesigner(const RunConfig& config, std::string* announcement,
+                                          const std::filesystem::path& run_dir = {});
 
 }  // namespace lemca::jobs

@@ -15,6 +15,7 @@
 #include "jobs/designer.h"
 #include "jobs/file_lock.h"
 #include "jobs/generation.h"
+#include "jobs/llm_usage.h"
 #include "jobs/stage.h"
 #include "tasks/task_registry.h"
 
@@ -49,7 +50,7 @@ int RunStage(const StageArgs& a) {
   const jobs::Stage& stage = jobs::GetStage(a.name);
   std::unique_ptr<jobs::Designer> designer;
   if (stage.name() == "propose" || stage.name() == "summarize") {
-    designer = jobs::MakeDesigner(config, nullptr);
+    designer = jobs::MakeDesigner(config, nullptr, tree.run());
   }
   jobs::StageContext base;
   base.tree = tree;
@@ -74,18 +75,27 @@ int RunStage(const StageArgs& a) {
   } else if (!a.design.empty()) {
     throw Error("stage " + a.name + " is per generation; it takes no --design");
   }
-  for (const std::string& id : designs) {
-    jobs::StageContext ctx = base;
-    ctx.design = id;
-    const jobs::JobSpec spec = stage.Spec(ctx);
-    const jobs::FileLock lock(spec.record.parent_path() / "lock", spec.Label(),
-                              /*wait_s=*/30.0);
-    const jobs::JobRun run = jobs::RunJob(
-        &fs, spec, [&]() { return stage.Run(ctx); }, /*force=*/!a.if_stale);
-    std::cout << spec.Label() << ": " << (run.ran ? "" : "fresh, ")
-              << jobs::OutcomeName(run.record.outcome)
-              << (run.record.message.empty() ? "" : " (" + run.record.message + ")") << "\n";
+  // the generation's and the run's LLM usage are rewritten with what this stage spent, also
+  // when it stopped (an endpoint failure, the budget cap).
+  const bool llm = designer && designer->kind() == "llm";
+  try {
+    for (const std::string& id : designs) {
+      jobs::StageContext ctx = base;
+      ctx.design = id;
+      const jobs::JobSpec spec = stage.Spec(ctx);
+      const jobs::FileLock lock(spec.record.parent_path() / "lock", spec.Label(),
+                                /*wait_s=*/30.0);
+      const jobs::JobRun run = jobs::RunJob(
+          &fs, spec, [&]() { return stage.Run(ctx); }, /*force=*/!a.if_stale);
+      std::cout << spec.Label() << ": " << (run.ran ? "" : "fresh, ")
+                << jobs::OutcomeName(run.record.outcome)
+                << (run.record.message.empty() ? "" : " (" + run.record.message + ")") << "\n";
+    }
+  } catch (const Error&) {
+    if (llm) jobs::WriteUsageTotals(tree, a.gen, true);
+    throw;
   }
+  if (llm) jobs::WriteUsageTotals(tree, a.gen, true);
   return 0;
 }
 

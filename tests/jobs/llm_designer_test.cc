@@ -5,92 +5,19 @@
 // under proposal/, and the api key is nowhere on disk.
 #include "jobs/llm_designer.h"
 
-#include <stdlib.h>
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
-#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "engine/core/atomic_file.h"
-#include "engine/design/validate.h"
-#include "engine/io/artifacts.h"
 #include "engine/llm/local_chat_server.h"
-#include "jobs/designer.h"
-#include "tasks/task_registry.h"
+#include "tests/jobs/llm_fixtures.h"
 
 namespace lemca::jobs {
 namespace {
 
-namespace fs = std::filesystem;
+using namespace llm_testing;
 
-constexpr const char* kKey = "sk-lemca-test-9f3b7c21d0e4";
-
-const TaskInfo& Lookup(std::string_view n) { return GetTaskInfo(n); }
-
-fs::path Scratch(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("lemca_llmd_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// env for one test, undone at scope exit.
-struct Endpoint {
-  explicit Endpoint(const std::string& url) {
-    ::setenv("LEMCA_LLM_BASE_URL", url.c_str(), 1);
-    ::setenv("LEMCA_LLM_MODEL", "local-model", 1);
-    ::setenv("LEMCA_LLM_API_KEY", kKey, 1);
-    ::setenv("LEMCA_LLM_BACKOFF_BASE_S", "0.01", 1);
-    ::setenv("LEMCA_LLM_TIMEOUT_S", "20", 1);
-  }
-  ~Endpoint() {
-    for (const char* v : {"LEMCA_LLM_BASE_URL", "LEMCA_LLM_MODEL", "LEMCA_LLM_API_KEY",
-                          "LEMCA_LLM_BACKOFF_BASE_S", "LEMCA_LLM_TIMEOUT_S"}) {
-      ::unsetenv(v);
-    }
-  }
-};
-
-RunConfig Config() {
-  RunConfig c;
-  c.task = "point-to-disk";
-  c.cost_structure = "CostlyGPS";
-  c.target = 300;
-  c.designer = "llm";
-  return c;
-}
-
-// a parent from a seed with a metrics.h5 of distinctive numbers, read back like the stage does.
-DesignerInput Parent(const fs::path& run) {
-  DesignerInput in;
-  in.id = "d03";
-  in.generation = 0;
-  in.dir = run / "gen_000" / "designs" / "d03";
-  fs::create_directories(in.dir);
-  in.yaml = ReadFile(fs::path(TaskDir("point-to-disk")) / "seeds" / "sector5_sigma0.2.yaml");
-  WriteFileAtomic(in.dir / "design.yaml", in.yaml);
-  const Validation v = ValidateDesignText(in.yaml, "design.yaml", Lookup);
-  REQUIRE(v.ok());
-  in.design = v.design;
-  io::MetricsSummary m;
-  m.task = "point-to-disk";
-  m.cost_structure = "CostlyGPS";
-  m.J_mean = 287.125;
-  m.J_std = 41.5;
-  m.R_per_step_mean = 0.0731;
-  m.R_per_step_std = 0.0042;
-  m.R_per_episode_mean = 36.55;
-  m.episodes = 1000;
-  m.mode_names = {"monolith"};
-  m.mode_occupancy = {1.0};
-  io::WriteMetrics(in.dir / "metrics.h5", m);
-  in.metrics = ReadDesignMetrics(in.dir / "metrics.h5");
-  in.feasible = false;
-  return in;
-}
+DesignerInput Parent(const fs::path& run) { return WriteDesign(run, 0, "d03"); }
 
 ProposalContext Context(const fs::path& run, const RunConfig& config, const DesignerInput& parent,
                         const std::string& id) {
@@ -110,34 +37,6 @@ ProposalContext Context(const fs::path& run, const RunConfig& config, const Desi
   c.proposal_dir = run / "gen_001" / "designs" / id / "proposal";
   c.run_dir = run;
   return c;
-}
-
-const std::string kGood =
-    "NAME: sector7 monolith\n"
-    "DESCRIPTION: seven sectors resolve the bearing better\n"
-    "<<<<<<< SEARCH\n"
-    "      - {type: SectorRadar, sectors: 5,\n"
-    "=======\n"
-    "      - {type: SectorRadar, sectors: 7,\n"
-    ">>>>>>> REPLACE\n";
-
-const std::string kMisses =
-    "NAME: sector9\nDESCRIPTION: more sectors\n"
-    "<<<<<<< SEARCH\n      sectors: 99\n=======\n      sectors: 9\n>>>>>>> REPLACE\n";
-
-const std::string kInvalid =
-    "NAME: negative\nDESCRIPTION: broken\n"
-    "<<<<<<< SEARCH\nsectors: 5\n=======\nsectors: -3\n>>>>>>> REPLACE\n";
-
-// every regular file under `dir` that contains `needle`.
-std::vector<fs::path> FilesContaining(const fs::path& dir, const std::string& needle) {
-  std::vector<fs::path> hits;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.is_regular_file() && ReadFile(e.path()).find(needle) != std::string::npos) {
-      hits.push_back(e.path());
-    }
-  }
-  return hits;
 }
 
 }  // namespace

@@ -1,0 +1,38 @@
+// LLM usage of a run, summed from the usage.json files the LLM designer leaves: one per
+// proposal (gen_<g>/designs/<id>/proposal/usage.json) and one per design-log compaction
+// (gen_<g>/summary/usage.json). The totals are written as gen_<g>/usage.json and the run's
+// usage.json, and they seed the usage meter of every process that joins the run later, so
+// the run's hard budget cap counts what earlier processes spent.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "engine/llm/usage_meter.h"
+#include "jobs/tree.h"
+
+namespace lemca::jobs {
+
+// The totals of one usage.json ({calls, prompt_tokens, completion_tokens, total_tokens,
+// usd}); throws lemca::Error naming the file when it is not such an object.
+UsageTotals ReadUsage(const fs::path& usage_json);
+
+// The usage.json text of `totals` (2-space JSON, the fields above).
+std::string UsageJson(const UsageTotals& totals);
+
+// The sum over generation g's proposal/ and summary/ usage.json files; `files` gets how many.
+UsageTotals GenerationUsage(const RunTree& tree, int generation, int* files = nullptr);
+
+// The sum over every generation folder of the run (recomputed from the per-call files, not
+// from the written totals); `files` gets how many usage.json files were summed.
+UsageTotals RunUsage(const RunTree& tree, int* files = nullptr);
+
+// Writes gen_<g>/usage.json for generation g and the run's usage.json (every generation),
+// when some usage.json exists or `always`. A file whose text would not change is left
+// untouched (a rerun of a finished generation writes nothing).
+void WriteUsageTotals(const RunTree& tree, int generation, bool always = false);
+
+// "1234 tokens in 5 calls" (+ ", 0.0123 USD" when priced).
+std::string DescribeUsage(const UsageTotals& totals);
+
+}  // namespace lemca::jobs

@@ -25,7 +25,9 @@ struct GenerationArgs {
 const Registrar kGeneration(
     "generation", "run generation G of a run, first any missing earlier one", [](CLI::App* sub) {
       auto args = std::make_shared<GenerationArgs>();
-      sub->add_option("--run", args->run, "run folder, e.g. artifacts/default")->required();
+      sub->add_option("--run", args->run, "run folder, e.g. artifacts/default")
+          ->required()
+          ->transform(AbsoluteFolder);
       sub->add_option("--gen", args->gen,
                       "generation to reach (default: the config's generations)");
       sub->add_option("--config", args->config,

@@ -11,7 +11,9 @@ namespace {
 
 const Registrar kReport("report", "write the run's report (report/index.html)", [](CLI::App* sub) {
   auto run = std::make_shared<std::string>();
-  sub->add_option("DIR", *run, "run folder, e.g. artifacts/default")->required();
+  sub->add_option("DIR", *run, "run folder, e.g. artifacts/default")
+      ->required()
+      ->transform(AbsoluteFolder);
   return [run]() {
     std::cout << (jobs::WriteReport(*run) / "index.html").string() << "\n";
     return 0;

@@ -54,8 +54,9 @@ TEST_CASE("a smoke run writes the SPEC tree and reruns and single stages and the
   const fs::path run = dir / "run";
   const RunTree tree(run);
 
-  // generation 1 runs generation 0 first.
-  const RunResult first = Lemca(GenerationArgs(run, 1), dir / "first.log");
+  // generation 1 runs generation 0 first, named by a relative path (as make names it): the
+  // stages the driver spawns must fingerprint the same files as the driver.
+  const RunResult first = Lemca(GenerationArgs(fs::relative(run), 1), dir / "first.log");
   INFO(first.output);
   REQUIRE(first.rc == 0);
   CHECK(first.output.find("generation 1 of " + run.string()) != std::string::npos);

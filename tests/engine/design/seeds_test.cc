@@ -151,27 +151,9 @@ TEST_CASE("cli: lemca cost prints every mode's per-step cost in mode order", "[s
 }
 
 TEST_CASE("cli: the SPEC example prices its modes as SPEC §3 says", "[seeds][cli]") {
-  const fs::path dir = fs::temp_directory_path() / "lemca_design_cli_test";
-  fs::create_directories(dir);
-  const fs::path file = dir / "braking-two-mode.yaml";
-  std::ofstream(file) << R"(task: point-to-disk
-name: braking-two-mode
-rationale: |
-  Sense coarse sectors far out, switch sensing off inside the disk.
-modes:
-  approach:
-    sensors:
-      - {type: SectorRadar, sectors: 8, offset: 0.0, bands: [0.05, 0.2, 0.5],
-         sigma_theta: 0.0, sigma_r: 0.0, history: 1}
-  inside:
-    sensors: []
-transitions:
-  - {from: approach, to: inside, when: "r < 0.01"}
-  - {from: inside, to: approach, when: "r >= 0.01"}
-initial:
-  - {mode: inside, when: "r < 0.01"}
-  - {mode: approach}
-)";
+  // tasks/point-to-disk/examples/braking-two-mode.yaml is the SPEC §3 example, verbatim.
+  const fs::path file =
+      fs::path(LEMCA_SOURCE_DIR) / "tasks/point-to-disk/examples/braking-two-mode.yaml";
   const Run validate = Lemca("validate " + file.string());
   REQUIRE(validate.err.empty());
   REQUIRE(validate.out == file.string() + ": ok\n");

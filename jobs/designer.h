@@ -29,6 +29,10 @@ struct DesignerInput {
   std::filesystem::path dir;  // its folder in the artifacts tree
 };
 
+// Variant single-chat: how many earlier proposals of the run its conversation shows (the
+// newest ones; older turns are dropped so the prompt stays within a model's context).
+inline constexpr int kSingleChatTurns = 10;
+
 struct ProposalContext {
   const TaskInfo* task = nullptr;
   const RunConfig* config = nullptr;
@@ -41,6 +45,10 @@ struct ProposalContext {
   Rng* rng = nullptr;                  // Rng(seed, kProposeStream, generation, k)
   std::filesystem::path proposal_dir;  // designs/<id>/proposal/: save prompts, replies, diffs
   std::filesystem::path run_dir;
+  // Variant single-chat: the run's earlier offspring, oldest first (at most kSingleChatTurns),
+  // with what is known of each; those of this generation are "pending" (not evaluated when
+  // this one is proposed, whatever order the stages ran in).
+  std::vector<DesignResult> chat_history;
 };
 
 struct Proposal {

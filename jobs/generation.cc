@@ -50,8 +50,14 @@ std::vector<Job> BuildJobs(const StageContext& base, const GenerationPlan& plan,
     return static_cast<int>(jobs.size()) - 1;
   };
   std::vector<int> evaluations;
+  // single-chat: offspring k is proposed after k-1 (its conversation holds k-1's exchange).
+  const bool chain = base.config->variant == "single-chat";
+  int previous_propose = -1;
   for (const PlanEntry& e : plan.designs) {
-    int prev = add(GetStage("propose"), e.id, {});
+    std::vector<int> propose_deps;
+    if (chain && previous_propose >= 0) propose_deps.push_back(previous_propose);
+    int prev = add(GetStage("propose"), e.id, propose_deps);
+    previous_propose = prev;
     prev = add(GetStage("validate"), e.id, {prev});
     prev = add(GetStage("synthesize"), e.id, {prev});
     evaluations.push_back(add(GetStage("evaluate"), e.id, {prev}));

@@ -13,6 +13,7 @@
 #include "engine/llm/refine.h"
 #include "engine/llm/reply.h"
 #include "jobs/llm_usage.h"
+#include "jobs/stage.h"
 #include "tasks/task_registry.h"
 
 namespace lemca::jobs {
@@ -133,6 +134,56 @@ std::string WithNameAndRationale(const ProposalResult& r, const TaskInfo* task) 
   return SaveDesign(d, task);
 }
 
+// how a single-chat conversation reports an earlier offspring.
+std::string StatusText(const DesignResult& r) {
+  if (r.status == "ok") return "evaluated";
+  if (r.status == "invalid") return "invalid, so it was not trained: " + r.reason;
+  if (r.status == "failed") return "training or evaluation failed: " + r.reason;
+  return "not evaluated yet (proposed earlier in this generation; its result comes later)";
+}
+
+size_t TurnChars(const ChatTurn& t) {
+  return t.user.size() + t.reply.size() + t.design.metrics.size() + t.status.size();
+}
+
+// single-chat: the earlier exchanges of the run (exchange.json of each offspring in
+// context.chat_history), with what came of them; the oldest dropped past kSingleChatMaxChars.
+std::vector<ChatTurn> ChatHistory(const ProposalContext& c) {
+  const RunTree tree(c.run_dir);
+  std::vector<ChatTurn> turns;
+  for (const DesignResult& r : c.chat_history) {
+    const fs::path file = tree.design(r.generation, r.id) / "proposal" / "exchange.json";
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) continue;  // not proposed by the LLM designer
+    json j;
+    try {
+      j = json::parse(ReadFile(file));
+    } catch (const json::exception& e) {
+      throw Error(file.string() + ": not an exchange record (" + e.what() + ")");
+    }
+    if (!j.is_object() || !j.contains("user") || !j["user"].is_string() || !j.contains("reply") ||
+        !j["reply"].is_string()) {
+      throw Error(file.string() + ": an exchange record needs string fields 'user' and 'reply'");
+    }
+    ChatTurn t;
+    t.user = j["user"].get<std::string>();
+    t.reply = j["reply"].get<std::string>();
+    t.design.id = r.id;
+    t.design.name = r.name;
+    if (r.metrics)
+      t.design.metrics = MetricsText(*r.metrics, Feasible(ToCandidate(r), c.config->target));
+    t.status = StatusText(r);
+    turns.push_back(std::move(t));
+  }
+  size_t total = 0;
+  for (const ChatTurn& t : turns) total += TurnChars(t);
+  while (turns.size() > 1 && total > kSingleChatMaxChars) {
+    total -= TurnChars(turns.front());
+    turns.erase(turns.begin());
+  }
+  return turns;
+}
+
 }  // namespace
 
 std::string TargetText(const RunConfig& config) { return "J >= " + Num(config.target); }
@@ -162,19 +213,36 @@ LlmClient* LlmDesigner::ClientFor(std::unique_ptr<LlmClient>* owned) const {
 Proposal LlmDesigner::Propose(const ProposalContext& c) {
   LEMCA_CHECK(c.task != nullptr && c.config != nullptr,
               "LlmDesigner::Propose needs a task and config");
-  ProposalInputs in;
-  in.task = BriefOf(*c.task, *c.config);
-  in.explore = c.objective == "explore";
-  in.parent = PromptOf(c.parent);
-  for (const DesignerInput& insp : c.inspirations) in.inspirations.push_back(PromptOf(insp));
-  in.design_log = c.design_log;
+  // the conversation: system + user (parent, inspirations, log), or for single-chat the
+  // run's earlier exchanges and results before this proposal's own user turn.
+  const PromptDesign parent = PromptOf(c.parent);
+  std::vector<ChatMessage> messages;
+  std::string own_turn;  // this proposal's user turn, for later single-chat conversations
+  if (c.config->variant == "single-chat") {
+    ChatInputs in;
+    in.task = BriefOf(*c.task, *c.config);
+    in.explore = c.objective == "explore";
+    in.history = ChatHistory(c);
+    in.parent = parent;
+    messages = BuildChatMessages(prompts_, in);
+    own_turn = BuildChatUserTurn(prompts_, parent);
+  } else {
+    ProposalInputs in;
+    in.task = BriefOf(*c.task, *c.config);
+    in.explore = c.objective == "explore";
+    in.parent = parent;
+    for (const DesignerInput& insp : c.inspirations) in.inspirations.push_back(PromptOf(insp));
+    in.design_log = c.design_log;
+    messages = BuildProposalMessages(prompts_, in);
+    own_turn = messages.back().content;
+  }
 
   std::unique_ptr<LlmClient> owned;
   MeteredLlmClient llm(ClientFor(&owned), &meter_);
   const std::string task = c.config->task;
-  const RefineOutcome out = RefineDesign(
-      &llm, prompts_, in, [&](const std::string& yaml) { ValidateFor(yaml, task); },
-      c.config->ga.validation_retries);
+  const RefineOutcome out = RefineConversation(
+      &llm, prompts_, std::move(messages), c.parent.yaml,
+      [&](const std::string& yaml) { ValidateFor(yaml, task); }, c.config->ga.validation_retries);
 
   // every call, then what came of them.
   std::filesystem::create_directories(c.proposal_dir);
@@ -225,6 +293,14 @@ Proposal LlmDesigner::Propose(const ProposalContext& c) {
   }
   WriteFileAtomic(c.proposal_dir / "diff.patch",
                   Scrub(out.result ? out.result->diff_text : std::string(), config_.api_key));
+  if (!out.attempts.empty()) {
+    const json exchange = {{"offspring", c.offspring_id},
+                           {"user", own_turn},
+                           {"reply", out.attempts.back().reply.content},
+                           {"accepted", out.result.has_value()}};
+    WriteFileAtomic(c.proposal_dir / "exchange.json",
+                    Scrub(exchange.dump(2) + "\n", config_.api_key));
+  }
   WriteFileAtomic(c.proposal_dir / "outcome.md", Scrub(outcome, config_.api_key));
   return p;
 }
@@ -285,12 +361,12 @@ std::unique_ptr<Designer> MakeLlmDesigner(const RunConfig& config, std::string* 
         "designer: llm needs an OpenAI-compatible endpoint in LEMCA_LLM_BASE_URL (and "
         "LEMCA_LLM_MODEL); set them, or use designer: offline or auto in the run config");
   }
+  PromptSet prompts = LoadPromptDir(DefaultPromptDir());
   if (config.variant == "single-chat") {
-    throw Error(
-        "variant: single-chat is not supported by the LLM designer in this version; use "
-        "ga+log, ga, refine-best+log or refine-latest+log");
+    prompts.Get("chat_user");  // the variant's templates, checked before any work
+    prompts.Get("chat_result");
   }
-  auto designer = std::make_unique<LlmDesigner>(*llm, LoadPromptDir(DefaultPromptDir()));
+  auto designer = std::make_unique<LlmDesigner>(*llm, std::move(prompts));
   UsageTotals earlier;
   std::error_code ec;
   if (!run_dir.empty() && fs::is_directory(run_dir, ec)) earlier = RunUsage(RunTree(run_dir));

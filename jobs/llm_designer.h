@@ -6,6 +6,7 @@
 // the api key is never written.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -17,6 +18,10 @@
 #include "jobs/designer.h"
 
 namespace lemca::jobs {
+
+// Variant single-chat: the conversation keeps at most this many characters of earlier
+// exchanges (about 50k tokens); the oldest go first, the newest always stays.
+inline constexpr size_t kSingleChatMaxChars = 200000;
 
 class LlmDesigner : public Designer {
  public:
@@ -32,8 +37,11 @@ class LlmDesigner : public Designer {
 
   // Writes to proposal/: call_<n>.messages.json and call_<n>.prompt.md (what was sent),
   // call_<n>.reply.md (what came back), call_<n>.json (retry round, tokens, latency, model,
-  // finish reason, error), diff.patch (the accepted edit), outcome.md and usage.json.
-  // A reply that fails twice gives a Proposal whose yaml is the last rejected candidate (or
+  // finish reason, error), diff.patch (the accepted edit), outcome.md, usage.json and
+  // exchange.json (this proposal's own user turn and its accepted or last reply: what a later
+  // single-chat conversation replays). Variant single-chat: the conversation is rebuilt from
+  // the exchange.json files of context.chat_history (BuildChatMessages). A reply that fails twice
+  // gives a Proposal whose yaml is the last rejected candidate (or
   // "" when none applied) and whose rationale says why: validation then records it invalid.
   // Throws lemca::Error when the endpoint fails or the usage budget is reached (the attempts
   // made are saved first): the stage stops cleanly and a rerun resumes it.

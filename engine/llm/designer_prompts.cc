@@ -63,6 +63,33 @@ std::vector<ChatMessage> BuildProposalMessages(const PromptSet& prompts, const P
   return {{"system", system}, {"user", user}};
 }
 
+std::string BuildChatUserTurn(const PromptSet& prompts, const PromptDesign& parent) {
+  return prompts.Render("chat_user", DesignVars(parent));
+}
+
+std::vector<ChatMessage> BuildChatMessages(const PromptSet& prompts, const ChatInputs& in) {
+  std::map<std::string, std::string> vars = TaskVars(in.task);
+  vars["objective"] = text::TrimRight(prompts.Render(in.explore ? "explore" : "improve", vars));
+  std::vector<ChatMessage> messages = {{"system", prompts.Render("system", vars)}};
+  // a user turn, merged into the previous one when that is a user turn too.
+  auto user = [&](const std::string& content) {
+    if (messages.back().role == "user") {
+      messages.back().content = text::TrimRight(messages.back().content) + "\n\n" + content;
+    } else {
+      messages.push_back({"user", content});
+    }
+  };
+  for (const ChatTurn& turn : in.history) {
+    user(turn.user);
+    messages.push_back({"assistant", turn.reply});
+    std::map<std::string, std::string> v = DesignVars(turn.design);
+    v["status"] = OrNone(turn.status, "(unknown)");
+    user(text::TrimRight(prompts.Render("chat_result", v)));
+  }
+  user(BuildChatUserTurn(prompts, in.parent));
+  return messages;
+}
+
 void AppendRetry(const PromptSet& prompts, const std::string& failed_reply,
                  const std::string& error, std::vector<ChatMessage>* messages) {
   messages->push_back({"assistant", failed_reply});

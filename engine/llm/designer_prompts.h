@@ -45,6 +45,21 @@ struct ProposalInputs {
   std::string design_log;                  // "" before the first compaction
 };
 
+// One earlier proposal of a single-chat conversation (the paper's single-chat ablation).
+struct ChatTurn {
+  std::string user;     // its own user turn, as BuildChatUserTurn made it
+  std::string reply;    // its accepted reply (or the last one when none was accepted)
+  PromptDesign design;  // the design it made: id, name and metrics ("" when not evaluated)
+  std::string status;   // e.g. "evaluated", "invalid: <reason>", "not evaluated yet"
+};
+
+struct ChatInputs {
+  TaskBrief task;
+  bool explore = false;
+  std::vector<ChatTurn> history;  // oldest first
+  PromptDesign parent;            // the design to edit now
+};
+
 struct CompactInputs {
   TaskBrief task;
   int generation = 0;                     // the generation whose designs are new
@@ -58,6 +73,15 @@ std::string FormatMetrics(const std::vector<std::pair<std::string, double>>& met
 // [system, user] for one proposal (system.md with improve.md or explore.md as its
 // objective; user.md with inspiration.md per inspiration).
 std::vector<ChatMessage> BuildProposalMessages(const PromptSet& prompts, const ProposalInputs& in);
+
+// The user turn of a single-chat proposal: chat_user.md with the parent.
+std::string BuildChatUserTurn(const PromptSet& prompts, const PromptDesign& parent);
+
+// One growing conversation: system.md once; per earlier proposal its user turn and reply,
+// then chat_result.md with what came of it; then this proposal's user turn. A result and
+// the next user turn are sent as one user message, so roles alternate (some chat templates
+// of local servers reject two user messages in a row).
+std::vector<ChatMessage> BuildChatMessages(const PromptSet& prompts, const ChatInputs& in);
 
 // Appends the failed reply (as the assistant) and validation.md with the exact error.
 void AppendRetry(const PromptSet& prompts, const std::string& failed_reply,

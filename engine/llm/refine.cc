@@ -4,8 +4,14 @@ namespace lemca {
 
 RefineOutcome RefineDesign(LlmClient* llm, const PromptSet& prompts, const ProposalInputs& inputs,
                            const DesignValidator& validate, int max_retries) {
+  return RefineConversation(llm, prompts, BuildProposalMessages(prompts, inputs),
+                            inputs.parent.yaml, validate, max_retries);
+}
+
+RefineOutcome RefineConversation(LlmClient* llm, const PromptSet& prompts,
+                                 std::vector<ChatMessage> messages, const std::string& parent_yaml,
+                                 const DesignValidator& validate, int max_retries) {
   RefineOutcome out;
-  std::vector<ChatMessage> messages = BuildProposalMessages(prompts, inputs);
   for (int attempt = 0; attempt <= max_retries; ++attempt) {
     RefineAttempt a;
     a.messages = messages;
@@ -27,7 +33,7 @@ RefineOutcome RefineDesign(LlmClient* llm, const PromptSet& prompts, const Propo
             "the reply was cut off at the output token limit (finish_reason: length); answer "
             "with fewer and smaller SEARCH/REPLACE blocks");
       }
-      ProposalResult result = ApplyReply(inputs.parent.yaml, a.reply.content);
+      ProposalResult result = ApplyReply(parent_yaml, a.reply.content);
       if (validate) validate(result.new_yaml);
       out.attempts.push_back(std::move(a));
       out.result = std::move(result);

@@ -39,4 +39,10 @@ using DesignValidator = std::function<void(const std::string& yaml)>;
 RefineOutcome RefineDesign(LlmClient* llm, const PromptSet& prompts, const ProposalInputs& inputs,
                            const DesignValidator& validate, int max_retries = 1);
 
+// The same loop from a conversation the caller built (e.g. BuildChatMessages), whose
+// replies edit `parent_yaml`.
+RefineOutcome RefineConversation(LlmClient* llm, const PromptSet& prompts,
+                                 std::vector<ChatMessage> messages, const std::string& parent_yaml,
+                                 const DesignValidator& validate, int max_retries = 1);
+
 }  // namespace lemca

@@ -30,6 +30,32 @@ DesignerInput InputOf(const StageContext& c, const Candidate& cand) {
   return in;
 }
 
+// single-chat: the earlier offspring the conversation of c.design shows, oldest first, in
+// (generation, plan order): every offspring of generations 1..g-1 and those planned before
+// c.design in g, the last kSingleChatTurns of them.
+std::vector<std::pair<int, PlanEntry>> ChatWindow(const StageContext& c) {
+  std::vector<std::pair<int, PlanEntry>> window;
+  for (int g = 1; g <= c.generation; ++g) {
+    if (g < c.generation && !c.fs->IsFile(c.tree.plan(g))) continue;
+    for (const PlanEntry& e : LoadPlan(*c.fs, c.tree, g).designs) {
+      if (g == c.generation && e.id == c.design) break;
+      if (e.objective != "seed") window.emplace_back(g, e);
+    }
+  }
+  if (window.size() > static_cast<size_t>(kSingleChatTurns)) {
+    window.erase(window.begin(), window.end() - kSingleChatTurns);
+  }
+  return window;
+}
+
+// what a single-chat prompt shows of an earlier offspring, as fingerprint text.
+std::string ResultDigest(const FileSystem& fs, const RunTree& tree, const PlanEntry& e, int g) {
+  const DesignResult r = LoadDesignResult(fs, tree, e, g);
+  std::string text = r.status + "\n" + r.reason + "\n";
+  if (r.metrics) text += MetricsDigest(tree.design(g, e.id) / "metrics.h5");
+  return text;
+}
+
 class Propose : public Stage {
  public:
   std::string_view name() const override { return "propose"; }
@@ -58,6 +84,28 @@ class Propose : public Stage {
       s.digested.push_back(stage_util::MetricsInput(DesignDirOf(c.tree, cand) / "metrics.h5"));
     }
     if (c.config->uses_log()) s.inputs.push_back(c.tree.design_log(c.generation - 1));
+    if (c.config->variant == "single-chat") {
+      // the conversation: each earlier offspring's exchange and design file, the results of
+      // earlier generations; the previous offspring of this generation is proposed first.
+      for (const auto& [g, entry] : ChatWindow(c)) {
+        const fs::path d = c.tree.design(g, entry.id);
+        s.inputs.push_back(d / "proposal" / "exchange.json");
+        s.inputs.push_back(d / "design.yaml");
+        if (g < c.generation) {
+          s.digested.push_back(
+              {d / "validation.txt", [fs = c.fs, tree = c.tree, e = entry, g = g](const fs::path&) {
+                 return ResultDigest(*fs, tree, e, g);
+               }});
+        }
+      }
+      const auto& planned = LoadPlan(*c.fs, c.tree, c.generation).designs;
+      for (size_t k = 1; k < planned.size(); ++k) {
+        if (planned[k].id == c.design) {
+          s.upstream.push_back(
+              RunTree::Record(c.tree.design(c.generation, planned[k - 1].id), "propose"));
+        }
+      }
+    }
     s.config = {{"designer", c.designer ? std::string(c.designer->kind()) : "?"},
                 {"designer.fingerprint", c.designer ? c.designer->Fingerprint() : "?"},
                 {"cost_structure", c.config->cost_structure},
@@ -91,6 +139,17 @@ class Propose : public Stage {
     pc.rng = &rng;
     pc.proposal_dir = dir / "proposal";
     pc.run_dir = c.tree.run();
+    if (c.config->variant == "single-chat") {
+      for (const auto& [g, entry] : ChatWindow(c)) {
+        DesignResult r = LoadDesignResult(*c.fs, c.tree, entry, g);
+        if (g == c.generation) {
+          r.status = "pending";
+          r.reason.clear();
+          r.metrics.reset();
+        }
+        pc.chat_history.push_back(std::move(r));
+      }
+    }
     c.fs->MakeDirs(pc.proposal_dir);
     const Proposal p = c.designer->Propose(pc);
     // an empty proposal still leaves a design file: validation then records why.

@@ -41,8 +41,8 @@ std::string Log(int g) {
          ": renaming a mode changes nothing\n";
 }
 
-// the smoke config with the LLM designer and three offspring.
-fs::path LlmSmokeConfig(const fs::path& dir) {
+// the smoke config with the LLM designer and three offspring (or the given variant, two).
+fs::path LlmSmokeConfig(const fs::path& dir, const std::string& variant = "") {
   std::string text = Slurp(SmokeConfig());
   auto replace = [&](const std::string& from, const std::string& to) {
     const size_t at = text.find(from);
@@ -50,7 +50,11 @@ fs::path LlmSmokeConfig(const fs::path& dir) {
     text.replace(at, from.size(), to);
   };
   replace("designer: offline", "designer: llm");
-  replace("offspring: 2", "offspring: 3");
+  if (variant.empty()) {
+    replace("offspring: 2", "offspring: 3");
+  } else {
+    replace("variant: ga+log", "variant: " + variant);
+  }
   const fs::path file = dir / "llm_smoke.yaml";
   WriteFileAtomic(file, text);
   return file;
@@ -146,6 +150,53 @@ TEST_CASE("llm generation: a smoke generation with the llm designer saves every 
   }
   CHECK(llm_testing::FilesContaining(run, key).empty());
   CHECK(result.output.find(key) == std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("llm generation: single-chat proposes the offspring in one conversation", "[e2e]") {
+  REQUIRE(fs::exists(LemcaBinary()));
+  const fs::path dir = ScratchDir("llm_single_chat_generation");
+  const fs::path run = dir / "run";
+  const RunTree tree(run);
+  LocalChatServer server;
+  llm_testing::Endpoint env(server.base_url());
+  const std::string cruise =
+      "NAME: cruise\nDESCRIPTION: another name\n"
+      "<<<<<<< SEARCH\nmodes:\n  monolith:\n=======\nmodes:\n  cruise:\n>>>>>>> REPLACE\n"
+      "<<<<<<< SEARCH\n  - {mode: monolith}\n=======\n  - {mode: cruise}\n>>>>>>> REPLACE\n";
+  server.Push(Completion(Log(0)));
+  server.Push(Completion(kRename));
+  server.Push(Completion(cruise));
+  server.Push(Completion(Log(1)));
+  const RunResult result =
+      Lemca({"generation", "--run", run.string(), "--gen", "1", "--config",
+             LlmSmokeConfig(dir, "single-chat").string(), "--quiet", "--no-report"},
+            dir / "generation.log");
+  INFO(result.output);
+  REQUIRE(result.rc == 0);
+  REQUIRE(server.requests().size() == 4);
+
+  // the second offspring's request holds the first one's turn, reply and pending result.
+  const json first = json::parse(server.requests()[1].body)["messages"];
+  const json second = json::parse(server.requests()[2].body)["messages"];
+  REQUIRE(first.size() == 2);
+  REQUIRE(second.size() == 4);
+  CHECK(second[1] == first[1]);
+  CHECK(second[2]["role"] == "assistant");
+  CHECK(second[2]["content"] == kRename);
+  CHECK(second[3]["content"].get<std::string>().find("not evaluated yet") != std::string::npos);
+  CHECK(Slurp(tree.design(1, "g001_o1") / "proposal" / "call_1.prompt.md").find(kRename) !=
+        std::string::npos);
+  CHECK(Slurp(tree.design(1, "g001_o1") / "design.yaml").find("  cruise:") != std::string::npos);
+  CHECK(Json(run / "usage.json")["calls"] == 4);
+
+  // a rerun of the finished generation asks the LLM nothing.
+  const RunResult again =
+      Lemca({"generation", "--run", run.string(), "--gen", "1", "--quiet", "--no-report"},
+            dir / "again.log");
+  INFO(again.output);
+  CHECK(again.rc == 0);
+  CHECK(server.requests().size() == 4);
   fs::remove_all(dir);
 }
 

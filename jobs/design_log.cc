@@ -6,6 +6,7 @@
 
 #include "jobs/offline_designer.h"
 #include "jobs/selection.h"
+#include "jobs/stage.h"
 
 namespace lemca::jobs {
 namespace {
@@ -14,16 +15,6 @@ std::string Num(double v, int digits = 4) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
   return buf;
-}
-
-Candidate AsCandidate(const DesignResult& r) {
-  Candidate c;
-  c.id = r.id;
-  c.generation = r.generation;
-  c.J = r.metrics->J_mean;
-  c.R = r.metrics->R_per_step;
-  c.success_rate = r.metrics->success_rate;
-  return c;
 }
 
 std::string Describe(const DesignResult& r) {
@@ -40,11 +31,11 @@ std::string DeterministicDesignLog(const SummaryContext& c) {
     if (r.status == "ok" && r.metrics) evaluated.push_back(&r);
   }
   auto ranks_before = [&](const DesignResult* a, const DesignResult* b) {
-    return RanksBefore(AsCandidate(*a), AsCandidate(*b), target);
+    return RanksBefore(ToCandidate(*a), ToCandidate(*b), target);
   };
   std::sort(evaluated.begin(), evaluated.end(), ranks_before);
   int feasible = 0;
-  for (const auto* r : evaluated) feasible += Feasible(AsCandidate(*r), target);
+  for (const auto* r : evaluated) feasible += Feasible(ToCandidate(*r), target);
 
   std::string log = "# Design log after generation " + std::to_string(c.generation) + "\n\n";
   log += "Task " + c.config->task + ", cost structure " + c.config->cost_structure +
@@ -115,7 +106,7 @@ std::string DeterministicDesignLog(const SummaryContext& c) {
     if (r.status == "ok" && r.metrics && parent != by_key.end() && parent->second->metrics) {
       const auto& pm = *parent->second->metrics;
       verdict =
-          (RanksBefore(AsCandidate(r), AsCandidate(*parent->second), target) ? "better" : "worse") +
+          (RanksBefore(ToCandidate(r), ToCandidate(*parent->second), target) ? "better" : "worse") +
           std::string(" (dJ ") + Num(r.metrics->J_mean - pm.J_mean, 3) + ", dR " +
           Num(r.metrics->R_per_step - pm.R_per_step, 3) + ")";
     }
@@ -133,7 +124,7 @@ std::string DeterministicDesignLog(const SummaryContext& c) {
     auto parent = by_key.find({r.parent_generation, r.parent});
     const bool better = r.status == "ok" && r.metrics && parent != by_key.end() &&
                         parent->second->metrics &&
-                        RanksBefore(AsCandidate(r), AsCandidate(*parent->second), target);
+                        RanksBefore(ToCandidate(r), ToCandidate(*parent->second), target);
     for (const auto& op : ops) {
       ++stats[op].first;
       stats[op].second += better;

@@ -3,11 +3,11 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
-#include <ctime>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 
 #include "engine/core/check.h"
+#include "engine/core/clock.h"
 
 namespace lemca::jobs {
 namespace {
@@ -26,15 +26,6 @@ std::string Hex(uint64_t v) {
   std::string out(16, '0');
   for (int i = 15; i >= 0; --i, v >>= 4) out[i] = kDigits[v & 15];
   return out;
-}
-
-std::string UtcNow() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 Outcome ParseOutcome(const std::string& name) {

@@ -167,9 +167,6 @@ class File : public Group {
   using Group::Group;
 };
 
-// The current time as ISO 8601 UTC ("2026-12-13T10:04:05Z").
-std::string UtcNow();
-
 // Formats a shape as "(500, 2)".
 std::string DimsString(const Dims& dims);
 

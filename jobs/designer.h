@@ -49,6 +49,9 @@ struct ProposalContext {
   // with what is known of each; those of this generation are "pending" (not evaluated when
   // this one is proposed, whatever order the stages ran in).
   std::vector<DesignResult> chat_history;
+  // Every design of the earlier generations (filled when the designer UsesArchive()): an
+  // offspring that repeats one of them would only retrain a known controller.
+  std::vector<DesignerInput> archive;  // id, generation, yaml, design (no metrics)
 };
 
 struct Proposal {
@@ -74,6 +77,9 @@ class Designer {
   // Text that changes whenever the designer would answer differently (prompt templates'
   // hash, model name); part of the propose and summarize fingerprints.
   virtual std::string Fingerprint() const = 0;
+  // Whether Propose reads ProposalContext::archive (the propose job then depends on every
+  // earlier design file).
+  virtual bool UsesArchive() const { return false; }
   // A new design. The proposal folder holds what the designer did (prompt, reply, diff).
   virtual Proposal Propose(const ProposalContext& context) = 0;
   // The new design log (markdown) after a generation.

@@ -13,6 +13,13 @@
 
 namespace lemca::jobs {
 
+bool SameController(const Design& a, const Design& b) {
+  Design x = a;
+  x.name = b.name;
+  x.rationale = b.rationale;
+  return SameDesign(x, b);
+}
+
 std::vector<std::string> OperatorsOf(const std::string& rationale) {
   std::vector<std::string> ops;
   std::istringstream in(rationale);
@@ -87,10 +94,16 @@ Proposal OfflineDesigner::Propose(const ProposalContext& c) {
       log += "  rejected: invalid: " + v.Message() + "\n";
       continue;
     }
-    bool copy = SameDesign(v.design, c.parent.design);
-    for (const DesignerInput& insp : c.inspirations) copy |= SameDesign(v.design, insp.design);
+    const DesignerInput* copy = SameController(v.design, c.parent.design) ? &c.parent : nullptr;
+    for (const DesignerInput& known : c.inspirations) {
+      if (!copy && SameController(v.design, known.design)) copy = &known;
+    }
+    for (const DesignerInput& known : c.archive) {
+      if (!copy && SameController(v.design, known.design)) copy = &known;
+    }
     if (copy) {
-      log += "  rejected: same as the parent or an inspiration\n";
+      log += "  rejected: the same controller as " + copy->id + " (gen " +
+             std::to_string(copy->generation) + ")\n";
       continue;
     }
     log += "  accepted\n";

@@ -2,8 +2,9 @@
 // the no-LLM ablation. A proposal applies one or two typed mutations (two or three when
 // exploring) to the parent, directed by the parent's standing: cheaper sensing when it meets
 // the target, richer when it does not, either when exploring. Every candidate is validated;
-// an invalid one or a copy of the parent is redrawn (up to kMaxAttempts). The design log is
-// the deterministic summary of design_log.h.
+// an invalid one, or one that repeats the parent, an inspiration or any design of the archive
+// (the same controller, whatever its name and rationale), is redrawn (up to kMaxAttempts). The
+// design log is the deterministic summary of design_log.h.
 #pragma once
 
 #include <string>
@@ -13,12 +14,16 @@
 
 namespace lemca::jobs {
 
+// Equal but for the name and rationale (people's text): the same controller to train.
+bool SameController(const Design& a, const Design& b);
+
 class OfflineDesigner : public Designer {
  public:
   static constexpr int kMaxAttempts = 24;
 
   std::string_view kind() const override { return "offline"; }
-  std::string Fingerprint() const override { return "offline-designer-v1"; }
+  std::string Fingerprint() const override { return "offline-designer-v2"; }
+  bool UsesArchive() const override { return true; }
   // Writes proposal/operators.md (every attempt and why a rejected one failed) and
   // proposal/diff.patch (parent -> offspring).
   Proposal Propose(const ProposalContext& context) override;

@@ -56,6 +56,17 @@ std::string ResultDigest(const FileSystem& fs, const RunTree& tree, const PlanEn
   return text;
 }
 
+// the design files of every generation before this one, in plan order.
+std::vector<std::pair<int, std::string>> ArchiveEntries(const StageContext& c) {
+  std::vector<std::pair<int, std::string>> out;
+  for (int g = 0; g < c.generation; ++g) {
+    for (const PlanEntry& e : LoadPlan(*c.fs, c.tree, g).designs) out.emplace_back(g, e.id);
+  }
+  return out;
+}
+
+bool WantsArchive(const StageContext& c) { return c.designer && c.designer->UsesArchive(); }
+
 class Propose : public Stage {
  public:
   std::string_view name() const override { return "propose"; }
@@ -106,6 +117,11 @@ class Propose : public Stage {
         }
       }
     }
+    if (WantsArchive(c)) {
+      for (const auto& [g, id] : ArchiveEntries(c)) {
+        s.inputs.push_back(c.tree.design(g, id) / "design.yaml");
+      }
+    }
     s.config = {{"designer", c.designer ? std::string(c.designer->kind()) : "?"},
                 {"designer.fingerprint", c.designer ? c.designer->Fingerprint() : "?"},
                 {"cost_structure", c.config->cost_structure},
@@ -148,6 +164,22 @@ class Propose : public Stage {
           r.metrics.reset();
         }
         pc.chat_history.push_back(std::move(r));
+      }
+    }
+    if (WantsArchive(c)) {
+      // designs that no longer parse (an invalid offspring) cannot be repeated: skipped.
+      const auto lookup = [](std::string_view n) -> const TaskInfo& { return GetTaskInfo(n); };
+      for (const auto& [g, id] : ArchiveEntries(c)) {
+        DesignerInput in;
+        in.id = id;
+        in.generation = g;
+        in.dir = c.tree.design(g, id);
+        if (!c.fs->IsFile(in.dir / "design.yaml")) continue;
+        in.yaml = c.fs->Read(in.dir / "design.yaml");
+        const Validation v = ValidateDesignText(in.yaml, (in.dir / "design.yaml").string(), lookup);
+        if (!v.ok()) continue;
+        in.design = v.design;
+        pc.archive.push_back(std::move(in));
       }
     }
     c.fs->MakeDirs(pc.proposal_dir);

@@ -185,7 +185,7 @@ TEST_CASE("every offline proposal validates and stays in domain and differs from
     const Validation v = ValidateDesignText(p.yaml, c.offspring_id, lookup);
     INFO(p.yaml);
     REQUIRE(v.ok());
-    CHECK_FALSE(SameDesign(v.design, c.parent.design));
+    CHECK_FALSE(SameController(v.design, c.parent.design));
     CHECK(v.design.rationale.rfind("offline designer, objective " + c.objective, 0) == 0);
     CHECK(fs::exists(c.proposal_dir / "diff.patch"));
     CHECK(ReadFile(c.proposal_dir / "operators.md").find("accepted") != std::string::npos);
@@ -222,6 +222,40 @@ TEST_CASE("proposals are reproducible from the stream", "[fast]") {
   };
   CHECK(propose(1) == propose(1));
   CHECK((propose(1) != propose(2) || propose(2) != propose(3)));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("an offspring never repeats a design of the archive even renamed", "[fast]") {
+  // from sector4, one sector less is sector3 (a seed): the archive already trained it.
+  const fs::path dir =
+      fs::temp_directory_path() / ("lemca_offline_archive_" + std::to_string(::getpid()));
+  OfflineDesigner designer;
+  RunConfig config;
+  config.cost_structure = "CostlyGPS";
+  const auto lookup = [](std::string_view n) -> const TaskInfo& { return GetTaskInfo(n); };
+  DesignerInput sector3 = Input("sector3.yaml", 318, true);
+  sector3.design.name = "renamed";  // names and rationales do not make a new controller
+  int rejected = 0;
+  for (uint64_t k = 0; k < 40; ++k) {
+    Rng rng(5, k);
+    ProposalContext c;
+    c.task = &P2d();
+    c.config = &config;
+    c.offspring_id = "g001_o" + std::to_string(k);
+    c.parent = Input("sector4.yaml", 365, true);
+    c.archive = {Input("sector7.yaml", 389, true), sector3};
+    c.objective = "improve";
+    c.rng = &rng;
+    c.proposal_dir = dir / c.offspring_id;
+    const Validation v = ValidateDesignText(designer.Propose(c).yaml, c.offspring_id, lookup);
+    REQUIRE(v.ok());
+    for (const DesignerInput& known : c.archive)
+      CHECK_FALSE(SameController(v.design, known.design));
+    rejected += ReadFile(c.proposal_dir / "operators.md")
+                    .find("rejected: the same controller as sector3 (gen 0)") != std::string::npos;
+  }
+  // the copy is a likely draw, so the check did reject some.
+  CHECK(rejected > 0);
   fs::remove_all(dir);
 }
 

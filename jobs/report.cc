@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -141,6 +142,48 @@ fs::path WriteReport(const fs::path& run_dir) {
     }
     data["best_per_generation"].push_back(row);
   }
+  // the question a run answers: does any offspring meet the target more cheaply than the
+  // cheapest seed monolith that meets it?
+  const DesignResult* cheapest_seed = nullptr;
+  const DesignResult* cheapest_offspring = nullptr;
+  for (const DesignResult& r : results) {
+    if (r.status != "ok" || !r.metrics || !Feasible(ToCandidate(r), target)) continue;
+    const DesignResult*& slot = r.generation == 0 ? cheapest_seed : cheapest_offspring;
+    if (!slot || RanksBefore(ToCandidate(r), ToCandidate(*slot), target)) slot = &r;
+  }
+  std::string verdict;
+  if (!cheapest_seed) {
+    verdict = "No seed monolith meets J &ge; " + Num(target) +
+              ", so there is no frontier point "
+              "at the target to beat.";
+  } else {
+    const double seed_r = cheapest_seed->metrics->R_per_step;
+    verdict = "The cheapest seed monolith that meets J &ge; " + Num(target) + " is <b>" +
+              Escape(cheapest_seed->id) + "</b> (J " + Num(cheapest_seed->metrics->J_mean) +
+              ", R " + Num(seed_r) + " per step). ";
+    if (!cheapest_offspring) {
+      verdict += "No offspring meets the target.";
+    } else {
+      const double r = cheapest_offspring->metrics->R_per_step;
+      const std::string who = "<b>" + Escape(cheapest_offspring->id) + "</b> (generation " +
+                              std::to_string(cheapest_offspring->generation) + ", J " +
+                              Num(cheapest_offspring->metrics->J_mean) + ", R " + Num(r) + ")";
+      verdict += r < seed_r
+                     ? "<span class=ok>Beaten</span>: " + who + " costs " +
+                           Num(100.0 * (1.0 - r / seed_r), "%.1f") + " % less (" +
+                           Num(seed_r / r, "%.2f") + "&times; cheaper)."
+                     : "<span class=bad>Not beaten</span>: the cheapest feasible offspring " + who +
+                           " costs as much or more.";
+    }
+    data["frontier"] = {
+        {"cheapest_feasible_seed", cheapest_seed->id},
+        {"seed_R", seed_r},
+        {"cheapest_feasible_offspring",
+         cheapest_offspring ? cheapest_offspring->id : std::string()},
+        {"offspring_R", cheapest_offspring ? cheapest_offspring->metrics->R_per_step
+                                           : std::numeric_limits<double>::quiet_NaN()},
+        {"beaten", cheapest_offspring && cheapest_offspring->metrics->R_per_step < seed_r}};
+  }
   // a report of the same run state is not redrawn (a rerun of a finished run does nothing):
   // data.json carries a hash of everything the page shows.
   std::string shown = fs.Read(tree.run_yaml());
@@ -188,6 +231,7 @@ fs::path WriteReport(const fs::path& run_dir) {
                                                    : "<span class=bad>not feasible</span>") +
          ". " + Escape(returned->name) + "</p>\n";
   }
+  h += "<h2>Against the monolith frontier at the target</h2><p>" + verdict + "</p>\n";
   h += "<h2>Plots</h2>\n";
   if (!plot_note.empty()) h += "<p class=bad>" + Escape(plot_note) + "</p>\n";
   for (const char* png : {"plane.png", "best.png", "occupancy.png", "genealogy.png"}) {

@@ -3,6 +3,7 @@
 // inputs rerun only their dependents, kill -9 at any moment resumes without retraining
 // finished designs, and the report is written.
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "engine/io/artifacts.h"
@@ -190,6 +191,24 @@ TEST_CASE("a smoke run writes the SPEC tree and reruns and single stages and the
     CHECK(html.find(png) != std::string::npos);
   }
   CHECK(html.find("diff against parent") != std::string::npos);
+  // the verdict names the cheapest seed that meets the target (what an offspring must beat).
+  CHECK(html.find("Against the monolith frontier at the target") != std::string::npos);
+  const auto data = nlohmann::json::parse(Slurp(run / "report" / "data.json"));
+  std::string cheapest;
+  double cheapest_r = 0.0;
+  for (const auto& d : data["designs"]) {
+    if (d["generation"] != 0 || !d["feasible"].get<bool>()) continue;
+    if (cheapest.empty() || d["R"].get<double>() < cheapest_r) {
+      cheapest = d["id"].get<std::string>();
+      cheapest_r = d["R"].get<double>();
+    }
+  }
+  if (cheapest.empty()) {
+    CHECK(html.find("No seed monolith meets") != std::string::npos);
+  } else {
+    CHECK(data["frontier"]["cheapest_feasible_seed"] == cheapest);
+    CHECK(html.find("The cheapest seed monolith that meets") != std::string::npos);
+  }
   // the report of an unchanged run is not redrawn.
   const Snapshot drawn = Snap(run / "report");
   REQUIRE(Lemca({"report", run.string()}, dir / "report2.log").rc == 0);

@@ -75,11 +75,7 @@ class Propose : public Stage {
   JobSpec Spec(const StageContext& c) const override {
     const PlanEntry e = EntryOf(c);
     const fs::path dir = c.tree.design(c.generation, c.design);
-    JobSpec s;
-    s.stage = "propose";
-    s.generation = c.generation;
-    s.design = c.design;
-    s.record = RunTree::Record(dir, "propose");
+    JobSpec s = stage_util::DesignJob(c, "propose");
     s.outputs = {dir / "design.yaml"};
     s.scratch = {dir / "proposal"};
     s.upstream = {RunTree::Record(c.tree.gen(c.generation), "select")};
@@ -199,11 +195,7 @@ class Validate : public Stage {
 
   JobSpec Spec(const StageContext& c) const override {
     const fs::path dir = c.tree.design(c.generation, c.design);
-    JobSpec s;
-    s.stage = "validate";
-    s.generation = c.generation;
-    s.design = c.design;
-    s.record = RunTree::Record(dir, "validate");
+    JobSpec s = stage_util::DesignJob(c, "validate");
     s.inputs = {dir / "design.yaml"};
     s.upstream = {RunTree::Record(dir, "propose")};
     s.outputs = {dir / "validation.txt"};

@@ -27,10 +27,7 @@ class Select : public Stage {
   bool per_design() const override { return false; }
 
   JobSpec Spec(const StageContext& c) const override {
-    JobSpec s;
-    s.stage = "select";
-    s.generation = c.generation;
-    s.record = RunTree::Record(c.tree.gen(c.generation), "select");
+    JobSpec s = stage_util::GenerationJob(c, "select");
     s.outputs = {c.tree.plan(c.generation)};
     const RunConfig& rc = *c.config;
     if (c.generation == 0) {

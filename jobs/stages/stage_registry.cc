@@ -127,6 +127,23 @@ DigestedInput MetricsInput(const fs::path& metrics_h5) {
   return {metrics_h5, [](const fs::path& p) { return MetricsDigest(p); }};
 }
 
+JobSpec DesignJob(const StageContext& c, const char* stage) {
+  JobSpec s;
+  s.stage = stage;
+  s.generation = c.generation;
+  s.design = c.design;
+  s.record = RunTree::Record(c.tree.design(c.generation, c.design), stage);
+  return s;
+}
+
+JobSpec GenerationJob(const StageContext& c, const char* stage) {
+  JobSpec s;
+  s.stage = stage;
+  s.generation = c.generation;
+  s.record = RunTree::Record(c.tree.gen(c.generation), stage);
+  return s;
+}
+
 fs::path DesignFile(const StageContext& c) {
   return c.tree.design(c.generation, c.design) / "design.yaml";
 }

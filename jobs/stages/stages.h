@@ -22,6 +22,10 @@ PlanEntry EntryOf(const StageContext& c);
 fs::path DesignDirOf(const RunTree& tree, const Candidate& c);
 // Design-file path as it appears in messages.
 fs::path DesignFile(const StageContext& c);
+// A job of `stage` for the context's design, its record in the design's .lemca/ folder.
+JobSpec DesignJob(const StageContext& c, const char* stage);
+// A job of `stage` for the whole generation, its record in the generation's .lemca/ folder.
+JobSpec GenerationJob(const StageContext& c, const char* stage);
 // A metrics.h5 as a fingerprint input, by its values (MetricsDigest).
 DigestedInput MetricsInput(const fs::path& metrics_h5);
 

@@ -57,10 +57,7 @@ class SummarizeStep : public Stage {
   bool per_design() const override { return false; }
 
   JobSpec Spec(const StageContext& c) const override {
-    JobSpec s;
-    s.stage = "summarize";
-    s.generation = c.generation;
-    s.record = RunTree::Record(c.tree.gen(c.generation), "summarize");
+    JobSpec s = stage_util::GenerationJob(c, "summarize");
     s.needs_ok_upstream = false;  // invalid and failed designs are summarized too
     s.upstream = DesignRecords(c, "evaluate");
     for (const auto& f : DesignFiles(c, "design.yaml")) s.inputs.push_back(f);
@@ -108,10 +105,7 @@ class SurviveStep : public Stage {
   bool per_design() const override { return false; }
 
   JobSpec Spec(const StageContext& c) const override {
-    JobSpec s;
-    s.stage = "survive";
-    s.generation = c.generation;
-    s.record = RunTree::Record(c.tree.gen(c.generation), "survive");
+    JobSpec s = stage_util::GenerationJob(c, "survive");
     s.upstream = {RunTree::Record(c.tree.gen(c.generation), "summarize")};
     for (const auto& f : DesignFiles(c, "metrics.h5"))
       s.digested.push_back(stage_util::MetricsInput(f));

@@ -22,11 +22,7 @@ class Synthesize : public Stage {
   JobSpec Spec(const StageContext& c) const override {
     const fs::path dir = c.tree.design(c.generation, c.design);
     const RunConfig& rc = *c.config;
-    JobSpec s;
-    s.stage = "synthesize";
-    s.generation = c.generation;
-    s.design = c.design;
-    s.record = RunTree::Record(dir, "synthesize");
+    JobSpec s = stage_util::DesignJob(c, "synthesize");
     s.inputs = {dir / "design.yaml", BudgetFile(rc)};
     s.upstream = {RunTree::Record(dir, "validate")};
     s.outputs = {dir / "checkpoint.h5", dir / "train.h5"};
@@ -77,11 +73,7 @@ class Evaluate : public Stage {
   JobSpec Spec(const StageContext& c) const override {
     const fs::path dir = c.tree.design(c.generation, c.design);
     const RunConfig& rc = *c.config;
-    JobSpec s;
-    s.stage = "evaluate";
-    s.generation = c.generation;
-    s.design = c.design;
-    s.record = RunTree::Record(dir, "evaluate");
+    JobSpec s = stage_util::DesignJob(c, "evaluate");
     s.inputs = {dir / "checkpoint.h5"};
     s.upstream = {RunTree::Record(dir, "synthesize")};
     s.outputs = {dir / "metrics.h5", dir / "rollouts.h5"};

@@ -204,6 +204,51 @@ void DrawSplit(const MutationContext& c, std::string* var, std::string* lhs, std
   *t = RoundSignificant(*t);
 }
 
+// the cheapest sensor that still sees a distance threshold t: one of the mode's sensors with a
+// list parameter (band edges) covering t, the list set to [t] and every integer parameter
+// (sector counts, history) at its cheapest of the domain's low end and its current value.
+// A mode that senses this way can see its own exit, which a blind mode cannot (its monitor
+// reads a zero observation). False when no sensor of the mode has such a list or the result
+// is not cheaper than `mode`.
+bool MinimalDetector(const Mode& mode, double t, const MutationContext& c, Mode* out,
+                     std::string* what) {
+  const double base = CostOf(*c.task, mode, c.cost_structure);
+  bool found = false;
+  double best = base;
+  for (const SensorSpec& s : mode.sensors) {
+    const SensorType* type = TypeOf(*c.task, s.type);
+    if (!type) continue;
+    SensorSpec probe = s;
+    bool has_list = false;
+    for (const ParamSpec& p : type->params) {
+      if (p.kind != ParamSpec::Kind::kRealList || t <= p.lo || t > p.hi) continue;
+      probe.lists[p.name] = {t};
+      has_list = true;
+    }
+    if (!has_list) continue;
+    Mode m;
+    m.name = mode.name;
+    for (const ParamSpec& p : type->params) {
+      if (p.kind != ParamSpec::Kind::kInt) continue;
+      SensorSpec low = probe;
+      low.numbers[p.name] = p.allowed.empty() ? p.lo : p.allowed.front();
+      m.sensors = {probe};
+      const double current = CostOf(*c.task, m, c.cost_structure);
+      m.sensors = {low};
+      if (CostOf(*c.task, m, c.cost_structure) < current) probe = low;
+    }
+    m.sensors = {probe};
+    const double cost = CostOf(*c.task, m, c.cost_structure);
+    if (std::isfinite(cost) && cost < best) {
+      best = cost;
+      *out = m;
+      *what = s.type + " reduced to a detector of " + FormatNumber(t);
+      found = true;
+    }
+  }
+  return found;
+}
+
 std::string Split(Design* d, const MutationContext& c) {
   if (c.task->variables().empty()) return "";
   const int mi = PickMode(*d, c.rng, true);
@@ -223,10 +268,17 @@ std::string Split(Design* d, const MutationContext& c) {
   std::string what;
   MutationContext directed = c;
   directed.direction = c.direction > 0 ? 1 : -1;
-  // a region where cheaper sensing is wanted is most often made blind.
-  const bool blind =
-      c.direction < 0 ? c.rng->Uniform() < 0.7 : c.direction == 0 && c.rng->Uniform() < 0.5;
-  if (!blind && DirectedVariant(parent_mode, directed, &variant, &what)) {
+  // a region where cheaper sensing is wanted below a distance threshold most often keeps only
+  // a detector of that threshold (so it sees when it leaves), else it is often made blind.
+  const VariableSpec* split_var = FindVariable(*c.task, var);
+  const bool distance = split_var && split_var->lo >= 0.0 && lhs == var && op == "<";
+  if (distance && c.direction <= 0 && c.rng->Uniform() < 0.5 &&
+      MinimalDetector(parent_mode, t, c, &variant, &what)) {
+    fresh.sensors = variant.sensors;
+    sensing = "a detector (" + what + ")";
+  } else if (const bool blind = c.direction < 0 ? c.rng->Uniform() < 0.7
+                                                : c.direction == 0 && c.rng->Uniform() < 0.5;
+             !blind && DirectedVariant(parent_mode, directed, &variant, &what)) {
     fresh.sensors = variant.sensors;
     sensing = "copy of '" + parent_mode.name + "' with " + what;
   }
@@ -256,7 +308,6 @@ std::string Split(Design* d, const MutationContext& c) {
   // make the switch observable: a distance-like threshold (its variable starts at 0 or
   // above) becomes an edge of the outer mode's list parameters (band edges) whose domain
   // covers it.
-  const VariableSpec* split_var = FindVariable(*c.task, var);
   if (split_var && split_var->lo >= 0.0 && lhs == var && c.rng->Uniform() < 0.9) {
     for (SensorSpec& s : d->modes[mi].sensors) {
       const SensorType* type = TypeOf(*c.task, s.type);

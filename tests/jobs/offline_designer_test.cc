@@ -1,6 +1,7 @@
 // The offline designer: mutations stay within the task's domains and validate, the operators
 // do what they say, proposals are reproducible from the seed, and it is a real search
-// operator (from a feasible monolith it proposes cheaper two-mode designs, blind inside).
+// operator (from a feasible monolith it proposes cheaper two-mode designs that sense little
+// inside).
 #include "jobs/offline_designer.h"
 
 #include <unistd.h>
@@ -78,16 +79,24 @@ MutationContext Context(Rng* rng, int direction) {
   return c;
 }
 
-bool IsBlindInside(const Design& d) {
-  // two modes, one of them blind, entered when r is below a threshold at most 0.02.
-  if (d.modes.size() != 2) return false;
+// two modes, the inner one entered when r is below a threshold of at most 0.02, and sensing
+// there at most a detector of that threshold (blind = 1, detector = 2, else 0).
+int InsideKind(const Design& d) {
+  if (d.modes.size() != 2) return 0;
   for (const Transition& t : d.transitions) {
     const int to = d.ModeIndex(t.to);
-    if (to < 0 || !d.modes[to].sensors.empty()) continue;
-    if (t.when.rfind("r < ", 0) != 0) continue;
-    if (std::stod(t.when.substr(4)) <= 0.02) return true;
+    if (to < 0 || t.when.rfind("r < ", 0) != 0) continue;
+    const double edge = std::stod(t.when.substr(4));
+    if (edge > 0.02) continue;
+    const Mode& inner = d.modes[to];
+    if (inner.sensors.empty()) return 1;
+    if (inner.sensors.size() == 1 && inner.sensors[0].type == "SectorRadar" &&
+        inner.sensors[0].numbers.at("sectors") == 1 &&
+        inner.sensors[0].lists.at("bands") == std::vector<double>{edge}) {
+      return 2;
+    }
   }
-  return false;
+  return 0;
 }
 
 }  // namespace
@@ -259,15 +268,16 @@ TEST_CASE("an offspring never repeats a design of the archive even renamed", "[f
   fs::remove_all(dir);
 }
 
-TEST_CASE("from a feasible monolith the designer finds cheaper blind-inside two-mode designs",
-          "[fast]") {
+TEST_CASE(
+    "from a feasible monolith the designer finds cheaper sense-little-inside two-mode designs",
+    "[fast]") {
   const fs::path dir =
       fs::temp_directory_path() / ("lemca_offline_blind_" + std::to_string(::getpid()));
   OfflineDesigner designer;
   RunConfig config;
   config.cost_structure = "CostlyGPS";
   config.target = 300;
-  int blind = 0, cheaper = 0;
+  int blind = 0, detector = 0, cheaper = 0;
   const int trials = 60;
   const DesignerInput parent = Input("sector10_sigma0.2.yaml", 320, true);
   const double parent_cost = P2d().ModeCost(parent.design.modes[0], "CostlyGPS");
@@ -282,7 +292,8 @@ TEST_CASE("from a feasible monolith the designer finds cheaper blind-inside two-
     c.rng = &rng;
     c.proposal_dir = dir;
     const Design d = ParseDesign(designer.Propose(c).yaml, "x");
-    blind += IsBlindInside(d);
+    blind += InsideKind(d) == 1;
+    detector += InsideKind(d) == 2;
     double min_cost = 1e9;
     for (const Mode& m : d.modes) {
       Design full = d;
@@ -292,13 +303,16 @@ TEST_CASE("from a feasible monolith the designer finds cheaper blind-inside two-
     }
     cheaper += min_cost < parent_cost;
   }
-  WARN("from sector10_sigma0.2 (feasible): " << blind << "/" << trials
-                                             << " blind-inside two-mode proposals, " << cheaper
-                                             << "/" << trials << " with a cheaper mode");
+  WARN("from sector10_sigma0.2 (feasible): " << blind << " blind-inside and " << detector
+                                             << " detector-inside two-mode proposals of " << trials
+                                             << ", " << cheaper << " with a cheaper mode");
   // improving a feasible parent means cheaper sensing somewhere, nearly always.
   CHECK(cheaper >= trials * 8 / 10);
-  // and about one proposal in three is the blind-inside two-mode design (20/60 measured).
-  CHECK(blind >= trials / 5);
+  // and about one proposal in three is the two-mode design that senses little inside: blind,
+  // or (more often, since its monitor can then see the exit) a one-sector detector of r.
+  CHECK(blind + detector >= trials / 5);
+  CHECK(detector > 0);
+  CHECK(blind > 0);
   fs::remove_all(dir);
 }
 

@@ -21,16 +21,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<fs::path> SeedFiles() {
+// the design files in every tasks/<task>/<folder>/ (seeds, examples).
+std::vector<fs::path> DesignFiles(const std::string& folder) {
   std::vector<fs::path> files;
   for (const auto& entry : fs::recursive_directory_iterator(fs::path(LEMCA_SOURCE_DIR) / "tasks")) {
-    if (entry.path().extension() == ".yaml" && entry.path().parent_path().filename() == "seeds") {
+    if (entry.path().extension() == ".yaml" && entry.path().parent_path().filename() == folder) {
       files.push_back(entry.path());
     }
   }
   std::sort(files.begin(), files.end());
   return files;
 }
+
+std::vector<fs::path> SeedFiles() { return DesignFiles("seeds"); }
 
 struct Run {
   int code = 0;
@@ -56,8 +59,11 @@ Run Lemca(const std::string& args) {
 
 }  // namespace
 
-TEST_CASE("seeds: every seed design is valid, priced and round-trips", "[seeds]") {
-  const std::vector<fs::path> files = SeedFiles();
+TEST_CASE("seeds: every seed and example design is valid, priced and round-trips", "[seeds]") {
+  std::vector<fs::path> files = SeedFiles();
+  const std::vector<fs::path> examples = DesignFiles("examples");
+  REQUIRE(examples.size() >= 2);
+  files.insert(files.end(), examples.begin(), examples.end());
   std::set<std::string> tasks;
   for (const fs::path& file : files) {
     INFO(file.string());

@@ -72,6 +72,23 @@ inline RunConfig Config() {
 
 // design `id` of generation g from a seed file, with a metrics.h5 of distinctive numbers
 // (J = j_mean), read back like the propose stage does.
+// one-mode point-to-disk metrics of a 500-step task (R per episode = 500 R per step).
+inline io::MetricsSummary OneModeMetrics(double j, double j_std, double r, double r_std,
+                                         int episodes) {
+  io::MetricsSummary m;
+  m.task = "point-to-disk";
+  m.cost_structure = "CostlyGPS";
+  m.J_mean = j;
+  m.J_std = j_std;
+  m.R_per_step_mean = r;
+  m.R_per_step_std = r_std;
+  m.R_per_episode_mean = 500.0 * r;
+  m.episodes = episodes;
+  m.mode_names = {"monolith"};
+  m.mode_occupancy = {1.0};
+  return m;
+}
+
 inline DesignerInput WriteDesign(const fs::path& run, int g, const std::string& id,
                                  double j_mean = 287.125,
                                  const std::string& seed = "sector5_sigma0.2.yaml") {
@@ -85,18 +102,7 @@ inline DesignerInput WriteDesign(const fs::path& run, int g, const std::string& 
   const Validation v = ValidateDesignText(in.yaml, "design.yaml", Lookup);
   REQUIRE(v.ok());
   in.design = v.design;
-  io::MetricsSummary m;
-  m.task = "point-to-disk";
-  m.cost_structure = "CostlyGPS";
-  m.J_mean = j_mean;
-  m.J_std = 41.5;
-  m.R_per_step_mean = 0.0731;
-  m.R_per_step_std = 0.0042;
-  m.R_per_episode_mean = 36.55;
-  m.episodes = 1000;
-  m.mode_names = {"monolith"};
-  m.mode_occupancy = {1.0};
-  io::WriteMetrics(in.dir / "metrics.h5", m);
+  io::WriteMetrics(in.dir / "metrics.h5", OneModeMetrics(j_mean, 41.5, 0.0731, 0.0042, 1000));
   in.metrics = ReadDesignMetrics(in.dir / "metrics.h5");
   in.feasible = false;
   return in;

@@ -43,18 +43,7 @@ json Sent(const LocalChatServer& server, size_t n) {
 // an evaluation record and metrics, as synthesize and evaluate leave them.
 void MarkEvaluated(FileSystem* fs, const RunTree& tree, int g, const std::string& id, double j) {
   const fs::path dir = tree.design(g, id);
-  io::MetricsSummary m;
-  m.task = "point-to-disk";
-  m.cost_structure = "CostlyGPS";
-  m.J_mean = j;
-  m.J_std = 12.5;
-  m.R_per_step_mean = 0.0512;
-  m.R_per_step_std = 0.001;
-  m.R_per_episode_mean = 25.6;
-  m.episodes = 16;
-  m.mode_names = {"monolith"};
-  m.mode_occupancy = {1.0};
-  io::WriteMetrics(dir / "metrics.h5", m);
+  io::WriteMetrics(dir / "metrics.h5", OneModeMetrics(j, 12.5, 0.0512, 0.001, 16));
   for (const char* stage : {"synthesize", "evaluate"}) {
     JobRecord r;
     r.stage = stage;

@@ -57,6 +57,11 @@ Proposal OfflineDesigner::Propose(const ProposalContext& c) {
   for (const DesignerInput& insp : c.inspirations) log += " " + insp.id;
   log += "\n\n";
 
+  // an offspring must be a new controller: not the parent, an inspiration or an archived one.
+  std::vector<const DesignerInput*> known = {&c.parent};
+  for (const DesignerInput& in : c.inspirations) known.push_back(&in);
+  for (const DesignerInput& in : c.archive) known.push_back(&in);
+
   Proposal last;
   for (int attempt = 1; attempt <= kMaxAttempts; ++attempt) {
     // one or two mutations (two or three when exploring), each drawn until one applies.
@@ -94,12 +99,12 @@ Proposal OfflineDesigner::Propose(const ProposalContext& c) {
       log += "  rejected: invalid: " + v.Message() + "\n";
       continue;
     }
-    const DesignerInput* copy = SameController(v.design, c.parent.design) ? &c.parent : nullptr;
-    for (const DesignerInput& known : c.inspirations) {
-      if (!copy && SameController(v.design, known.design)) copy = &known;
-    }
-    for (const DesignerInput& known : c.archive) {
-      if (!copy && SameController(v.design, known.design)) copy = &known;
+    const DesignerInput* copy = nullptr;
+    for (const DesignerInput* k : known) {
+      if (SameController(v.design, k->design)) {
+        copy = k;
+        break;
+      }
     }
     if (copy) {
       log += "  rejected: the same controller as " + copy->id + " (gen " +

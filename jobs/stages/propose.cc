@@ -15,16 +15,24 @@ namespace {
 using stage_util::DesignDirOf;
 using stage_util::EntryOf;
 
+// reads design `id` of generation g (its folder `dir`) into `in`: id, generation, dir, yaml
+// and, when it validates, the parsed design. Returns the validation.
+Validation ReadDesignInput(const StageContext& c, const std::string& id, int g, const fs::path& dir,
+                           DesignerInput* in) {
+  in->id = id;
+  in->generation = g;
+  in->dir = dir;
+  in->yaml = c.fs->Read(dir / "design.yaml");
+  const auto lookup = [](std::string_view name) -> const TaskInfo& { return GetTaskInfo(name); };
+  Validation v = ValidateDesignText(in->yaml, (dir / "design.yaml").string(), lookup);
+  if (v.ok()) in->design = v.design;
+  return v;
+}
+
 DesignerInput InputOf(const StageContext& c, const Candidate& cand) {
   DesignerInput in;
-  in.id = cand.id;
-  in.generation = cand.generation;
-  in.dir = DesignDirOf(c.tree, cand);
-  in.yaml = c.fs->Read(in.dir / "design.yaml");
-  const auto lookup = [](std::string_view name) -> const TaskInfo& { return GetTaskInfo(name); };
-  const Validation v = ValidateDesignText(in.yaml, (in.dir / "design.yaml").string(), lookup);
+  const Validation v = ReadDesignInput(c, cand.id, cand.generation, DesignDirOf(c.tree, cand), &in);
   if (!v.ok()) throw Error("design " + cand.id + " no longer validates:\n" + v.Message());
-  in.design = v.design;
   in.metrics = ReadDesignMetrics(in.dir / "metrics.h5");
   in.feasible = Feasible(cand, c.config->target);
   return in;
@@ -164,18 +172,11 @@ class Propose : public Stage {
     }
     if (WantsArchive(c)) {
       // designs that no longer parse (an invalid offspring) cannot be repeated: skipped.
-      const auto lookup = [](std::string_view n) -> const TaskInfo& { return GetTaskInfo(n); };
       for (const auto& [g, id] : ArchiveEntries(c)) {
+        const fs::path design_dir = c.tree.design(g, id);
+        if (!c.fs->IsFile(design_dir / "design.yaml")) continue;
         DesignerInput in;
-        in.id = id;
-        in.generation = g;
-        in.dir = c.tree.design(g, id);
-        if (!c.fs->IsFile(in.dir / "design.yaml")) continue;
-        in.yaml = c.fs->Read(in.dir / "design.yaml");
-        const Validation v = ValidateDesignText(in.yaml, (in.dir / "design.yaml").string(), lookup);
-        if (!v.ok()) continue;
-        in.design = v.design;
-        pc.archive.push_back(std::move(in));
+        if (ReadDesignInput(c, id, g, design_dir, &in).ok()) pc.archive.push_back(std::move(in));
       }
     }
     c.fs->MakeDirs(pc.proposal_dir);

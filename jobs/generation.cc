@@ -6,12 +6,12 @@
 
 #include "engine/core/check.h"
 #include "engine/core/yaml_io.h"
-#include "jobs/designer.h"
-#include "jobs/executor.h"
-#include "jobs/file_lock.h"
-#include "jobs/llm_usage.h"
-#include "jobs/progress.h"
-#include "jobs/stage.h"
+#include "jobs/search/designer.h"
+#include "jobs/scheduler/executor.h"
+#include "jobs/scheduler/file_lock.h"
+#include "jobs/search/llm_usage.h"
+#include "jobs/scheduler/progress.h"
+#include "jobs/stages/stage.h"
 #include "tasks/task_registry.h"
 
 namespace lemca::jobs {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "jobs/file_system.h"
+#include "jobs/scheduler/file_system.h"
 #include "jobs/run_config.h"
 #include "jobs/tree.h"
 

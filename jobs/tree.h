@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "jobs/file_system.h"
+#include "jobs/scheduler/file_system.h"
 
 namespace lemca::jobs {
 

@@ -6,9 +6,9 @@
 #include "engine/core/check.h"
 #include "jobs/cli/command.h"
 #include "jobs/generation.h"
-#include "jobs/report.h"
-#include "jobs/selection.h"
-#include "jobs/stage.h"
+#include "jobs/report/report.h"
+#include "jobs/search/selection.h"
+#include "jobs/stages/stage.h"
 
 namespace lemca::cli {
 namespace {

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "jobs/cli/command.h"
-#include "jobs/report.h"
+#include "jobs/report/report.h"
 
 namespace lemca::cli {
 namespace {

@@ -12,11 +12,11 @@
 #include "engine/core/check.h"
 #include "engine/core/spellcheck.h"
 #include "jobs/cli/command.h"
-#include "jobs/designer.h"
-#include "jobs/file_lock.h"
+#include "jobs/search/designer.h"
+#include "jobs/scheduler/file_lock.h"
 #include "jobs/generation.h"
-#include "jobs/llm_usage.h"
-#include "jobs/stage.h"
+#include "jobs/search/llm_usage.h"
+#include "jobs/stages/stage.h"
 #include "tasks/task_registry.h"
 
 namespace lemca::cli {

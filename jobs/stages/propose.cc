@@ -189,50 +189,10 @@ class Propose : public Stage {
   }
 };
 
-class Validate : public Stage {
- public:
-  std::string_view name() const override { return "validate"; }
-  bool per_design() const override { return true; }
-
-  JobSpec Spec(const StageContext& c) const override {
-    const fs::path dir = c.tree.design(c.generation, c.design);
-    JobSpec s = stage_util::DesignJob(c, "validate");
-    s.inputs = {dir / "design.yaml"};
-    s.upstream = {RunTree::Record(dir, "propose")};
-    s.outputs = {dir / "validation.txt"};
-    s.config = {{"task", c.config->task}};
-    return s;
-  }
-
-  BodyResult Run(const StageContext& c) const override {
-    const fs::path dir = c.tree.design(c.generation, c.design);
-    const fs::path file = dir / "design.yaml";
-    const auto lookup = [](std::string_view name) -> const TaskInfo& { return GetTaskInfo(name); };
-    Validation v = ValidateDesignText(c.fs->Read(file), file.string(), lookup);
-    if (v.ok() && v.design.task != c.config->task) {
-      v.diagnostics.push_back({file.string(), v.design.marks["task"],
-                               "design is for task '" + v.design.task + "' but the run is for '" +
-                                   c.config->task + "'"});
-    }
-    if (v.ok()) {
-      c.fs->Write(dir / "validation.txt", "ok\n");
-      return {};
-    }
-    const std::string message = v.Message();
-    c.fs->Write(dir / "validation.txt", message + "\n");
-    return {Outcome::kFailed, "invalid: " + message.substr(0, message.find('\n'))};
-  }
-};
-
 }  // namespace
 
 const Stage& ProposeStage() {
   static const Propose stage;
-  return stage;
-}
-
-const Stage& ValidateStage() {
-  static const Validate stage;
   return stage;
 }
 

@@ -123,6 +123,14 @@ fs::path DesignDirOf(const RunTree& tree, const Candidate& c) {
   return tree.design(c.generation, c.id);
 }
 
+std::vector<fs::path> DesignFiles(const StageContext& c, const char* file) {
+  std::vector<fs::path> files;
+  for (const PlanEntry& e : LoadPlan(*c.fs, c.tree, c.generation).designs) {
+    files.push_back(c.tree.design(c.generation, e.id) / file);
+  }
+  return files;
+}
+
 DigestedInput MetricsInput(const fs::path& metrics_h5) {
   return {metrics_h5, [](const fs::path& p) { return MetricsDigest(p); }};
 }

@@ -1,7 +1,7 @@
 // The stage objects (one file per stage family); the registry in stage_registry.cc lists them.
 #pragma once
 
-#include "jobs/stage.h"
+#include "jobs/stages/stage.h"
 
 namespace lemca::jobs {
 
@@ -26,6 +26,8 @@ fs::path DesignFile(const StageContext& c);
 JobSpec DesignJob(const StageContext& c, const char* stage);
 // A job of `stage` for the whole generation, its record in the generation's .lemca/ folder.
 JobSpec GenerationJob(const StageContext& c, const char* stage);
+// `file` in the folder of every design of the context's generation, in plan order.
+std::vector<fs::path> DesignFiles(const StageContext& c, const char* file);
 // A metrics.h5 as a fingerprint input, by its values (MetricsDigest).
 DigestedInput MetricsInput(const fs::path& metrics_h5);
 

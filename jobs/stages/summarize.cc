@@ -1,5 +1,4 @@
-// summarize: the generation's archive rows and the designer's compacted design log;
-// survive: the ranked population the next generation selects from.
+// summarize: the generation's archive rows and the designer's compacted design log.
 #include <cmath>
 
 #include "engine/core/check.h"
@@ -10,13 +9,7 @@
 namespace lemca::jobs {
 namespace {
 
-std::vector<fs::path> DesignFiles(const StageContext& c, const char* file) {
-  std::vector<fs::path> files;
-  for (const PlanEntry& e : LoadPlan(*c.fs, c.tree, c.generation).designs) {
-    files.push_back(c.tree.design(c.generation, e.id) / file);
-  }
-  return files;
-}
+using stage_util::DesignFiles;
 
 std::vector<fs::path> DesignRecords(const StageContext& c, const char* stage) {
   std::vector<fs::path> records;
@@ -50,6 +43,7 @@ io::ArchiveRow RowOf(const DesignResult& r, double target) {
   }
   return row;
 }
+
 
 class SummarizeStep : public Stage {
  public:
@@ -99,60 +93,10 @@ class SummarizeStep : public Stage {
   }
 };
 
-class SurviveStep : public Stage {
- public:
-  std::string_view name() const override { return "survive"; }
-  bool per_design() const override { return false; }
-
-  JobSpec Spec(const StageContext& c) const override {
-    JobSpec s = stage_util::GenerationJob(c, "survive");
-    s.upstream = {RunTree::Record(c.tree.gen(c.generation), "summarize")};
-    for (const auto& f : DesignFiles(c, "metrics.h5"))
-      s.digested.push_back(stage_util::MetricsInput(f));
-    if (c.generation > 0) {
-      s.inputs.push_back(c.tree.population(c.generation - 1));
-      s.upstream.push_back(RunTree::Record(c.tree.gen(c.generation - 1), "survive"));
-    }
-    s.outputs = {c.tree.population(c.generation)};
-    s.config = {{"target", FormatNumber(c.config->target)},
-                {"ga.population", std::to_string(c.config->ga.population)},
-                {"ga.offspring", std::to_string(c.config->ga.offspring)}};
-    return s;
-  }
-
-  BodyResult Run(const StageContext& c) const override {
-    std::vector<Candidate> evaluated;
-    for (const PlanEntry& e : LoadPlan(*c.fs, c.tree, c.generation).designs) {
-      const DesignResult r = LoadDesignResult(*c.fs, c.tree, e, c.generation);
-      if (r.status == "ok") evaluated.push_back(ToCandidate(r));
-    }
-    Population pop;
-    pop.generation = c.generation;
-    pop.target = c.config->target;
-    if (c.generation == 0) {
-      pop.designs = Ranked(evaluated, c.config->target);
-      if (pop.designs.size() > static_cast<size_t>(c.config->ga.population)) {
-        pop.designs.resize(c.config->ga.population);
-      }
-    } else {
-      const fs::path prev = c.tree.population(c.generation - 1);
-      const Population previous = ParsePopulation(c.fs->Read(prev), prev.string());
-      pop.designs = jobs::Survive(*c.config, previous.designs, evaluated);
-    }
-    c.fs->Write(c.tree.population(c.generation), SavePopulation(pop));
-    return {};
-  }
-};
-
 }  // namespace
 
 const Stage& SummarizeStage() {
   static const SummarizeStep stage;
-  return stage;
-}
-
-const Stage& SurviveStage() {
-  static const SurviveStep stage;
   return stage;
 }
 

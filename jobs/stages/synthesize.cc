@@ -1,7 +1,6 @@
-// synthesize and evaluate: MSC-PPO training (engine/rl) of one design into checkpoint.h5 and
-// train.h5, then its evaluation into rollouts.h5 and metrics.h5. Training writes into a
-// scratch folder first and its files are renamed into the design folder, so a design folder
-// never holds a half-trained checkpoint.
+// synthesize: MSC-PPO training (engine/rl) of one design into checkpoint.h5 and train.h5.
+// Training writes into a scratch folder first and its files are renamed into the design
+// folder, so a design folder never holds a half-trained checkpoint.
 #include "engine/rl/synthesize.h"
 
 #include <system_error>
@@ -64,49 +63,10 @@ class Synthesize : public Stage {
   }
 };
 
-class Evaluate : public Stage {
- public:
-  std::string_view name() const override { return "evaluate"; }
-  bool per_design() const override { return true; }
-  bool heavy() const override { return true; }
-
-  JobSpec Spec(const StageContext& c) const override {
-    const fs::path dir = c.tree.design(c.generation, c.design);
-    const RunConfig& rc = *c.config;
-    JobSpec s = stage_util::DesignJob(c, "evaluate");
-    s.inputs = {dir / "checkpoint.h5"};
-    s.upstream = {RunTree::Record(dir, "synthesize")};
-    s.outputs = {dir / "metrics.h5", dir / "rollouts.h5"};
-    s.config = {{"episodes", std::to_string(rc.eval_episodes)},
-                {"evaluation.seed", std::to_string(rc.eval_seed)},
-                {"cost_structure", rc.cost_structure}};
-    return s;
-  }
-
-  BodyResult Run(const StageContext& c) const override {
-    const fs::path dir = c.tree.design(c.generation, c.design);
-    rl::EvaluationOptions options;
-    options.episodes = c.config->eval_episodes;
-    options.seed = c.config->eval_seed;
-    options.cost_structure = c.config->cost_structure;
-    try {
-      rl::Evaluate(dir, options);
-    } catch (const Error& e) {
-      return {Outcome::kFailed, e.what()};
-    }
-    return {};
-  }
-};
-
 }  // namespace
 
 const Stage& SynthesizeStage() {
   static const Synthesize stage;
-  return stage;
-}
-
-const Stage& EvaluateStage() {
-  static const Evaluate stage;
   return stage;
 }
 

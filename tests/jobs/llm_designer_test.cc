@@ -3,7 +3,7 @@
 // accepted with its name, a diff that does not apply is retried with the exact error, a
 // reply that fails twice leaves an invalid offspring with its reason, every call is saved
 // under proposal/, and the api key is nowhere on disk.
-#include "jobs/llm_designer.h"
+#include "jobs/search/llm_designer.h"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>

@@ -14,9 +14,9 @@
 #include "engine/core/atomic_file.h"
 #include "engine/design/validate.h"
 #include "engine/io/artifacts.h"
-#include "jobs/designer.h"
-#include "jobs/job.h"
-#include "jobs/plan_io.h"
+#include "jobs/search/designer.h"
+#include "jobs/scheduler/job.h"
+#include "jobs/search/plan_io.h"
 #include "tasks/task_registry.h"
 
 namespace lemca::jobs::llm_testing {

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/llm/local_chat_server.h"
-#include "jobs/llm_designer.h"
-#include "jobs/stage.h"
+#include "jobs/search/llm_designer.h"
+#include "jobs/stages/stage.h"
 #include "tests/jobs/llm_fixtures.h"
 
 namespace lemca::jobs {

@@ -2,13 +2,13 @@
 // gen_<g>/usage.json and the run's usage.json, and the hard token cap is the run's: a stage
 // that would start past it stops with "llm usage budget reached" (finished work kept), a new
 // process of the same run starts from what the run already spent, and raising the cap resumes.
-#include "jobs/llm_usage.h"
+#include "jobs/search/llm_usage.h"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include "engine/llm/local_chat_server.h"
-#include "jobs/stage.h"
+#include "jobs/stages/stage.h"
 #include "tests/jobs/llm_fixtures.h"
 
 namespace lemca::jobs {

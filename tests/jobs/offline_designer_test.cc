@@ -2,7 +2,7 @@
 // do what they say, proposals are reproducible from the seed, and it is a real search
 // operator (from a feasible monolith it proposes cheaper two-mode designs that sense little
 // inside).
-#include "jobs/offline_designer.h"
+#include "jobs/search/offline_designer.h"
 
 #include <unistd.h>
 
@@ -12,9 +12,9 @@
 #include "engine/core/atomic_file.h"
 #include "engine/design/design_yaml.h"
 #include "engine/design/validate.h"
-#include "jobs/mutation_params.h"
-#include "jobs/mutations.h"
-#include "jobs/text_diff.h"
+#include "jobs/search/mutation_params.h"
+#include "jobs/search/mutations.h"
+#include "jobs/search/text_diff.h"
 #include "tasks/task_registry.h"
 
 namespace lemca::jobs {

@@ -8,7 +8,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
-#include "jobs/file_system.h"
+#include "jobs/scheduler/file_system.h"
 #include "jobs/generation.h"
 #include "tasks/task_registry.h"
 

@@ -1,6 +1,6 @@
 // The job model against fakes (ninja's style): fingerprints, skipping done work, reruns of
 // exactly the dependents of a changed input, child failures judged by their artifacts.
-#include "jobs/scheduler.h"
+#include "jobs/scheduler/scheduler.h"
 
 #include <unistd.h>
 
@@ -10,9 +10,9 @@
 #include <set>
 
 #include "engine/core/check.h"
-#include "jobs/file_lock.h"
-#include "jobs/file_system.h"
-#include "jobs/job.h"
+#include "jobs/scheduler/file_lock.h"
+#include "jobs/scheduler/file_system.h"
+#include "jobs/scheduler/job.h"
 
 namespace lemca::jobs {
 namespace {

@@ -1,12 +1,12 @@
 // Selection (Algorithm 3): the feasible-first rank, tournaments, inspirations, the explore
 // draw, survival, the variants' parent rules, and reproducibility from the run seed.
-#include "jobs/selection.h"
+#include "jobs/search/selection.h"
 
 #include <catch2/catch.hpp>
 #include <map>
 #include <set>
 
-#include "jobs/plan_io.h"
+#include "jobs/search/plan_io.h"
 
 namespace lemca::jobs {
 namespace {

@@ -1,0 +1,101 @@
+// A job is one stage applied to one design (or to a whole generation), with declared inputs
+// and outputs and a fingerprint (ninja's build log + command hash): the hash of its input
+// files' contents, its upstream jobs' outcomes, the settings it depends on and the code
+// version. A job is done when its record holds the current fingerprint and its outputs
+// exist; otherwise it reruns, its partial outputs deleted first.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "jobs/scheduler/file_system.h"
+
+namespace lemca::jobs {
+
+// An input hashed through a digest of what it means rather than its bytes: a metrics.h5 by
+// its values (an HDF5 file's bytes also hold the time it was written).
+struct DigestedInput {
+  fs::path path;
+  std::function<std::string(const fs::path&)> digest;  // canonical text; throws if unreadable
+};
+
+struct JobSpec {
+  std::string stage;  // "synthesize"
+  int generation = 0;
+  std::string design;                   // "" for a generation-level stage
+  fs::path record;                      // <dir>/.lemca/<stage>.json
+  std::vector<fs::path> inputs;         // files hashed by contents (a missing one hashes as such)
+  std::vector<DigestedInput> digested;  // files hashed by their digest
+  // records of the jobs this one depends on: their outcome is part of the fingerprint (their
+  // outputs are this job's inputs, so a rerun that wrote the same outputs changes nothing).
+  std::vector<fs::path> upstream;
+  std::vector<std::pair<std::string, std::string>> config;  // settings the result depends on
+  std::vector<fs::path> outputs;                            // must all exist when the outcome is ok
+  // outputs shared with other jobs and updated in place (archive.h5): must exist, but are
+  // never removed before a rerun.
+  std::vector<fs::path> shared_outputs;
+  std::vector<fs::path> scratch;  // removed before a run (partial outputs, temp folders)
+  bool needs_ok_upstream = true;  // skip (outcome skipped) when an upstream job did not succeed
+
+  // "gen 1 g001_o0 synthesize" / "gen 1 select".
+  std::string Label() const;
+};
+
+// What a finished job produced: ok; failed (a result: this design cannot be trained, say);
+// skipped (an upstream job did not succeed, e.g. an invalid design is not synthesized).
+enum class Outcome { kOk, kFailed, kSkipped };
+const char* OutcomeName(Outcome outcome);
+
+struct JobRecord {
+  std::string stage;
+  std::string fingerprint;                   // 16 hex digits
+  std::map<std::string, std::string> parts;  // part name -> hash or value (explains reruns)
+  Outcome outcome = Outcome::kOk;
+  std::string message;  // why it failed or was skipped
+  double wall_s = 0.0;  // second
+  std::string finished_utc;
+  std::string code_version;
+};
+
+// 64-bit content hash (own mixer over 8-byte words), as 16 hex digits.
+std::string HashHex(std::string_view bytes);
+
+// The fingerprint of a job now, and its parts (e.g. "input:design.yaml" -> hash).
+std::string ComputeFingerprint(const FileSystem& fs, const JobSpec& spec,
+                               std::map<std::string, std::string>* parts = nullptr);
+
+// The record at `path`, or nullopt when it is missing or unreadable (a torn or foreign file
+// counts as no record: the job simply reruns).
+std::optional<JobRecord> ReadRecord(const FileSystem& fs, const fs::path& path);
+void WriteRecord(FileSystem* fs, const fs::path& path, const JobRecord& record);
+
+struct Freshness {
+  bool fresh = false;
+  std::string reason;  // why not: "no record", "input design.yaml changed", ...
+};
+Freshness CheckJob(const FileSystem& fs, const JobSpec& spec);
+
+// The body of a job: does the work, returns ok or a failure that is a result. Throwing
+// lemca::Error means the job could not run (it is then not recorded and reruns next time).
+struct BodyResult {
+  Outcome outcome = Outcome::kOk;
+  std::string message;
+};
+using JobBody = std::function<BodyResult()>;
+
+struct JobRun {
+  bool ran = false;  // false: it was fresh and skipped
+  JobRecord record;
+};
+
+// Runs one job in this process: returns the record as is when fresh (unless `force`); else
+// removes its outputs and scratch, records skipped when an upstream job did not succeed,
+// otherwise runs `body` and records its outcome after the outputs are published.
+JobRun RunJob(FileSystem* fs, const JobSpec& spec, const JobBody& body, bool force);
+
+}  // namespace lemca::jobs

@@ -1,0 +1,155 @@
+#include "jobs/search/llm_usage.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <system_error>
+#include <vector>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/check.h"
+
+namespace lemca::jobs {
+namespace {
+
+using json = nlohmann::json;
+
+void AddTo(UsageTotals* sum, const UsageTotals& u) {
+  sum->calls += u.calls;
+  sum->prompt_tokens += u.prompt_tokens;
+  sum->completion_tokens += u.completion_tokens;
+  sum->total_tokens += u.total_tokens;
+  sum->usd += u.usd;
+}
+
+// sub-folders of `dir` in name order (none when it does not exist).
+std::vector<fs::path> SubDirs(const fs::path& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_directory(ec)) out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// the usage.json files of one generation: each design's proposal/, then summary/.
+std::vector<fs::path> UsageFiles(const RunTree& tree, int g) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const fs::path& d : SubDirs(tree.designs(g))) {
+    const fs::path f = d / "proposal" / "usage.json";
+    if (fs::is_regular_file(f, ec)) files.push_back(f);
+  }
+  const fs::path summary = tree.gen(g) / "summary" / "usage.json";
+  if (fs::is_regular_file(summary, ec)) files.push_back(summary);
+  return files;
+}
+
+// generation numbers of the run's gen_<ggg> folders, ascending.
+std::vector<int> Generations(const RunTree& tree) {
+  std::vector<int> gens;
+  for (const fs::path& d : SubDirs(tree.run())) {
+    const std::string name = d.filename().string();
+    int g = -1;
+    char rest = 0;
+    if (name.rfind("gen_", 0) == 0 && std::sscanf(name.c_str() + 4, "%d%c", &g, &rest) == 1 &&
+        g >= 0 && RunTree::GenName(g) == name) {
+      gens.push_back(g);
+    }
+  }
+  std::sort(gens.begin(), gens.end());
+  return gens;
+}
+
+// publishes `text` unless the file already holds exactly it.
+void WriteIfChanged(const fs::path& path, const std::string& text) {
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec) && ReadFile(path) == text) return;
+  WriteFileAtomic(path, text);
+}
+
+}  // namespace
+
+UsageTotals ReadUsage(const fs::path& usage_json) {
+  json j;
+  try {
+    j = json::parse(ReadFile(usage_json));
+  } catch (const json::exception& e) {
+    throw Error(usage_json.string() + ": not a usage.json (" + e.what() + ")");
+  }
+  if (!j.is_object()) throw Error(usage_json.string() + ": not a usage.json (not an object)");
+  auto count = [&](const char* key) -> long long {
+    if (!j.contains(key)) return 0;
+    if (!j[key].is_number_integer() || j[key].get<long long>() < 0) {
+      throw Error(usage_json.string() + ": '" + key + "' is not a non-negative integer");
+    }
+    return j[key].get<long long>();
+  };
+  UsageTotals u;
+  u.calls = count("calls");
+  u.prompt_tokens = count("prompt_tokens");
+  u.completion_tokens = count("completion_tokens");
+  u.total_tokens = count("total_tokens");
+  if (j.contains("usd")) {
+    if (!j["usd"].is_number() || j["usd"].get<double>() < 0.0) {
+      throw Error(usage_json.string() + ": 'usd' is not a non-negative number");
+    }
+    u.usd = j["usd"].get<double>();
+  }
+  return u;
+}
+
+std::string UsageJson(const UsageTotals& u) {
+  json j = json::object();
+  j["calls"] = u.calls;
+  j["prompt_tokens"] = u.prompt_tokens;
+  j["completion_tokens"] = u.completion_tokens;
+  j["total_tokens"] = u.total_tokens;
+  j["usd"] = u.usd;
+  return j.dump(2) + "\n";
+}
+
+UsageTotals GenerationUsage(const RunTree& tree, int generation, int* files) {
+  UsageTotals sum;
+  const std::vector<fs::path> found = UsageFiles(tree, generation);
+  for (const fs::path& f : found) AddTo(&sum, ReadUsage(f));
+  if (files) *files = static_cast<int>(found.size());
+  return sum;
+}
+
+UsageTotals RunUsage(const RunTree& tree, int* files) {
+  UsageTotals sum;
+  int n = 0;
+  for (int g : Generations(tree)) {
+    int k = 0;
+    AddTo(&sum, GenerationUsage(tree, g, &k));
+    n += k;
+  }
+  if (files) *files = n;
+  return sum;
+}
+
+void WriteUsageTotals(const RunTree& tree, int generation, bool always) {
+  int gen_files = 0, run_files = 0;
+  const UsageTotals gen = GenerationUsage(tree, generation, &gen_files);
+  const UsageTotals run = RunUsage(tree, &run_files);
+  std::error_code ec;
+  if ((always || gen_files > 0) && fs::is_directory(tree.gen(generation), ec)) {
+    WriteIfChanged(tree.gen(generation) / "usage.json", UsageJson(gen));
+  }
+  if (always || run_files > 0) WriteIfChanged(tree.run() / "usage.json", UsageJson(run));
+}
+
+std::string DescribeUsage(const UsageTotals& u) {
+  std::string text =
+      std::to_string(u.total_tokens) + " tokens in " + std::to_string(u.calls) + " calls";
+  if (u.usd > 0.0) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), ", %.4g USD", u.usd);
+    text += buf;
+  }
+  return text;
+}
+
+}  // namespace lemca::jobs

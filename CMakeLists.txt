@@ -49,8 +49,8 @@ endif()
 # every folder owns its CMakeLists.txt; a folder is added once it has one.
 # the order is the dependency order: engine, tasks (task registry), jobs (cli), tests.
 set(LEMCA_MODULES
-    engine/core engine/design engine/nn engine/io engine/llm engine/sim engine/rl
-    engine/planners tasks jobs)
+    engine/core engine/design engine/nn engine/io engine/llm engine/sim engine/eval
+    engine/rl engine/planners tasks jobs)
 foreach(module ${LEMCA_MODULES})
   if(EXISTS ${CMAKE_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

@@ -1,6 +1,6 @@
 # lemca_jobs: the generation pipeline (stages, scheduler, executors) and the lemca cli.
 set(LEMCA_LIBS "")
-foreach(lib lemca_core lemca_design lemca_nn lemca_io lemca_llm lemca_sim lemca_rl
+foreach(lib lemca_core lemca_design lemca_nn lemca_io lemca_llm lemca_sim lemca_eval lemca_rl
             lemca_planners lemca_tasks)
   if(TARGET ${lib})
     list(APPEND LEMCA_LIBS ${lib})

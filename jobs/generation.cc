@@ -6,11 +6,11 @@
 
 #include "engine/core/check.h"
 #include "engine/core/yaml_io.h"
-#include "jobs/search/designer.h"
 #include "jobs/scheduler/executor.h"
 #include "jobs/scheduler/file_lock.h"
-#include "jobs/search/llm_usage.h"
 #include "jobs/scheduler/progress.h"
+#include "jobs/search/designer.h"
+#include "jobs/search/llm_usage.h"
 #include "jobs/stages/stage.h"
 #include "tasks/task_registry.h"
 
@@ -70,11 +70,11 @@ std::vector<Job> BuildJobs(const StageContext& base, const GenerationPlan& plan,
 }  // namespace
 
 fs::path DefaultConfigFile(const fs::path& run_dir) {
-  const fs::path runs = fs::path(TaskDir("point-to-disk")) / "runs";
-  const fs::path named = runs / (run_dir.filename().string() + ".yaml");
+  const TaskEntry& task = GetTask(kDefaultTask);
+  const fs::path named = task.run_file(run_dir.filename().string());
   std::error_code ec;
   if (!run_dir.filename().empty() && fs::is_regular_file(named, ec)) return named;
-  return runs / "default.yaml";
+  return task.run_file("default");
 }
 
 RunConfig LoadFrozenConfig(const FileSystem& fs, const RunTree& tree) {

@@ -9,6 +9,7 @@
 #include "engine/core/check.h"
 #include "engine/core/spellcheck.h"
 #include "engine/core/yaml_io.h"
+#include "engine/rl/budget.h"
 #include "tasks/task_registry.h"
 
 namespace lemca::jobs {
@@ -112,12 +113,7 @@ RunConfig ParseRunConfig(std::string_view text, const std::string& path) {
   if (root["budget"]) {
     c.budget = ReadString(root["budget"], path, "budget");
     if (!std::filesystem::is_regular_file(BudgetFile(c))) {
-      std::vector<std::string> known;
-      std::error_code ec;
-      for (const auto& e : std::filesystem::directory_iterator(TaskDir(c.task) + "/budgets", ec)) {
-        if (e.path().extension() == ".yaml") known.push_back(e.path().stem().string());
-      }
-      std::sort(known.begin(), known.end());
+      const std::vector<std::string> known = rl::BudgetNames(GetTask(c.task).dir());
       FailAt(path, root["budget"], "budget: " + UnknownName("budget", c.budget, known));
     }
   }
@@ -253,7 +249,7 @@ std::vector<std::filesystem::path> SeedFiles(const RunConfig& c) {
 }
 
 std::filesystem::path BudgetFile(const RunConfig& c) {
-  return std::filesystem::path(TaskDir(c.task)) / "budgets" / (c.budget + ".yaml");
+  return GetTask(c.task).budget_file(c.budget);
 }
 
 }  // namespace lemca::jobs

@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "tasks/task_registry.h"
+
 namespace lemca::jobs {
 
 // The paper's designer-loop hyperparameters (Algorithm 3, its table).
@@ -39,10 +41,10 @@ struct ExecutorParams {
 };
 
 struct RunConfig {
-  std::string task = "point-to-disk";
-  std::string cost_structure;     // resolved: the task's default when omitted
-  double target = 0.0;            // epsilon: J_target
-  std::string designer = "auto";  // auto | offline | llm
+  std::string task{kDefaultTask};  // tasks/task_registry.h
+  std::string cost_structure;      // resolved: the task's default when omitted
+  double target = 0.0;             // epsilon: J_target
+  std::string designer = "auto";   // auto | offline | llm
   std::string variant =
       "ga+log";                // ga+log | ga | refine-best+log | refine-latest+log | single-chat
   std::string budget = "cpu";  // tasks/<task>/budgets/<budget>.yaml

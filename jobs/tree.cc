@@ -26,8 +26,7 @@ DesignMetrics ReadDesignMetrics(const fs::path& metrics_h5) {
   m.mode_names = s.mode_names;
   m.mode_occupancy = s.mode_occupancy;
   m.J_oracle_ratio = s.J_oracle_ratio;
-  m.success_rate = s.success_rate;
-  m.inv_cpt90 = s.inv_cpt90;
+  m.task_metrics = s.task_metrics;
   return m;
 }
 
@@ -46,8 +45,7 @@ std::string MetricsDigest(const fs::path& metrics_h5) {
     add("occupancy:" + m.mode_names[i], i < m.mode_occupancy.size() ? m.mode_occupancy[i] : -1.0);
   }
   if (m.J_oracle_ratio) add("J_oracle_ratio", *m.J_oracle_ratio);
-  if (m.success_rate) add("success_rate", *m.success_rate);
-  if (m.inv_cpt90) add("inv_cpt90", *m.inv_cpt90);
+  for (const auto& [name, value] : m.task_metrics) add(name, value);
   return d;
 }
 

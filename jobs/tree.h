@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -50,8 +51,7 @@ struct DesignMetrics {
   std::vector<std::string> mode_names;
   std::vector<double> mode_occupancy;  // fraction of steps per mode
   std::optional<double> J_oracle_ratio;
-  std::optional<double> success_rate;  // clutter-nav
-  std::optional<double> inv_cpt90;     // clutter-nav
+  std::map<std::string, double> task_metrics;  // clutter-nav: success_rate, inv_cpt90
 };
 
 // Reads metrics.h5 (engine/io); throws lemca::Error naming the file when it is not one.

@@ -1,7 +1,6 @@
 #include "tasks/task_registry.h"
 
 #include <cstdlib>
-#include <memory>
 
 #include "engine/core/check.h"
 #include "engine/core/spellcheck.h"
@@ -9,53 +8,110 @@
 #include "tasks/clutter-nav/clutter_nav_info.h"
 #include "tasks/cup-catch/cup_catch_info.h"
 #include "tasks/finger-spin/finger_spin_info.h"
+#include "tasks/point-to-disk/point_to_disk_env.h"
 #include "tasks/point-to-disk/point_to_disk_info.h"
 
 namespace lemca {
 namespace {
 
-// every task, in the order of TaskNames(); built once, read-only afterwards.
-const std::vector<std::unique_ptr<TaskInfo>>& Tasks() {
-  static const std::vector<std::unique_ptr<TaskInfo>> tasks = [] {
-    std::vector<std::unique_ptr<TaskInfo>> out;
-    out.push_back(std::make_unique<PointToDiskInfo>());
-    out.push_back(std::make_unique<CartpoleSwingupInfo>());
-    out.push_back(std::make_unique<CupCatchInfo>());
-    out.push_back(std::make_unique<FingerSpinInfo>());
-    out.push_back(std::make_unique<ClutterNavInfo>());
-    return out;
-  }();
-  return tasks;
+namespace fs = std::filesystem;
+
+// the static side of a task, built once and never freed (entries hand out raw pointers).
+template <typename Info>
+const TaskInfo* Static() {
+  static const Info info;
+  return &info;
+}
+
+// a runtime without a model file to read.
+template <typename Env>
+std::unique_ptr<TaskEnv> Runtime(const fs::path&) {
+  return std::make_unique<Env>();
+}
+
+// every task, in the order of TaskNames(). One entry per task: its static side, the kind of
+// controller its designs become, and its runtime factory (none yet for RF-DMC, clutter-nav).
+const std::vector<TaskEntry>& Entries() {
+  static const std::vector<TaskEntry> entries = {
+      {Static<PointToDiskInfo>(), kMscPpo, Runtime<p2d::PointToDiskEnv>},
+      {Static<CartpoleSwingupInfo>(), kMscPpo, nullptr},
+      {Static<CupCatchInfo>(), kMscPpo, nullptr},
+      {Static<FingerSpinInfo>(), kMscPpo, nullptr},
+      {Static<ClutterNavInfo>(), kMppi, nullptr},
+  };
+  return entries;
+}
+
+std::string BuiltRuntimes() {
+  std::string list;
+  for (const TaskEntry& e : Entries()) {
+    if (e.has_runtime()) list += (list.empty() ? "" : ", ") + std::string(e.name());
+  }
+  return list;
 }
 
 }  // namespace
 
+fs::path TaskEntry::dir() const {
+  const char* env = std::getenv("LEMCA_TASKS_DIR");
+  const fs::path root = (env != nullptr && env[0] != '\0') ? env : LEMCA_TASKS_DIR;
+  return root / std::string(name());
+}
+
+fs::path TaskEntry::budget_file(std::string_view budget) const {
+  return dir() / "budgets" / (std::string(budget) + ".yaml");
+}
+
+fs::path TaskEntry::oracle_file() const { return dir() / "oracle.yaml"; }
+
+fs::path TaskEntry::run_file(std::string_view run) const {
+  return dir() / "runs" / (std::string(run) + ".yaml");
+}
+
+std::unique_ptr<TaskEnv> TaskEntry::MakeEnv() const {
+  if (!has_runtime()) {
+    throw Error("task '" + std::string(name()) +
+                "' has no simulation runtime yet (built: " + BuiltRuntimes() + ")");
+  }
+  std::unique_ptr<TaskEnv> env = make_env(dir());
+  LEMCA_CHECK(env->name() == name(), "runtime and static side of a task disagree on its name");
+  return env;
+}
+
 const std::vector<std::string>& TaskNames() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> out;
-    for (const auto& task : Tasks()) out.emplace_back(task->name());
+    for (const TaskEntry& e : Entries()) out.emplace_back(e.name());
     return out;
   }();
   return names;
 }
 
-const TaskInfo* FindTaskInfo(std::string_view name) {
-  for (const auto& task : Tasks()) {
-    if (task->name() == name) return task.get();
+const TaskEntry* FindTask(std::string_view name) {
+  for (const TaskEntry& e : Entries()) {
+    if (e.name() == name) return &e;
   }
   return nullptr;
 }
 
-const TaskInfo& GetTaskInfo(std::string_view name) {
-  if (const TaskInfo* task = FindTaskInfo(name)) return *task;
+const TaskEntry& GetTask(std::string_view name) {
+  if (const TaskEntry* e = FindTask(name)) return *e;
   throw Error(UnknownName("task", name, TaskNames()));
 }
 
-std::string TaskDir(std::string_view name) {
-  const TaskInfo& task = GetTaskInfo(name);  // only registered names map to folders
-  const char* env = std::getenv("LEMCA_TASKS_DIR");
-  const std::string root = (env != nullptr && env[0] != '\0') ? env : LEMCA_TASKS_DIR;
-  return root + "/" + std::string(task.name());
+const TaskInfo* FindTaskInfo(std::string_view name) {
+  const TaskEntry* e = FindTask(name);
+  return e != nullptr ? e->info : nullptr;
+}
+
+const TaskInfo& GetTaskInfo(std::string_view name) { return *GetTask(name).info; }
+
+std::string TaskDir(std::string_view name) { return GetTask(name).dir().string(); }
+
+std::unique_ptr<TaskEnv> MakeTaskEnv(std::string_view task) { return GetTask(task).MakeEnv(); }
+
+TaskHandle HandleOf(const TaskEntry& entry, const TaskEnv& env) {
+  return {entry.info, &env, entry.dir()};
 }
 
 }  // namespace lemca

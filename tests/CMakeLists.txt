@@ -1,7 +1,7 @@
 # one catch2 binary per source folder, mirroring engine/ jobs/ tasks/ (tests/<folder>/*_test.cc).
 # each links every lemca library that exists and tests/main.cc (installs the mujoco handlers).
 set(LEMCA_LIBS "")
-foreach(lib lemca_core lemca_design lemca_nn lemca_io lemca_llm lemca_sim lemca_rl
+foreach(lib lemca_core lemca_design lemca_nn lemca_io lemca_llm lemca_sim lemca_eval lemca_rl
             lemca_planners lemca_tasks lemca_jobs)
   if(TARGET ${lib})
     list(APPEND LEMCA_LIBS ${lib})

@@ -16,7 +16,7 @@ struct VariableSpec {
   std::string name;
   double lo = 0.0;
   double hi = 0.0;
-  std::string doc;        // one line for the task card, with units
+  std::string doc;  // one line for the task card, with units
 };
 
 // One parameter of a sensor type (or of the clutter-nav planner).
@@ -25,11 +25,11 @@ struct ParamSpec {
   std::string name;
   Kind kind = Kind::kReal;
   bool required = false;
-  double lo = 0.0;                       // numeric domain [lo, hi] (kReal/kInt; list elements)
+  double lo = 0.0;  // numeric domain [lo, hi] (kReal/kInt; list elements)
   double hi = 0.0;
-  std::vector<double> allowed;           // if non-empty, numeric value must be one of these
-  std::vector<std::string> choices;      // kString: allowed values
-  double default_number = 0.0;           // used when optional and omitted
+  std::vector<double> allowed;       // if non-empty, numeric value must be one of these
+  std::vector<std::string> choices;  // kString: allowed values
+  double default_number = 0.0;       // used when optional and omitted
   std::vector<double> default_list;
   std::string default_string;
   std::string doc;
@@ -37,7 +37,7 @@ struct ParamSpec {
 
 // A sensor type of a task's library.
 struct SensorType {
-  std::string type;                      // e.g. "SectorRadar"
+  std::string type;  // e.g. "SectorRadar"
   std::vector<ParamSpec> params;
   std::string doc;
 };
@@ -46,14 +46,14 @@ class TaskInfo {
  public:
   virtual ~TaskInfo() = default;
 
-  virtual std::string_view name() const = 0;                      // registry key
-  virtual int horizon() const = 0;                                // steps per episode
-  virtual double control_dt() const = 0;                          // second per control step
-  virtual const std::vector<VariableSpec>& variables() const = 0; // predicate variables
+  virtual std::string_view name() const = 0;                       // registry key
+  virtual int horizon() const = 0;                                 // steps per episode
+  virtual double control_dt() const = 0;                           // second per control step
+  virtual const std::vector<VariableSpec>& variables() const = 0;  // predicate variables
   virtual const std::vector<SensorType>& sensor_types() const = 0;
   // planner parameters a mode must carry (empty when the task has no planner).
   virtual const std::vector<ParamSpec>& planner_params() const = 0;
-  virtual std::vector<std::string> cost_structures() const = 0;   // first = default
+  virtual std::vector<std::string> cost_structures() const = 0;  // first = default
 
   // Cross-parameter checks beyond per-parameter domains (e.g. bands increasing, nrays
   // divides 360). Returns "" when fine, else a message; the caller adds file:line:col.
@@ -74,5 +74,9 @@ class TaskInfo {
   // The cost model in plain words and formulas (goes into prompts and the task card).
   virtual std::string CostModelText(std::string_view cost_structure) const = 0;
 };
+
+// The cost structure `name` of the task ("" = its default, the first listed); throws
+// lemca::Error "unknown cost structure 'x' for task 't'; known: ..." for an unknown name.
+std::string ResolveCostStructure(const TaskInfo& info, const std::string& name);
 
 }  // namespace lemca

@@ -48,8 +48,9 @@ struct MetricsSummary {
   std::vector<std::string> mode_names;
   std::vector<double> mode_occupancy;    // (num_modes) fraction of steps in each mode
   std::optional<double> J_oracle_ratio;  // when the task has an oracle reference
-  std::optional<double> success_rate;    // clutter-nav
-  std::optional<double> inv_cpt90;       // clutter-nav
+  // the task's own summary metrics (TaskEnv::SummarizeEpisodes), as /summary attributes
+  // beside the standard ones: clutter-nav's success_rate and inv_cpt90.
+  std::map<std::string, double> task_metrics;
   std::vector<SeedMetrics> per_seed;
 };
 

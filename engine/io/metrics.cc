@@ -4,6 +4,18 @@
 #include "engine/io/table.h"
 
 namespace lemca::io {
+namespace {
+
+// the attributes of /summary every metrics.h5 has (SPEC §7), besides the task's metrics.
+bool IsSummaryKey(const std::string& name) {
+  for (const char* key : {"task", "cost_structure", "J_mean", "J_std", "R_per_step_mean",
+                          "R_per_step_std", "R_per_episode_mean", "episodes", "J_oracle_ratio"}) {
+    if (name == key) return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 void WriteMetrics(const std::filesystem::path& path, const MetricsSummary& m) {
   if (m.mode_names.size() != m.mode_occupancy.size()) {
@@ -21,8 +33,13 @@ void WriteMetrics(const std::filesystem::path& path, const MetricsSummary& m) {
     summary.SetDouble("R_per_episode_mean", m.R_per_episode_mean);
     summary.SetInt("episodes", m.episodes);
     if (m.J_oracle_ratio) summary.SetDouble("J_oracle_ratio", *m.J_oracle_ratio);
-    if (m.success_rate) summary.SetDouble("success_rate", *m.success_rate);
-    if (m.inv_cpt90) summary.SetDouble("inv_cpt90", *m.inv_cpt90);
+    for (const auto& [name, value] : m.task_metrics) {
+      if (IsSummaryKey(name)) {
+        throw Error(path.string() + ": task metric '" + name + "' would overwrite /summary/" +
+                    name);
+      }
+      summary.SetDouble(name, value);
+    }
     h5::Dataset occupancy = summary.Write("mode_occupancy", m.mode_occupancy);
     occupancy.SetStrings("mode_names", m.mode_names);
 
@@ -59,8 +76,13 @@ MetricsSummary ReadMetrics(const std::filesystem::path& path) {
   m.R_per_episode_mean = summary.GetDouble("R_per_episode_mean");
   m.episodes = summary.GetInt("episodes");
   if (summary.HasAttr("J_oracle_ratio")) m.J_oracle_ratio = summary.GetDouble("J_oracle_ratio");
-  if (summary.HasAttr("success_rate")) m.success_rate = summary.GetDouble("success_rate");
-  if (summary.HasAttr("inv_cpt90")) m.inv_cpt90 = summary.GetDouble("inv_cpt90");
+  // every other numeric attribute is a task metric (clutter-nav: success_rate, inv_cpt90).
+  for (const std::string& name : summary.AttrNames()) {
+    const h5::AttrType type = summary.TypeOfAttr(name);
+    if (IsSummaryKey(name) || (type != h5::AttrType::kDouble && type != h5::AttrType::kInt))
+      continue;
+    m.task_metrics[name] = summary.GetDouble(name);
+  }
   m.mode_occupancy = summary.Read<double>("mode_occupancy", h5::Dims{h5::kAnyDim});
   m.mode_names = summary.OpenDataset("mode_occupancy").GetStrings("mode_names");
   if (m.mode_names.size() != m.mode_occupancy.size()) {

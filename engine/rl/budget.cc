@@ -8,7 +8,6 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
 #include "engine/core/yaml_io.h"
-#include "tasks/task_registry.h"
 
 namespace lemca::rl {
 namespace {
@@ -123,26 +122,24 @@ Budget ParseBudget(std::string_view text, const std::string& path, const std::st
   return b;
 }
 
-std::vector<std::string> BudgetNames(std::string_view task) {
+std::vector<std::string> BudgetNames(const std::filesystem::path& task_dir) {
   std::vector<std::string> names;
-  const std::filesystem::path dir = std::filesystem::path(TaskDir(task)) / "budgets";
   std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+  for (const auto& entry : std::filesystem::directory_iterator(task_dir / "budgets", ec)) {
     if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
   }
   std::sort(names.begin(), names.end());
   return names;
 }
 
-Budget LoadBudget(std::string_view task, std::string_view name) {
-  const std::filesystem::path file =
-      std::filesystem::path(TaskDir(task)) / "budgets" / (std::string(name) + ".yaml");
+Budget LoadBudget(const std::filesystem::path& task_dir, std::string_view name) {
+  const std::filesystem::path file = task_dir / "budgets" / (std::string(name) + ".yaml");
   if (!std::filesystem::exists(file)) {
     std::string known;
-    for (const auto& n : BudgetNames(task)) known += (known.empty() ? "" : ", ") + n;
-    throw Error("unknown budget '" + std::string(name) + "' for task '" + std::string(task) +
-                "'; known: " + (known.empty() ? "(none)" : known) + " (in " +
-                file.parent_path().string() + ")");
+    for (const auto& n : BudgetNames(task_dir)) known += (known.empty() ? "" : ", ") + n;
+    throw Error("unknown budget '" + std::string(name) + "' for task '" +
+                task_dir.filename().string() + "'; known: " + (known.empty() ? "(none)" : known) +
+                " (in " + file.parent_path().string() + ")");
   }
   return ParseBudget(ReadFile(file), file.string(), std::string(name));
 }

@@ -65,8 +65,9 @@ struct Budget {
   int eval_every = 0;
   int eval_episodes = 0;
 
-  int seeds = 1;           // K independent runs; the best checkpoint across them is returned
-  double shaping_k = 0.0;  // training-only potential shaping F = gamma*Phi(s') - Phi(s), Phi=-k*|x|
+  int seeds = 1;  // K independent runs; the best checkpoint across them is returned
+  double shaping_k =
+      0.0;  // training-only shaping F = gamma*Phi(s') - Phi(s), Phi = k*task Potential
 
   // the budget as canonical yaml (stored in checkpoints).
   std::string ToYaml() const;
@@ -75,10 +76,11 @@ struct Budget {
 // Parses budget text; `path` names the source in error messages.
 Budget ParseBudget(std::string_view text, const std::string& path, const std::string& name);
 
-// Loads tasks/<task>/budgets/<name>.yaml; an unknown name lists the budgets that exist.
-Budget LoadBudget(std::string_view task, std::string_view name);
+// Loads <task_dir>/budgets/<name>.yaml (task_dir = tasks/<task>); an unknown name lists the
+// budgets that exist.
+Budget LoadBudget(const std::filesystem::path& task_dir, std::string_view name);
 
-// Names of the budget files of a task, sorted.
-std::vector<std::string> BudgetNames(std::string_view task);
+// Names of the budget files of a task folder, sorted.
+std::vector<std::string> BudgetNames(const std::filesystem::path& task_dir);
 
 }  // namespace lemca::rl

@@ -93,6 +93,8 @@ void RolloutCollector::Collect(const MscPolicy& policy, int steps, const Rollout
   std::vector<int32_t> trunc_rows;
   std::vector<float> trunc_priv, trunc_values, final_priv(static_cast<size_t>(E) * P);
   const float k = static_cast<float>(options.shaping_k);
+  const TaskEnv& task = env0.task();
+  LEMCA_CHECK(k == 0.0f || task.has_potential(), "shaping needs a task potential");
   const float gamma = static_cast<float>(options.gamma);
 
   for (int t = 0; t < steps; ++t) {
@@ -150,10 +152,11 @@ void RolloutCollector::Collect(const MscPolicy& policy, int steps, const Rollout
         const bool done = term[j] || trunc[j];
         float reward = rewards[j];
         if (k != 0.0f) {
-          const float phi = -k * raw_priv[static_cast<size_t>(e) * P];
-          const float phi_next = term[j] ? 0.0f
-                                         : -k * (done ? fin[static_cast<size_t>(j) * P]
-                                                      : new_priv[static_cast<size_t>(j) * P]);
+          const float phi = k * task.Potential(raw_priv + static_cast<size_t>(e) * P);
+          const float phi_next = term[j]
+                                     ? 0.0f
+                                     : k * task.Potential((done ? fin.data() : new_priv.data()) +
+                                                          static_cast<size_t>(j) * P);
           reward += gamma * phi_next - phi;
         }
         r.rewards[i] = reward;

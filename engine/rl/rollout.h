@@ -53,7 +53,7 @@ struct RolloutOptions {
   bool values = true;     // evaluate the critic and compute GAE (stages I and III)
   double gamma = 0.99;    // for GAE and shaping
   double gae_lambda = 0.95;
-  double shaping_k = 0.0;  // Φ(s) = -k priv[0] (point-to-disk: priv[0] = |x|)
+  double shaping_k = 0.0;  // Φ(s) = k·TaskEnv::Potential(priv) (point-to-disk: -k |x|)
 };
 
 // Collects rollouts from G groups of environments whose episodes are staggered: group g is

@@ -6,6 +6,7 @@
 #include "engine/core/check.h"
 #include "engine/rl/label_smoothing.h"
 #include "engine/rl/learner.h"
+#include "engine/rl/msc_controller.h"
 #include "engine/rl/rollout.h"
 #include "engine/sim/batch_env.h"
 
@@ -132,7 +133,8 @@ class SeedTrainer {
   double Evaluate(int stage, int iter, bool monitors, double* best_j,
                   std::unique_ptr<MscPolicy>* best, io::TrainRow* row) {
     const std::string where = Where(stage, iter) + " evaluation";
-    const EpisodeStats stats = RunEpisodes(&eval_env_, *policy_, monitors, where.c_str());
+    MscController controller(*policy_, monitors);
+    const eval::EpisodeStats stats = eval::RunEpisodes(&eval_env_, &controller, where.c_str());
     const double j = stats.J_mean();
     last_j_ = j;
     row->J_eval = j;

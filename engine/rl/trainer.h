@@ -17,9 +17,9 @@
 
 #include "engine/design/design.h"
 #include "engine/design/task_info.h"
+#include "engine/eval/episodes.h"
 #include "engine/io/artifacts.h"
 #include "engine/rl/budget.h"
-#include "engine/rl/episodes.h"
 #include "engine/rl/policy.h"
 #include "engine/rl/progress.h"
 #include "engine/sim/task_env.h"
@@ -48,7 +48,7 @@ struct SeedResult {
   uint64_t seed = 0;
   std::unique_ptr<MscPolicy> best;  // the deployable controller (stage III best)
   double best_J = 0.0;              // its evaluation return
-  EpisodeStats best_stats;
+  eval::EpisodeStats best_stats;
   int best_stage = 3;
   int best_iter = 0;
   double monitor_acc = 0.0;  // last stage-II batch, before its update (-1: no monitors)

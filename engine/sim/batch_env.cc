@@ -18,16 +18,6 @@ constexpr uint64_t kDynamicsStream = 0;
 constexpr uint64_t kSensorStream = 1;
 constexpr uint64_t kResetStream = 2;
 
-std::string ChooseCostStructure(const TaskInfo& info, const std::string& requested) {
-  const std::vector<std::string> known = info.cost_structures();
-  if (requested.empty()) return known.empty() ? std::string() : known.front();
-  if (std::find(known.begin(), known.end(), requested) != known.end()) return requested;
-  std::string list;
-  for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-  throw Error("unknown cost structure '" + requested + "' for task '" + std::string(info.name()) +
-              "'; known: " + list);
-}
-
 }  // namespace
 
 BatchEnv::BatchEnv(const TaskEnv& task, const TaskInfo& info, const Design& design,
@@ -37,10 +27,13 @@ BatchEnv::BatchEnv(const TaskEnv& task, const TaskInfo& info, const Design& desi
       chunk_size_(config.chunk_size),
       act_dim_(task.act_dim()),
       priv_dim_(task.priv_dim()),
-      num_vars_(task.num_vars()),
-      horizon_(task.horizon()),
+      num_vars_(static_cast<int>(info.variables().size())),
+      horizon_(info.horizon()),
       training_(config.training),
-      full_state_(config.full_state_obs) {
+      full_state_(config.full_state_obs),
+      reading_vars_(task.variable_source() == VariableSource::kReadings && !full_state_),
+      metric_names_(task.episode_metric_names()) {
+  num_metrics_ = static_cast<int>(metric_names_.size());
   if (num_envs_ < 1)
     throw Error("BatchEnv: num_envs must be >= 1, got " + std::to_string(num_envs_));
   if (chunk_size_ < 1) {
@@ -50,12 +43,9 @@ BatchEnv::BatchEnv(const TaskEnv& task, const TaskInfo& info, const Design& desi
     throw Error("BatchEnv: runtime task '" + std::string(task.name()) +
                 "' does not match task info '" + std::string(info.name()) + "'");
   }
-  LEMCA_CHECK(num_vars_ == static_cast<int>(info.variables().size()),
-              "runtime and static side of the task disagree on the variables");
-  LEMCA_CHECK(horizon_ == info.horizon(),
-              "runtime and static side of the task disagree on the horizon");
+  if (horizon_ < 1) throw Error("BatchEnv: task '" + std::string(info.name()) + "' has no horizon");
   num_chunks_ = (num_envs_ + chunk_size_ - 1) / chunk_size_;
-  cost_structure_ = ChooseCostStructure(info, config.cost_structure);
+  cost_structure_ = ResolveCostStructure(info, config.cost_structure);
 
   // modes: the oracle's single full-state mode, or the design's modes with sensors resolved.
   if (full_state_) {
@@ -77,6 +67,7 @@ BatchEnv::BatchEnv(const TaskEnv& task, const TaskInfo& info, const Design& desi
       obs_dim_ = std::max(obs_dim_, mode_widths_.back());
     }
     // one mode machine per chunk: a muparser instance is not safe to share across threads.
+    modes_spec_ = design.modes;
     ModeMachine prototype(design, info);
     LEMCA_CHECK(prototype.num_modes() == num_modes(), "mode machine and design disagree");
     for (int c = 0; c < num_chunks_; ++c)
@@ -106,6 +97,7 @@ BatchEnv::BatchEnv(const TaskEnv& task, const TaskInfo& info, const Design& desi
   episode_cost_.assign(e, 0.0);
   final_return_.assign(e, 0.0);
   final_cost_.assign(e, 0.0);
+  final_metrics_.assign(e * num_metrics_, 0.0);
 }
 
 BatchEnv::~BatchEnv() = default;
@@ -174,18 +166,25 @@ void BatchEnv::StepChunk(int chunk, const float* actions, const int32_t* next_mo
     float* final_priv = &final_priv_[size_t(i) * priv_dim_];
     task_.Privileged(*env, final_priv);
 
-    // episode end: keep the totals and s_{t+1}, then start the next episode in place.
+    // episode end: keep the totals, metrics and s_{t+1}, then start the next episode in place.
     if (terminated_[i] || truncated_[i]) {
+      if (num_metrics_ > 0) task_.EpisodeMetrics(*env, &final_metrics_[size_t(i) * num_metrics_]);
       final_return_[i] = episode_return_[i];
       final_cost_[i] = episode_cost_[i];
       ResetEnv(i, machine);
       continue;
     }
 
-    // transition and observe s_{t+1} through the (new) mode.
+    // transition and observe s_{t+1} through the (new) mode; a task whose variables read the
+    // sensors is observed through σ_t first.
     double* vars = &vars_[size_t(i) * num_vars_];
-    task_.Variables(*env, vars);
     std::copy_n(final_priv, priv_dim_, priv);
+    if (reading_vars_) {
+      Observe(i, mode, false);
+      ReadingVariables(i, mode);
+    } else {
+      task_.Variables(*env, vars);
+    }
     int next = mode;
     if (!full_state_) next = next_modes != nullptr ? next_modes[i] : machine->Next(mode, vars);
     if (next < 0 || next >= num_modes()) {
@@ -193,8 +192,13 @@ void BatchEnv::StepChunk(int chunk, const float* actions, const int32_t* next_mo
                   std::to_string(next));
     }
     modes_[i] = next;
-    Observe(i, next, next != mode);
+    if (!reading_vars_ || next != mode) Observe(i, next, next != mode);
   }
+}
+
+void BatchEnv::ReadingVariables(int i, int mode) {
+  task_.ReadingVariables(*envs_[i], modes_spec_[mode], obs_.data() + size_t(i) * obs_dim_,
+                         &vars_[size_t(i) * num_vars_]);
 }
 
 void BatchEnv::ResetEnv(int i, ModeMachine* machine) {
@@ -203,15 +207,21 @@ void BatchEnv::ResetEnv(int i, ModeMachine* machine) {
   episode_step_[i] = 0;
   episode_return_[i] = 0.0;
   episode_cost_[i] = 0.0;
-  double* vars = &vars_[size_t(i) * num_vars_];
-  task_.Variables(*env, vars);
   task_.Privileged(*env, &priv_[size_t(i) * priv_dim_]);
+  double* vars = &vars_[size_t(i) * num_vars_];
+  if (reading_vars_) {
+    // ν(s_0) reads the variables through the first mode's sensors.
+    Observe(i, 0, true);
+    ReadingVariables(i, 0);
+  } else {
+    task_.Variables(*env, vars);
+  }
   int mode = 0;
   if (machine != nullptr) {
     mode = machine->Initial(vars);  // throws naming the state when no rule holds
   }
   modes_[i] = mode;
-  Observe(i, mode, true);
+  if (!reading_vars_ || mode != 0) Observe(i, mode, true);
 }
 
 void BatchEnv::Observe(int i, int mode, bool entered) {

@@ -6,9 +6,12 @@
 //   s_{t+1}, r_t = task.Step(s_t, a_t)    dynamics and reward
 //   σ_{t+1} = δ(σ_t, s_{t+1})             privileged transitions (or next_modes[i] if given)
 //   o_{t+1} = Γ(σ_{t+1})(s_{t+1})         the (new) mode's sensors, zero-padded to obs_dim
+// A task whose variables read the sensors (VariableSource::kReadings) is observed through
+// σ_t first, its variables come from those readings, and the new mode's sensors are read
+// only when σ_{t+1} != σ_t; at reset the first mode's readings give the variables of ν(s_0).
 // At the horizon the episode is truncated (terminated stays the task's), final_priv keeps
-// the privileged state of s_{t+1}, and the env auto-resets in the same Step: new s_0, new
-// initial mode ν(s_0), fresh observation.
+// the privileged state of s_{t+1} (final_metrics the task's episode metrics), and the env
+// auto-resets in the same Step: new s_0, new initial mode ν(s_0), fresh observation.
 //
 // Reproducibility: env i draws from three lemca::Rng streams, all keyed by (seed, i):
 // dynamics (seed, i, 0), sensor noise (seed, i, 1) and resets (seed, i, 2). Results are
@@ -60,6 +63,7 @@ class BatchEnv {
   // (privileged δ). Throws lemca::Error on a non-finite action or an out-of-range mode.
   void Step(const float* actions, const int32_t* next_modes = nullptr);
 
+  const TaskEnv& task() const { return task_; }
   int num_envs() const { return num_envs_; }
   int obs_dim() const { return obs_dim_; }  // W: the widest mode (0 when every mode is blind)
   int act_dim() const { return act_dim_; }
@@ -71,6 +75,7 @@ class BatchEnv {
   const std::vector<double>& mode_costs() const { return mode_costs_; }   // (num_modes)
   const std::vector<int>& mode_obs_dims() const { return mode_widths_; }  // (num_modes)
   const std::vector<std::string>& mode_names() const { return mode_names_; }
+  const std::vector<std::string>& episode_metric_names() const { return metric_names_; }
 
   // buffers after the last Reset/Step (state after any auto-reset unless noted).
   std::span<const float> obs() const { return obs_; }                  // (E, W)
@@ -86,22 +91,26 @@ class BatchEnv {
   std::span<const double> episode_return() const { return episode_return_; }  // (E) running
   std::span<const double> episode_cost() const { return episode_cost_; }      // (E) running
   // totals of the episode that ended in the last Step (valid where terminated|truncated).
-  std::span<const double> final_return() const { return final_return_; }  // (E)
-  std::span<const double> final_cost() const { return final_cost_; }      // (E)
+  std::span<const double> final_return() const { return final_return_; }    // (E)
+  std::span<const double> final_cost() const { return final_cost_; }        // (E)
+  std::span<const double> final_metrics() const { return final_metrics_; }  // (E, M) task's
 
  private:
   void ResetEnv(int i, ModeMachine* machine);
   void StepChunk(int chunk, const float* actions, const int32_t* next_modes);
   void Observe(int i, int mode, bool entered);
+  void ReadingVariables(int i, int mode);
 
   const TaskEnv& task_;
   int num_envs_, chunk_size_, num_chunks_;
-  int obs_dim_ = 0, act_dim_, priv_dim_, num_vars_, horizon_;
+  int obs_dim_ = 0, act_dim_, priv_dim_, num_vars_, horizon_, num_metrics_;
   bool training_, full_state_;
+  bool reading_vars_;             // the task's variables read the current mode's sensors
+  std::vector<Mode> modes_spec_;  // (num_modes) the design's modes, for ReadingVariables
   std::string cost_structure_;
   std::vector<double> mode_costs_;
   std::vector<int> mode_widths_;
-  std::vector<std::string> mode_names_;
+  std::vector<std::string> mode_names_, metric_names_;
   std::vector<std::unique_ptr<ModeObservation>> mode_obs_;  // (num_modes); empty if full state
   std::vector<std::unique_ptr<ModeMachine>> machines_;      // (num_chunks); empty if full state
 
@@ -113,6 +122,7 @@ class BatchEnv {
   std::vector<int32_t> modes_, episode_step_;
   std::vector<uint8_t> terminated_, truncated_;
   std::vector<double> vars_, episode_return_, episode_cost_, final_return_, final_cost_;
+  std::vector<double> final_metrics_;
 };
 
 }  // namespace lemca

@@ -55,9 +55,9 @@ struct SeedRecord {
 // A controller read back from its design folder, with what evaluation needs to know of it.
 struct LoadedController {
   std::unique_ptr<Controller> controller;
-  Design design;                 // the design it controls (defaults applied)
-  std::string cost_structure;    // the one it was synthesized with
-  bool full_state_obs = false;   // the oracle: BatchConfig::full_state_obs
+  Design design;                // the design it controls (defaults applied)
+  std::string cost_structure;   // the one it was synthesized with
+  bool full_state_obs = false;  // the oracle: BatchConfig::full_state_obs
   std::vector<SeedRecord> per_seed;
 };
 
@@ -65,7 +65,8 @@ class Synthesizer {
  public:
   virtual ~Synthesizer() = default;
   virtual std::string_view kind() const = 0;  // "msc-ppo", "mppi"
-  // files Synthesize writes into out_dir besides design.yaml (the synthesize job's outputs).
+  // files Synthesize writes into out_dir besides design.yaml (the synthesize job's outputs),
+  // in publish order: the last is the controller file Load reads (evaluate's input).
   virtual std::vector<std::string> outputs() const = 0;
 
   // Turns `design` (validated, defaults applied) into its artifact in out_dir, published
@@ -76,7 +77,8 @@ class Synthesizer {
                                      const std::filesystem::path& out_dir) const = 0;
 
   // Reads the artifact of `dir` (and dir/design.yaml, validated by the caller into `design`).
-  // Throws lemca::Error naming the file for a missing, corrupt or foreign artifact.
+  // Reads task.info and task.dir only (task.env may be null: nothing is simulated). Throws
+  // lemca::Error naming the file for a missing, corrupt or foreign artifact.
   virtual LoadedController Load(const TaskHandle& task, const Design& design,
                                 const std::filesystem::path& dir) const = 0;
 };

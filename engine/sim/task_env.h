@@ -1,7 +1,7 @@
 // The runtime side of a task (SPEC §4, §5): dynamics, reset distribution, reward, privileged
 // state, predicate variables and the sensor library, generic over tasks. The static side
-// (sensor domains, costs) is TaskInfo in engine/design/task_info.h; tasks/runtime_registry.h
-// builds a TaskEnv by name.
+// (sensor domains, costs, horizon, variable names) is TaskInfo in engine/design/task_info.h;
+// the task registry (tasks/task_registry.h) pairs the two and builds a TaskEnv by name.
 //
 // A TaskEnv is immutable after construction and shared read-only by every thread. All state
 // of one environment lives in its EnvInstance (point-to-disk: a position; a MuJoCo task: an
@@ -10,7 +10,10 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "engine/core/rng.h"
 #include "engine/design/design.h"
@@ -40,15 +43,21 @@ struct StepOut {
   bool terminated = false;  // s_{t+1} is terminal (the horizon is the engine's business)
 };
 
+// Where a task's predicate variables come from (TaskEnv::variable_source).
+enum class VariableSource {
+  kState,     // Variables(env): a function of s_{t+1} alone (point-to-disk, RF-DMC)
+  kReadings,  // ReadingVariables(env, mode, row): of s_{t+1} and the current mode's newest
+              // readings (clutter-nav: the mode's own noisy detections)
+};
+
 class TaskEnv {
  public:
   virtual ~TaskEnv() = default;
 
-  virtual std::string_view name() const = 0;  // registry key
+  // The horizon and the variables (count and order) are the static side's: TaskInfo.
+  virtual std::string_view name() const = 0;  // registry key, = TaskInfo::name()
   virtual int act_dim() const = 0;            // actions are in [-1, 1]^act_dim
   virtual int priv_dim() const = 0;           // privileged critic / monitor state
-  virtual int horizon() const = 0;            // steps per episode (then truncated)
-  virtual int num_vars() const = 0;           // = TaskInfo::variables().size(), same order
 
   virtual std::unique_ptr<EnvInstance> NewInstance() const = 0;
 
@@ -61,11 +70,35 @@ class TaskEnv {
   virtual StepOut Step(EnvInstance* env, const float* action, Rng* rng) const = 0;
 
   virtual void Privileged(const EnvInstance& env, float* priv) const = 0;  // (priv_dim)
-  virtual void Variables(const EnvInstance& env, double* vars) const = 0;  // (num_vars)
+
+  // Predicate variables (TaskInfo::variables(), same order). kState tasks implement
+  // Variables; kReadings tasks implement ReadingVariables, which the engine calls after it
+  // read the current mode's sensors into `row` (the mode's observation row, layout of
+  // engine/sim/mode_observation.h: each sensor's newest reading first).
+  virtual VariableSource variable_source() const { return VariableSource::kState; }
+  virtual void Variables(const EnvInstance& env, double* vars) const {}  // (num_vars)
+  virtual void ReadingVariables(const EnvInstance& env, const Mode& mode, const float* row,
+                                double* vars) const {}  // (num_vars)
 
   // Builds the reader of one sensor of the task's library. The spec has its defaults
   // applied; a missing parameter or an unknown type throws lemca::Error naming it.
   virtual std::unique_ptr<SensorReader> MakeSensor(const SensorSpec& spec) const = 0;
+
+  // Training-only potential shaping (budget `shaping_k`): the unit potential Φ₁ of a
+  // privileged state (priv_dim), Φ = k·Φ₁. A task without one rejects k != 0.
+  virtual bool has_potential() const { return false; }
+  virtual float Potential(const float* priv) const { return 0.0f; }
+
+  // Task metrics beyond J and R (clutter-nav: success rate, 1/cpt90). Per episode, the
+  // values named by episode_metric_names() are read from the instance when the episode ends
+  // (before the auto-reset); SummarizeEpisodes turns them (episodes, names) and the episode
+  // lengths into named summary metrics (metrics.h5 /summary attributes).
+  virtual std::vector<std::string> episode_metric_names() const { return {}; }
+  virtual void EpisodeMetrics(const EnvInstance& env, double* out) const {}
+  virtual std::vector<std::pair<std::string, double>> SummarizeEpisodes(
+      const std::vector<double>& per_episode, const std::vector<double>& lengths) const {
+    return {};
+  }
 };
 
 }  // namespace lemca

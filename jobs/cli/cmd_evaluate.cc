@@ -5,15 +5,15 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "engine/rl/synthesize.h"
 #include "jobs/cli/command.h"
+#include "jobs/synthesis.h"
 
 namespace lemca::cli {
 namespace {
 
 struct EvaluateArgs {
   std::string dir;
-  rl::EvaluationOptions options;
+  eval::EvaluationOptions options;
 };
 
 const Registrar kEvaluate(
@@ -23,13 +23,13 @@ const Registrar kEvaluate(
           ->required();
       sub->add_option("--episodes", a->options.episodes, "evaluation episodes")
           ->capture_default_str()
-          ->check(CLI::Range(1, 1 << 22));
+          ->check(CLI::Range(1, eval::kMaxEpisodes));
       sub->add_option("--seed", a->options.seed, "seed of the evaluation episodes")
           ->capture_default_str();
       sub->add_option("--cost-structure", a->options.cost_structure,
                       "cost structure to price the modes with (default: the synthesis one)");
       return [a]() {
-        const rl::EvaluationResult r = rl::Evaluate(a->dir, a->options);
+        const eval::EvaluationResult r = jobs::EvaluateDesign(a->dir, a->options);
         nlohmann::ordered_json j;
         j["J_mean"] = r.J_mean;
         j["J_std"] = r.J_std;
@@ -40,6 +40,7 @@ const Registrar kEvaluate(
         for (size_t m = 0; m < r.mode_names.size(); ++m) occ[r.mode_names[m]] = r.mode_occupancy[m];
         j["mode_occupancy"] = occ;
         j["episodes"] = r.episodes;
+        for (const auto& [name, value] : r.task_metrics) j[name] = value;
         std::cout << j.dump() << "\n";
         return 0;
       };

@@ -4,23 +4,27 @@
 
 #include "jobs/cli/command.h"
 #include "jobs/cli/training_options.h"
+#include "jobs/synthesis.h"
 
 namespace lemca::cli {
 namespace {
 
 struct OracleArgs {
   std::string task, out;
-  rl::SynthesisOptions options;
+  SynthesisOptions options;
 };
 
-const Registrar kOracle(
-    "oracle", "train the task's full-state reference controller (J_oracle)", [](CLI::App* sub) {
-      auto a = std::make_shared<OracleArgs>();
-      sub->add_option("TASK", a->task, "task, e.g. point-to-disk")->required();
-      sub->add_option("--out", a->out, "output folder")->required();
-      AddTrainingOptions(sub, &a->options);
-      return [a]() { return PrintTrainingResult(a->out, rl::Oracle(a->task, a->out, a->options)); };
-    });
+const Registrar kOracle("oracle", "train the task's full-state reference controller (J_oracle)",
+                        [](CLI::App* sub) {
+                          auto a = std::make_shared<OracleArgs>();
+                          sub->add_option("TASK", a->task, "task, e.g. point-to-disk")->required();
+                          sub->add_option("--out", a->out, "output folder")->required();
+                          AddTrainingOptions(sub, &a->options);
+                          return [a]() {
+                            return PrintTrainingResult(
+                                a->out, jobs::SynthesizeOracle(a->task, a->out, a->options));
+                          };
+                        });
 
 }  // namespace
 }  // namespace lemca::cli

@@ -4,13 +4,14 @@
 
 #include "jobs/cli/command.h"
 #include "jobs/cli/training_options.h"
+#include "jobs/synthesis.h"
 
 namespace lemca::cli {
 namespace {
 
 struct SynthesizeArgs {
   std::string file, out;
-  rl::SynthesisOptions options;
+  SynthesisOptions options;
 };
 
 const Registrar kSynthesize(
@@ -23,7 +24,7 @@ const Registrar kSynthesize(
                       "cost structure recorded with the result (default: the task's first)");
       AddTrainingOptions(sub, &a->options);
       return [a]() {
-        return PrintTrainingResult(a->out, rl::Synthesize(a->file, a->options, a->out));
+        return PrintTrainingResult(a->out, jobs::SynthesizeDesign(a->file, a->options, a->out));
       };
     });
 

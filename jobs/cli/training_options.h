@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "engine/rl/synthesize.h"
+#include "engine/sim/synthesizer.h"
 
 namespace lemca::cli {
 
-inline void AddTrainingOptions(CLI::App* sub, rl::SynthesisOptions* options) {
+inline void AddTrainingOptions(CLI::App* sub, SynthesisOptions* options) {
   sub->add_option("--budget", options->budget,
                   "budget name: tasks/<task>/budgets/<name>.yaml (smoke, cpu, paper)")
       ->capture_default_str();
@@ -23,7 +23,7 @@ inline void AddTrainingOptions(CLI::App* sub, rl::SynthesisOptions* options) {
 }
 
 // {"out": DIR, "wall_s": ...} on stdout.
-inline int PrintTrainingResult(const std::string& out, const rl::SynthesisResult& r) {
+inline int PrintTrainingResult(const std::string& out, const SynthesisResult& r) {
   nlohmann::ordered_json j;
   j["out"] = out;
   j["wall_s"] = r.wall_s;

@@ -39,8 +39,7 @@ std::string MetricsText(const DesignMetrics& m, bool feasible) {
       {"R per episode", m.R_per_episode},
       {"episodes", static_cast<double>(m.episodes)}};
   if (m.J_oracle_ratio) rows.push_back({"J / J_oracle", *m.J_oracle_ratio});
-  if (m.success_rate) rows.push_back({"success rate", *m.success_rate});
-  if (m.inv_cpt90) rows.push_back({"1 / CPT90", *m.inv_cpt90});
+  for (const auto& [name, value] : m.task_metrics) rows.push_back({name, value});
   for (size_t i = 0; i < m.mode_names.size() && i < m.mode_occupancy.size(); ++i) {
     rows.push_back({"occupancy of mode " + m.mode_names[i], m.mode_occupancy[i]});
   }

@@ -1,9 +1,8 @@
 // evaluate: the synthesized controller of one design on fresh episodes into rollouts.h5 and
-// metrics.h5 (both published atomically by engine/rl).
-#include "engine/rl/synthesize.h"
-
+// metrics.h5 (both published atomically by engine/eval).
 #include "engine/core/check.h"
 #include "jobs/stages/stages.h"
+#include "jobs/synthesis.h"
 
 namespace lemca::jobs {
 namespace {
@@ -18,7 +17,7 @@ class Evaluate : public Stage {
     const fs::path dir = c.tree.design(c.generation, c.design);
     const RunConfig& rc = *c.config;
     JobSpec s = stage_util::DesignJob(c, "evaluate");
-    s.inputs = {dir / "checkpoint.h5"};
+    s.inputs = {dir / SynthesizerOf(GetTask(rc.task)).outputs().back()};  // the controller
     s.upstream = {RunTree::Record(dir, "synthesize")};
     s.outputs = {dir / "metrics.h5", dir / "rollouts.h5"};
     s.config = {{"episodes", std::to_string(rc.eval_episodes)},
@@ -29,12 +28,12 @@ class Evaluate : public Stage {
 
   BodyResult Run(const StageContext& c) const override {
     const fs::path dir = c.tree.design(c.generation, c.design);
-    rl::EvaluationOptions options;
+    eval::EvaluationOptions options;
     options.episodes = c.config->eval_episodes;
     options.seed = c.config->eval_seed;
     options.cost_structure = c.config->cost_structure;
     try {
-      rl::Evaluate(dir, options);
+      EvaluateDesign(dir, options);
     } catch (const Error& e) {
       return {Outcome::kFailed, e.what()};
     }

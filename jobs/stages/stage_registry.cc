@@ -104,7 +104,10 @@ Candidate ToCandidate(const DesignResult& r) {
   c.generation = r.generation;
   c.J = r.metrics->J_mean;
   c.R = r.metrics->R_per_step;
-  c.success_rate = r.metrics->success_rate;
+  if (const auto it = r.metrics->task_metrics.find("success_rate");
+      it != r.metrics->task_metrics.end()) {
+    c.success_rate = it->second;
+  }
   return c;
 }
 

@@ -36,14 +36,12 @@ io::ArchiveRow RowOf(const DesignResult& r, double target) {
     row.extra["R_per_step_std"] = r.metrics->R_per_step_std;
     row.extra["parent_generation"] = r.parent_generation;
     if (r.metrics->J_oracle_ratio) row.extra["J_oracle_ratio"] = *r.metrics->J_oracle_ratio;
-    if (r.metrics->success_rate) row.extra["success_rate"] = *r.metrics->success_rate;
-    if (r.metrics->inv_cpt90) row.extra["inv_cpt90"] = *r.metrics->inv_cpt90;
+    for (const auto& [name, value] : r.metrics->task_metrics) row.extra[name] = value;
   } else {
     row.extra["parent_generation"] = r.parent_generation;
   }
   return row;
 }
-
 
 class SummarizeStep : public Stage {
  public:

@@ -1,13 +1,13 @@
-// synthesize: MSC-PPO training (engine/rl) of one design into checkpoint.h5 and train.h5.
-// Training writes into a scratch folder first and its files are renamed into the design
-// folder, so a design folder never holds a half-trained checkpoint.
-#include "engine/rl/synthesize.h"
-
+// synthesize: one design into its controller artifact by its task's synthesizer
+// (jobs/synthesis.h): MSC-PPO's checkpoint.h5 and train.h5, or a planner's controller file.
+// The synthesizer writes into a scratch folder first and its files are renamed into the
+// design folder, so a design folder never holds a half-trained checkpoint.
 #include <system_error>
 
 #include "engine/core/check.h"
 #include "engine/core/yaml_io.h"
 #include "jobs/stages/stages.h"
+#include "jobs/synthesis.h"
 
 namespace lemca::jobs {
 namespace {
@@ -24,7 +24,9 @@ class Synthesize : public Stage {
     JobSpec s = stage_util::DesignJob(c, "synthesize");
     s.inputs = {dir / "design.yaml", BudgetFile(rc)};
     s.upstream = {RunTree::Record(dir, "validate")};
-    s.outputs = {dir / "checkpoint.h5", dir / "train.h5"};
+    for (const std::string& file : SynthesizerOf(GetTask(rc.task)).outputs()) {
+      s.outputs.push_back(dir / file);
+    }
     s.scratch = {dir / ".lemca" / "synthesize.tmp"};
     s.config = {{"budget", rc.budget},
                 {"synthesis.seeds", std::to_string(rc.synthesis_seeds)},
@@ -38,20 +40,20 @@ class Synthesize : public Stage {
     const fs::path tmp = dir / ".lemca" / "synthesize.tmp";
     c.fs->Remove(tmp);
     c.fs->MakeDirs(tmp);
-    rl::SynthesisOptions options;
+    SynthesisOptions options;
     options.budget = c.config->budget;
     options.seeds = c.config->synthesis_seeds;
     options.seed = c.config->seed;
     options.cost_structure = c.config->cost_structure;
     options.quiet = c.quiet;
     try {
-      rl::Synthesize(dir / "design.yaml", options, tmp);
+      SynthesizeDesign(dir / "design.yaml", options, tmp);
     } catch (const Error& e) {
       c.fs->Remove(tmp);
       return {Outcome::kFailed, e.what()};
     }
-    // publish: same-filesystem renames, train log first, checkpoint last.
-    for (const char* file : {"train.h5", "checkpoint.h5"}) {
+    // publish: same-filesystem renames in the synthesizer's order (the controller file last).
+    for (const std::string& file : SynthesizerOf(GetTask(c.config->task)).outputs()) {
       std::error_code ec;
       fs::rename(tmp / file, dir / file, ec);
       if (ec)

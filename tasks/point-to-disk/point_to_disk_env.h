@@ -3,7 +3,7 @@
 //
 //   u = action                       commanded velocity, unit/s, in [-1, 1]^2
 //   v = u + 0.25 ||u|| xi            xi uniform in the unit disk: v uniform in B_{0.25||u||}(u)
-//   x_{t+1} = x_t + dt v             dt = 0.02 s (50 Hz), horizon H = 500 steps (10 s)
+//   x_{t+1} = x_t + dt v             dt = 0.02 s (50 Hz), horizon H = 500 steps (10 s, TaskInfo)
 //   r_t = 1[||x_{t+1}|| < 0.01]      J = sum of r_t over the episode; never terminates
 // Privileged state (||x||, cos θ, sin θ); predicate variables x y r theta, θ = atan2(y, x).
 // The speed scale (1 unit/s per action unit) and the resulting J* ≈ 455 are derived in
@@ -21,7 +21,6 @@
 namespace lemca::p2d {
 
 inline constexpr double kDt = 0.02;          // second per control step
-inline constexpr int kHorizon = 500;         // steps
 inline constexpr double kNoiseRatio = 0.25;  // ε: ||v - u|| <= ε ||u||
 inline constexpr double kSpeedScale = 1.0;   // unit/s per action unit
 
@@ -41,15 +40,16 @@ class PointToDiskEnv : public TaskEnv {
   std::string_view name() const override { return "point-to-disk"; }
   int act_dim() const override { return 2; }
   int priv_dim() const override { return 3; }
-  int horizon() const override { return kHorizon; }
-  int num_vars() const override { return 4; }  // x y r theta
 
   std::unique_ptr<EnvInstance> NewInstance() const override;
   void Reset(EnvInstance* env, Rng* rng, bool training) const override;
   StepOut Step(EnvInstance* env, const float* action, Rng* rng) const override;
   void Privileged(const EnvInstance& env, float* priv) const override;
-  void Variables(const EnvInstance& env, double* vars) const override;
+  void Variables(const EnvInstance& env, double* vars) const override;  // x y r theta
   std::unique_ptr<SensorReader> MakeSensor(const SensorSpec& spec) const override;
+  // Φ₁ = -‖x‖ (priv[0]): moving inward raises the potential.
+  bool has_potential() const override { return true; }
+  float Potential(const float* priv) const override { return -priv[0]; }
 };
 
 inline double StepPoint(double ux, double uy, Rng* rng, double* x, double* y) {

@@ -13,9 +13,8 @@
 #include "engine/rl/learner.h"
 #include "engine/rl/policy.h"
 #include "engine/rl/rollout.h"
-#include "engine/rl/synthesize.h"
 #include "engine/sim/batch_env.h"
-#include "tasks/runtime_registry.h"
+#include "jobs/synthesis.h"
 #include "tasks/task_registry.h"
 #include "tests/bench/bench.h"
 
@@ -41,7 +40,7 @@ Result Breakdown(const char* design_name, int threads) {
   const Design design = LoadAndValidate(
       SeedDesign(design_name), [](std::string_view n) -> const TaskInfo& { return GetTaskInfo(n); },
       &info);
-  const rl::Budget budget = rl::LoadBudget("point-to-disk", "cpu");
+  const rl::Budget budget = rl::LoadBudget(lemca::TaskDir("point-to-disk"), "cpu");
   const auto task = MakeTaskEnv("point-to-disk");
   BatchConfig config;
   config.num_envs = budget.envs;
@@ -106,10 +105,10 @@ std::vector<Result> BreakdownBench() {
 std::vector<Result> SynthesizeBench() {
   const fs::path out = fs::temp_directory_path() / "lemca_bench_rl_synthesize";
   fs::remove_all(out);
-  rl::SynthesisOptions options;
+  SynthesisOptions options;
   options.quiet = true;
-  const rl::Budget budget = rl::LoadBudget("point-to-disk", "cpu");
-  const rl::SynthesisResult r = rl::Synthesize(SeedDesign("gps_1e-6.yaml"), options, out);
+  const rl::Budget budget = rl::LoadBudget(lemca::TaskDir("point-to-disk"), "cpu");
+  const SynthesisResult r = jobs::SynthesizeDesign(SeedDesign("gps_1e-6.yaml"), options, out);
   const double per_seed_steps =
       static_cast<double>(budget.envs) *
       (static_cast<double>(budget.rollout_steps) * (budget.stage1_batches + budget.stage3_batches));

@@ -18,7 +18,6 @@
 #include "engine/sim/batch_env.h"
 #include "tasks/point-to-disk/point_to_disk_env.h"
 #include "tasks/point-to-disk/point_to_disk_sensors.h"
-#include "tasks/runtime_registry.h"
 #include "tasks/task_registry.h"
 #include "tests/bench/bench.h"
 
@@ -88,6 +87,7 @@ double EngineSeconds(const TaskEnv& task, const TaskInfo& info, const Design& de
 double LoopSeconds(bool hand_coded) {
   double best = 1e300;
   const double two_pi = 2.0 * std::numbers::pi;
+  const int horizon = PointToDiskInfo().horizon();
   for (int rep = 0; rep < 3; ++rep) {
     std::vector<double> x(kEnvs), y(kEnvs);
     std::vector<float> reward(kEnvs), obs(6 * kEnvs);
@@ -115,7 +115,7 @@ double LoopSeconds(bool hand_coded) {
           reward[i] = static_cast<float>(
               p2d::StepPoint(actions[2 * i], actions[2 * i + 1], &dyn[i], &x[i], &y[i]));
           if (!hand_coded) continue;
-          if (++steps[i] == p2d::kHorizon) {
+          if (++steps[i] == horizon) {
             const double a = two_pi * reset[i].Uniform();
             x[i] = std::cos(a);
             y[i] = std::sin(a);

@@ -1,11 +1,17 @@
-// The task registry: stable names, lookups, the "did you mean" error, task folders.
+// The task registry: stable names, lookups, the "did you mean" error, task folders, and every
+// registered runtime stepped through its episode ends.
 #include "tasks/task_registry.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
 #include "engine/core/check.h"
+#include "engine/core/rng.h"
+#include "engine/design/validate.h"
+#include "engine/sim/batch_env.h"
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::Equals;
@@ -51,4 +57,52 @@ TEST_CASE("task folders live under the tasks dir, overridable by LEMCA_TASKS_DIR
   ::unsetenv("LEMCA_TASKS_DIR");
   // only registered names map to folders: no "../" escapes.
   CHECK_THROWS_AS(lemca::TaskDir("../etc"), lemca::Error);
+}
+
+TEST_CASE("every registered runtime steps its first seed design through episode ends",
+          "[tasks][registry]") {
+  std::vector<std::string> without_runtime;
+  for (const std::string& name : lemca::TaskNames()) {
+    INFO(name);
+    const lemca::TaskEntry& entry = lemca::GetTask(name);
+    CHECK((entry.synthesizer == lemca::kMscPpo || entry.synthesizer == lemca::kMppi));
+    CHECK(entry.dir() == std::filesystem::path(lemca::TaskDir(name)));
+    if (!entry.has_runtime()) {
+      without_runtime.push_back(name);
+      CHECK_THROWS_WITH(entry.MakeEnv(), Contains("has no simulation runtime yet"));
+      continue;
+    }
+    const auto env = entry.MakeEnv();
+    CHECK(env->name() == name);
+    std::vector<std::filesystem::path> seeds;
+    for (const auto& e : std::filesystem::directory_iterator(entry.dir() / "seeds")) {
+      seeds.push_back(e.path());
+    }
+    std::sort(seeds.begin(), seeds.end());
+    REQUIRE_FALSE(seeds.empty());
+    const lemca::Design design = lemca::LoadAndValidate(
+        seeds.front(),
+        [](std::string_view n) -> const lemca::TaskInfo& { return lemca::GetTaskInfo(n); });
+    lemca::BatchConfig config;
+    config.num_envs = 4;
+    config.seed = 11;
+    lemca::BatchEnv batch(*env, *entry.info, design, config);
+    batch.Reset();
+    lemca::Rng rng(5);
+    std::vector<float> actions(static_cast<size_t>(batch.num_envs()) * batch.act_dim());
+    int ended = 0;
+    for (int t = 0; t < batch.horizon() + 2; ++t) {
+      for (float& a : actions) a = static_cast<float>(rng.Uniform(-1.0, 1.0));
+      batch.Step(actions.data());
+      for (int i = 0; i < batch.num_envs(); ++i) {
+        ended += batch.terminated()[i] || batch.truncated()[i];
+      }
+      for (float v : batch.obs()) REQUIRE(std::isfinite(v));
+      for (float v : batch.priv()) REQUIRE(std::isfinite(v));
+    }
+    CHECK(ended >= batch.num_envs());  // every env reached an episode end and went on
+  }
+  // the tasks whose runtime is still to be built (RF-DMC and clutter-nav issues).
+  CHECK(without_runtime ==
+        std::vector<std::string>{"cartpole-swingup", "cup-catch", "finger-spin", "clutter-nav"});
 }

@@ -51,8 +51,7 @@ TEST_CASE("metrics.h5 round-trips the summary, optional fields and per-seed rows
   CHECK(r.mode_names == m.mode_names);
   CHECK(r.mode_occupancy == m.mode_occupancy);
   CHECK(r.J_oracle_ratio == 0.93);
-  CHECK_FALSE(r.success_rate.has_value());
-  CHECK_FALSE(r.inv_cpt90.has_value());
+  CHECK(r.task_metrics.empty());
   REQUIRE(r.per_seed.size() == 2);
   CHECK(r.per_seed[1].seed == 1);
   CHECK(r.per_seed[1].J_mean == 432.5);
@@ -61,14 +60,18 @@ TEST_CASE("metrics.h5 round-trips the summary, optional fields and per-seed rows
   // clutter-nav's extra attributes.
   MetricsSummary nav = m;
   nav.J_oracle_ratio.reset();
-  nav.success_rate = 0.85;
-  nav.inv_cpt90 = 0.0123;
+  nav.task_metrics = {{"success_rate", 0.85}, {"inv_cpt90", 0.0123}};
   nav.per_seed.clear();
   WriteMetrics(path, nav);
   const MetricsSummary n = ReadMetrics(path);
   CHECK_FALSE(n.J_oracle_ratio.has_value());
-  CHECK(n.success_rate == 0.85);
-  CHECK(n.inv_cpt90 == 0.0123);
+  CHECK(n.task_metrics ==
+        std::map<std::string, double>{{"inv_cpt90", 0.0123}, {"success_rate", 0.85}});
+  // a task metric may not shadow a standard attribute.
+  MetricsSummary clash = nav;
+  clash.task_metrics["J_mean"] = 1.0;
+  CHECK_THROWS_WITH(WriteMetrics(path, clash),
+                    Catch::Contains("task metric 'J_mean' would overwrite /summary/J_mean"));
   CHECK(n.per_seed.empty());
 
   MetricsSummary bad = m;

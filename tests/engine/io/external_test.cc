@@ -48,8 +48,7 @@ void WriteSamples(const TempDir& dir) {
   m.episodes = 1000;
   m.mode_names = {"approach", "inside"};
   m.mode_occupancy = {0.125, 0.875};
-  m.success_rate = 0.85;
-  m.inv_cpt90 = 0.0123;
+  m.task_metrics = {{"success_rate", 0.85}, {"inv_cpt90", 0.0123}};
   m.per_seed = {{0, 430.0, 11.0, 0.08, 120}, {1, 432.5, 14.0, 0.0808, 96}};
   WriteMetrics(dir / "metrics.h5", m);
 

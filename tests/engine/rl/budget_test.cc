@@ -5,6 +5,7 @@
 #include <string>
 
 #include "engine/core/check.h"
+#include "tasks/task_registry.h"
 
 using lemca::rl::Budget;
 using lemca::rl::LoadBudget;
@@ -23,7 +24,7 @@ std::string ErrorOf(const std::string& text) {
 
 // the smoke budget's text with one line replaced.
 std::string SmokeWith(const std::string& from, const std::string& to) {
-  const Budget smoke = LoadBudget("point-to-disk", "smoke");
+  const Budget smoke = LoadBudget(lemca::TaskDir("point-to-disk"), "smoke");
   std::string text = smoke.ToYaml();
   const auto at = text.find(from);
   REQUIRE(at != std::string::npos);
@@ -34,7 +35,7 @@ std::string SmokeWith(const std::string& from, const std::string& to) {
 }  // namespace
 
 TEST_CASE("the paper budget is the paper's hyperparameter table", "[rl][budget]") {
-  const Budget b = LoadBudget("point-to-disk", "paper");
+  const Budget b = LoadBudget(lemca::TaskDir("point-to-disk"), "paper");
   CHECK(b.envs == 32768);
   CHECK(b.rollout_steps == 16);
   CHECK(b.distill_steps == 32);
@@ -69,10 +70,10 @@ TEST_CASE("the paper budget is the paper's hyperparameter table", "[rl][budget]"
 }
 
 TEST_CASE("every shipped budget loads and round-trips through its yaml", "[rl][budget]") {
-  const auto names = lemca::rl::BudgetNames("point-to-disk");
+  const auto names = lemca::rl::BudgetNames(lemca::TaskDir("point-to-disk"));
   CHECK(names == std::vector<std::string>{"cpu", "paper", "smoke"});
   for (const auto& name : names) {
-    const Budget b = LoadBudget("point-to-disk", name);
+    const Budget b = LoadBudget(lemca::TaskDir("point-to-disk"), name);
     const Budget c = ParseBudget(b.ToYaml(), "copy", name);
     CHECK(c.ToYaml() == b.ToYaml());
   }
@@ -94,6 +95,7 @@ TEST_CASE("budget loading is strict and names file:line:col", "[rl][budget]") {
         "b.yaml:1:63: rollout.minibatch: 99999 exceeds envs*steps (8192)");
   CHECK(ErrorOf("") == "b.yaml: empty budget file");
   CHECK_THAT(ErrorOf("rollout: [1, 2"), Catch::StartsWith("b.yaml:"));
-  CHECK_THROWS_WITH(LoadBudget("point-to-disk", "gpu"), Catch::Contains("unknown budget 'gpu'") &&
-                                                            Catch::Contains("cpu, paper, smoke"));
+  CHECK_THROWS_WITH(
+      LoadBudget(lemca::TaskDir("point-to-disk"), "gpu"),
+      Catch::Contains("unknown budget 'gpu'") && Catch::Contains("cpu, paper, smoke"));
 }

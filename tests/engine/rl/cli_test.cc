@@ -79,8 +79,9 @@ TEST_CASE("lemca synthesize and evaluate print the documented json", "[rl][cli]"
   const Output bad = Lemca("evaluate " + (dir / "missing").string(), err);
   CHECK(bad.code == 2);
   CHECK(bad.out.empty());
-  CHECK(lemca::ReadFile(err) ==
-        "lemca: " + (dir / "missing" / "checkpoint.h5").string() + ": no such checkpoint\n");
+  CHECK(lemca::ReadFile(err) == "lemca: " + (dir / "missing").string() +
+                                    ": no design.yaml (not a folder written by lemca "
+                                    "synthesize or lemca oracle)\n");
   const Output budget = Lemca(
       "synthesize " + design.string() + " --out " + (dir / "x").string() + " --budget gpu", err);
   CHECK(budget.code == 2);

@@ -12,6 +12,7 @@
 #include "engine/rl/policy.h"
 #include "engine/rl/rollout.h"
 #include "engine/rl/schedule.h"
+#include "tasks/task_registry.h"
 
 using Catch::Matchers::WithinAbs;
 
@@ -52,7 +53,7 @@ lemca::rl::Rollout Batch(const lemca::rl::MscPolicy& policy, int mode) {
 }
 
 lemca::rl::Budget SmallBudget() {
-  lemca::rl::Budget b = lemca::rl::LoadBudget("point-to-disk", "smoke");
+  lemca::rl::Budget b = lemca::rl::LoadBudget(lemca::TaskDir("point-to-disk"), "smoke");
   b.minibatch = 128;
   return b;
 }

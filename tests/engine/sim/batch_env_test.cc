@@ -13,7 +13,6 @@
 #include "engine/design/design_yaml.h"
 #include "engine/design/validate.h"
 #include "tasks/point-to-disk/point_to_disk_sensors.h"
-#include "tasks/runtime_registry.h"
 #include "tasks/task_registry.h"
 
 namespace lemca {

@@ -1,12 +1,12 @@
 // point-to-disk runtime: dynamics, privileged state, sensors, and the runtime registry.
+#include "tasks/point-to-disk/point_to_disk_env.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
 
 #include "engine/core/check.h"
-#include "tasks/point-to-disk/point_to_disk_env.h"
 #include "tasks/point-to-disk/point_to_disk_sensors.h"
-#include "tasks/runtime_registry.h"
 #include "tasks/task_registry.h"
 
 namespace lemca {
@@ -239,7 +239,6 @@ TEST_CASE("runtime registry builds point-to-disk and names what is missing") {
   CHECK(env->name() == "point-to-disk");
   CHECK(env->act_dim() == 2);
   CHECK(env->priv_dim() == 3);
-  CHECK(env->horizon() == 500);
   CHECK_THROWS_WITH(MakeTaskEnv("cartpole-swingup"), Catch::Contains("no simulation runtime"));
   CHECK_THROWS_WITH(MakeTaskEnv("point-to-dsk"), Catch::Contains("point-to-disk"));
 }

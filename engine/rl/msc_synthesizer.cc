@@ -1,4 +1,4 @@
-#include "engine/rl/synthesize.h"
+#include "engine/rl/msc_synthesizer.h"
 
 #include <chrono>
 #include <memory>
@@ -6,12 +6,10 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
 #include "engine/design/design_yaml.h"
-#include "engine/design/validate.h"
 #include "engine/io/artifacts.h"
 #include "engine/rl/msc_checkpoint.h"
+#include "engine/rl/msc_controller.h"
 #include "engine/rl/trainer.h"
-#include "tasks/runtime_registry.h"
-#include "tasks/task_registry.h"
 
 namespace lemca::rl {
 namespace {
@@ -19,8 +17,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-// the oracle's design: one blind mode, which the BatchEnv replaces by the full privileged
-// state under full_state_obs.
 std::string OracleDesignYaml(std::string_view task) {
   return "task: " + std::string(task) +
          "\nname: oracle\n"
@@ -32,15 +28,20 @@ std::string OracleDesignYaml(std::string_view task) {
          "    sensors: []\n";
 }
 
-SynthesisResult Run(Design design, const TaskInfo& info, const SynthesisOptions& options,
-                    const fs::path& out_dir) {
+}  // namespace
+
+SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design& design,
+                                           const SynthesisOptions& options,
+                                           const fs::path& out_dir) const {
   const auto start = Clock::now();
-  const std::unique_ptr<TaskEnv> task_env = MakeTaskEnv(info.name());
-  const Budget budget = LoadBudget(info.name(), options.budget);
+  const TaskInfo& info = *task.info;
+  const TaskEnv* task_env = task.env;
+  const Budget budget = LoadBudget(task.dir, options.budget);
   const int seeds = options.seeds > 0 ? options.seeds : budget.seeds;
   const std::string cost = ResolveCostStructure(info, options.cost_structure);
-  if (budget.shaping_k != 0.0 && info.name() != "point-to-disk") {
-    throw Error(budget.path + ": shaping_k is defined for point-to-disk only (Φ = -k |x|)");
+  if (budget.shaping_k != 0.0 && !task_env->has_potential()) {
+    throw Error(budget.path + ": shaping_k needs a shaping potential, and task '" +
+                std::string(info.name()) + "' defines none");
   }
 
   // the canonical design beside its results.
@@ -103,7 +104,7 @@ SynthesisResult Run(Design design, const TaskInfo& info, const SynthesisOptions&
     TrainContext ctx;
     ctx.design = &design;
     ctx.info = &info;
-    ctx.task_env = task_env.get();
+    ctx.task_env = task_env;
     ctx.budget = budget;
     ctx.cost_structure = cost;
     ctx.oracle = options.oracle;
@@ -152,42 +153,40 @@ SynthesisResult Run(Design design, const TaskInfo& info, const SynthesisOptions&
   return result;
 }
 
-}  // namespace
-
-std::string ResolveCostStructure(const TaskInfo& info, const std::string& name) {
-  const auto known = info.cost_structures();
-  if (name.empty()) return known.front();
-  for (const auto& k : known) {
-    if (k == name) return k;
+LoadedController MscSynthesizer::Load(const TaskHandle& task, const Design& design,
+                                      const fs::path& dir) const {
+  const TaskInfo& info = *task.info;
+  const fs::path ckpt_path = dir / "checkpoint.h5";
+  if (!fs::exists(ckpt_path)) throw Error(ckpt_path.string() + ": no such checkpoint");
+  const io::Checkpoint ckpt = io::ReadCheckpoint(ckpt_path);
+  const std::string trained_for = ckpt.String("/task");
+  if (trained_for != info.name()) {
+    throw Error((dir / "design.yaml").string() + ": design is for task '" + design.task +
+                "', but " + ckpt_path.string() + " was trained for task '" + trained_for + "'");
   }
-  std::string list;
-  for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-  throw Error("unknown cost structure '" + name + "' for task '" + std::string(info.name()) +
-              "'; known: " + list);
+  ckpt.RequireDesign(DesignFingerprint(design, info));
+  LoadedMsc msc = FromCheckpoint(ckpt, info);
+  const int num_modes = static_cast<int>(msc.design.modes.size());
+  if (msc.meta.stage == 1 && num_modes > 1) {
+    throw Error(ckpt_path.string() +
+                ": holds stage-I weights only (training stopped before stage III), so its "
+                "monitors are untrained");
+  }
+
+  LoadedController out;
+  out.design = design;
+  out.cost_structure = msc.meta.cost_structure;
+  out.full_state_obs = msc.meta.oracle;
+  for (const auto& s : msc.meta.per_seed) {
+    out.per_seed.push_back({s.seed, s.J_mean, s.J_std, s.R_per_step_mean, s.best_iter});
+  }
+  out.controller = std::make_unique<MscController>(
+      std::make_unique<MscPolicy>(std::move(msc.policy)), /*monitors=*/true);
+  return out;
 }
 
-SynthesisResult Synthesize(const fs::path& design_file, const SynthesisOptions& options,
-                           const fs::path& out_dir) {
-  const TaskInfo* info = nullptr;
-  Design design = LoadAndValidate(
-      design_file, [](std::string_view name) -> const TaskInfo& { return GetTaskInfo(name); },
-      &info);
-  return Run(std::move(design), *info, options, out_dir);
-}
-
-SynthesisResult Oracle(std::string_view task, const fs::path& out_dir,
-                       const SynthesisOptions& options) {
-  const TaskInfo& info = GetTaskInfo(task);
-  Design design = ParseDesign(OracleDesignYaml(task), "<oracle>");
-  SynthesisOptions o = options;
-  o.oracle = true;
-  return Run(std::move(design), info, o, out_dir);
-}
-
-SynthesisResult Oracle(std::string_view task, const fs::path& out_dir, const std::string& budget) {
-  SynthesisOptions o;
-  o.budget = budget;
-  return Oracle(task, out_dir, o);
+Design OracleDesign(const TaskInfo& task) {
+  return ParseDesign(OracleDesignYaml(task.name()), "<oracle>");
 }
 
 }  // namespace lemca::rl

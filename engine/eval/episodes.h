@@ -1,17 +1,18 @@
 // Evaluation episodes: every environment of a BatchEnv runs exactly one episode from reset
-// with deterministic actions a = tanh(mean) and either the privileged transitions δ (stage-I
-// checkpoints) or the learned monitors (the deployable MSC). J is the mean task return (never
-// the training shaping); R is the per-step resource cost of the visited modes.
+// under a Controller (engine/sim/controller.h): an MSC policy with deterministic actions and
+// its learned monitors or the privileged δ, a planner per mode, ... J is the mean task return
+// (never the training shaping); R is the per-step resource cost of the visited modes; the
+// task's own episode metrics (TaskEnv::episode_metric_names) are kept per episode.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "engine/io/artifacts.h"
-#include "engine/rl/policy.h"
 #include "engine/sim/batch_env.h"
+#include "engine/sim/controller.h"
 
-namespace lemca::rl {
+namespace lemca::eval {
 
 // Per-episode totals of one or more evaluation batches.
 struct EpisodeStats {
@@ -19,6 +20,7 @@ struct EpisodeStats {
   std::vector<double> costs;       // (episodes) summed per-step cost
   std::vector<double> lengths;     // (episodes) steps
   std::vector<double> mode_steps;  // (num_modes) steps spent in each mode, all episodes
+  std::vector<double> metrics;     // (episodes, M) the task's episode metrics
 
   int episodes() const { return static_cast<int>(returns.size()); }
   double J_mean() const;
@@ -38,10 +40,9 @@ struct EpisodeRecording {
   std::vector<io::EpisodeRecord> episodes;  // filled, one per env
 };
 
-// Resets `env` and runs one episode per environment. `monitors` selects the learned monitors
-// (requires policy.has_monitors() for a multi-mode design). Throws lemca::Error
+// Resets `env` and `controller` and runs one episode per environment. Throws lemca::Error
 // "NaN in <where> (...)" on a non-finite observation or action.
-EpisodeStats RunEpisodes(BatchEnv* env, const MscPolicy& policy, bool monitors, const char* where,
+EpisodeStats RunEpisodes(BatchEnv* env, Controller* controller, const char* where,
                          EpisodeRecording* recording = nullptr);
 
-}  // namespace lemca::rl
+}  // namespace lemca::eval

@@ -1,35 +1,33 @@
-// Evaluate (the Stage-III controller of a design directory on fresh episodes) and the
-// J_oracle reference file.
+#include "engine/eval/evaluate.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <memory>
 
 #include "engine/core/check.h"
 #include "engine/core/yaml_io.h"
-#include "engine/design/design_yaml.h"
-#include "engine/design/validate.h"
+#include "engine/eval/episodes.h"
 #include "engine/io/artifacts.h"
-#include "engine/rl/episodes.h"
-#include "engine/rl/msc_checkpoint.h"
-#include "engine/rl/synthesize.h"
 #include "engine/sim/batch_env.h"
-#include "tasks/runtime_registry.h"
-#include "tasks/task_registry.h"
 
-namespace lemca::rl {
+namespace lemca::eval {
 namespace {
 
 namespace fs = std::filesystem;
 
 // environments per evaluation batch (episodes beyond it run in further batches).
 constexpr int kEvalBatch = 1024;
-constexpr int kMaxEpisodes = 1 << 22;
 
 }  // namespace
 
-std::optional<OracleReference> LoadOracleReference(std::string_view task) {
-  const fs::path path = fs::path(TaskDir(task)) / "oracle.yaml";
+void CheckEpisodes(int episodes) {
+  if (episodes < 1 || episodes > kMaxEpisodes) {
+    throw Error("evaluate: episodes must be in [1, " + std::to_string(kMaxEpisodes) + "], got " +
+                std::to_string(episodes));
+  }
+}
+
+std::optional<OracleReference> LoadOracleReference(const fs::path& path) {
   if (!fs::exists(path)) return std::nullopt;
   const std::string file = path.string();
   const YAML::Node root = LoadYamlFile(path);
@@ -46,37 +44,13 @@ std::optional<OracleReference> LoadOracleReference(std::string_view task) {
   return ref;
 }
 
-EvaluationResult Evaluate(const fs::path& dir, const EvaluationOptions& options) {
-  if (options.episodes < 1 || options.episodes > kMaxEpisodes) {
-    throw Error("evaluate: episodes must be in [1, " + std::to_string(kMaxEpisodes) + "], got " +
-                std::to_string(options.episodes));
-  }
-  const fs::path ckpt_path = dir / "checkpoint.h5";
-  const fs::path design_path = dir / "design.yaml";
-  if (!fs::exists(ckpt_path)) throw Error(ckpt_path.string() + ": no such checkpoint");
-  const io::Checkpoint ckpt = io::ReadCheckpoint(ckpt_path);
-  const std::string task = ckpt.String("/task");
-  const TaskInfo& info = GetTaskInfo(task);
-
-  // the design beside the checkpoint must be the one it was trained for.
-  const Validation v = ValidateDesignFile(
-      design_path, [](std::string_view name) -> const TaskInfo& { return GetTaskInfo(name); });
-  if (v.task != nullptr && v.design.task != task) {
-    throw Error(design_path.string() + ": design is for task '" + v.design.task + "', but " +
-                ckpt_path.string() + " was trained for task '" + task + "'");
-  }
-  if (!v.ok()) throw Error(v.Message());
-  ckpt.RequireDesign(DesignFingerprint(v.design, info));
-  LoadedMsc msc = FromCheckpoint(ckpt, info);
-  const int num_modes = static_cast<int>(msc.design.modes.size());
-  if (msc.meta.stage == 1 && num_modes > 1) {
-    throw Error(ckpt_path.string() +
-                ": holds stage-I weights only (training stopped before stage III), so its "
-                "monitors are untrained");
-  }
+EvaluationResult Evaluate(const TaskHandle& task, LoadedController* loaded, const fs::path& dir,
+                          const EvaluationOptions& options,
+                          const std::optional<OracleReference>& oracle) {
+  CheckEpisodes(options.episodes);
+  const TaskInfo& info = *task.info;
   const std::string cost = ResolveCostStructure(
-      info, options.cost_structure.empty() ? msc.meta.cost_structure : options.cost_structure);
-  const std::unique_ptr<TaskEnv> task_env = MakeTaskEnv(task);
+      info, options.cost_structure.empty() ? loaded->cost_structure : options.cost_structure);
 
   // fresh episodes in batches; batch b's environments draw from (seed, b).
   EpisodeStats stats;
@@ -89,13 +63,13 @@ EvaluationResult Evaluate(const fs::path& dir, const EvaluationOptions& options)
     cfg.seed = StreamKey(options.seed, static_cast<uint64_t>(b));
     cfg.training = false;
     cfg.cost_structure = cost;
-    cfg.full_state_obs = msc.meta.oracle;
-    BatchEnv env(*task_env, info, v.design, cfg);
+    cfg.full_state_obs = loaded->full_state_obs;
+    BatchEnv env(*task.env, info, loaded->design, cfg);
     EpisodeRecording rec;
     rec.keep_observations = std::max(0, options.keep_observations - first);
     rec.first_index = first;
     rec.seed = static_cast<int64_t>(options.seed);
-    stats.Append(RunEpisodes(&env, msc.policy, true, "evaluation", &rec));
+    stats.Append(RunEpisodes(&env, loaded->controller.get(), "evaluation", &rec));
     for (auto& ep : rec.episodes) episodes.push_back(std::move(ep));
     rinfo.action_dim = env.act_dim();
     rinfo.privileged_dim = env.priv_dim();
@@ -112,17 +86,18 @@ EvaluationResult Evaluate(const fs::path& dir, const EvaluationOptions& options)
   result.mode_occupancy = stats.occupancy();
   result.episodes = stats.episodes();
   result.cost_structure = cost;
-  if (const auto ref = LoadOracleReference(task))
-    result.J_oracle_ratio = result.J_mean / ref->J_mean;
+  result.task_metrics = task.env->SummarizeEpisodes(stats.metrics, stats.lengths);
+  if (oracle) result.J_oracle_ratio = result.J_mean / oracle->J_mean;
 
   // rollouts.h5 and metrics.h5.
-  rinfo.task = task;
+  const std::string task_name(info.name());
+  rinfo.task = task_name;
   rinfo.design_id = dir.filename().string();
   rinfo.cost_structure = cost;
   io::WriteRollouts(dir / "rollouts.h5", rinfo, episodes);
 
   io::MetricsSummary m;
-  m.task = task;
+  m.task = task_name;
   m.cost_structure = cost;
   m.J_mean = result.J_mean;
   m.J_std = result.J_std;
@@ -133,7 +108,8 @@ EvaluationResult Evaluate(const fs::path& dir, const EvaluationOptions& options)
   m.mode_names = result.mode_names;
   m.mode_occupancy = result.mode_occupancy;
   m.J_oracle_ratio = result.J_oracle_ratio;
-  for (const auto& s : msc.meta.per_seed) {
+  for (const auto& [name, value] : result.task_metrics) m.task_metrics[name] = value;
+  for (const auto& s : loaded->per_seed) {
     io::SeedMetrics sm;
     sm.seed = s.seed;
     sm.J_mean = s.J_mean;
@@ -146,4 +122,4 @@ EvaluationResult Evaluate(const fs::path& dir, const EvaluationOptions& options)
   return result;
 }
 
-}  // namespace lemca::rl
+}  // namespace lemca::eval

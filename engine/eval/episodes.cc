@@ -1,4 +1,4 @@
-#include "engine/rl/episodes.h"
+#include "engine/eval/episodes.h"
 
 #include <cmath>
 #include <numeric>
@@ -6,7 +6,7 @@
 
 #include "engine/core/check.h"
 
-namespace lemca::rl {
+namespace lemca::eval {
 namespace {
 
 double Mean(const std::vector<double>& x) {
@@ -46,23 +46,25 @@ void EpisodeStats::Append(const EpisodeStats& other) {
   returns.insert(returns.end(), other.returns.begin(), other.returns.end());
   costs.insert(costs.end(), other.costs.begin(), other.costs.end());
   lengths.insert(lengths.end(), other.lengths.begin(), other.lengths.end());
+  metrics.insert(metrics.end(), other.metrics.begin(), other.metrics.end());
   if (mode_steps.size() < other.mode_steps.size()) mode_steps.resize(other.mode_steps.size());
   for (size_t m = 0; m < other.mode_steps.size(); ++m) mode_steps[m] += other.mode_steps[m];
 }
 
-EpisodeStats RunEpisodes(BatchEnv* env, const MscPolicy& policy, bool monitors, const char* where,
+EpisodeStats RunEpisodes(BatchEnv* env, Controller* controller, const char* where,
                          EpisodeRecording* recording) {
   const int E = env->num_envs(), W = env->obs_dim(), A = env->act_dim(), P = env->priv_dim(),
-            N = env->num_modes(), D = policy.net_obs_dim();
-  const bool use_monitors = monitors && N > 1;
-  LEMCA_CHECK(!use_monitors || policy.has_monitors(), "a multi-mode policy needs monitors");
+            N = env->num_modes();
+  const int M = static_cast<int>(env->episode_metric_names().size());
   env->Reset();
+  controller->Reset(*env, nullptr);
 
   EpisodeStats stats;
   stats.returns.assign(E, 0.0);
   stats.costs.assign(E, 0.0);
   stats.lengths.assign(E, 0.0);
   stats.mode_steps.assign(N, 0.0);
+  stats.metrics.assign(static_cast<size_t>(E) * M, 0.0);
   std::vector<uint8_t> active(E, 1);
   if (recording != nullptr) {
     recording->episodes.assign(E, {});
@@ -75,7 +77,7 @@ EpisodeStats RunEpisodes(BatchEnv* env, const MscPolicy& policy, bool monitors, 
     }
   }
 
-  std::vector<float> obs(static_cast<size_t>(E) * D), actions(static_cast<size_t>(E) * A);
+  std::vector<float> actions(static_cast<size_t>(E) * A);
   std::vector<int32_t> modes(E), next(E);
   int remaining = E;
   for (int t = 0; t < env->horizon() && remaining > 0; ++t) {
@@ -85,8 +87,7 @@ EpisodeStats RunEpisodes(BatchEnv* env, const MscPolicy& policy, bool monitors, 
     for (float v : raw) {
       if (!std::isfinite(v)) throw Error(std::string("NaN in ") + where + " (observation)");
     }
-    policy.NormalizeObs(raw.data(), modes.data(), E, obs.data());
-    policy.Act(obs.data(), modes.data(), E, nullptr, nullptr, actions.data(), nullptr);
+    controller->Act(*env, actions.data(), next.data());
     for (float v : actions) {
       if (!std::isfinite(v)) throw Error(std::string("NaN in ") + where + " (action)");
     }
@@ -106,17 +107,14 @@ EpisodeStats RunEpisodes(BatchEnv* env, const MscPolicy& policy, bool monitors, 
       }
     }
 
-    if (use_monitors) {
-      policy.NextModes(obs.data(), actions.data(), modes.data(), E, next.data());
-      env->Step(actions.data(), next.data());
-    } else {
-      env->Step(actions.data(), nullptr);
-    }
+    env->Step(actions.data(), controller->switches_modes() ? next.data() : nullptr);
 
     const auto rewards = env->rewards();
     const auto costs = env->costs();
     const auto term = env->terminated();
     const auto trunc = env->truncated();
+    const auto final_metrics = env->final_metrics();
+    std::vector<uint8_t> ended(E, 0);
     for (int e = 0; e < E; ++e) {
       if (!active[e]) continue;
       stats.returns[e] += rewards[e];
@@ -130,7 +128,10 @@ EpisodeStats RunEpisodes(BatchEnv* env, const MscPolicy& policy, bool monitors, 
       }
       if (term[e] || trunc[e]) {
         active[e] = 0;
+        ended[e] = 1;
         --remaining;
+        std::copy_n(final_metrics.begin() + static_cast<size_t>(e) * M, M,
+                    stats.metrics.begin() + static_cast<size_t>(e) * M);
         if (recording != nullptr) {
           auto& ep = recording->episodes[e];
           ep.terminated = term[e] != 0;
@@ -138,6 +139,8 @@ EpisodeStats RunEpisodes(BatchEnv* env, const MscPolicy& policy, bool monitors, 
         }
       }
     }
+    // the auto-reset envs start over; the controller forgets their episode.
+    if (remaining > 0) controller->Reset(*env, ended.data());
   }
   if (recording != nullptr) {
     for (int e = 0; e < E; ++e) {
@@ -149,4 +152,4 @@ EpisodeStats RunEpisodes(BatchEnv* env, const MscPolicy& policy, bool monitors, 
   return stats;
 }
 
-}  // namespace lemca::rl
+}  // namespace lemca::eval

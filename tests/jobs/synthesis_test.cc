@@ -1,6 +1,7 @@
-// End-to-end MSC-PPO at the smoke budget: synthesize + evaluate a two-mode point-to-disk
-// design, determinism across thread counts, bad input, and a learning signal.
-#include "engine/rl/synthesize.h"
+// End-to-end synthesis through the registry (jobs/synthesis.h) at the smoke budget: MSC-PPO on
+// a two-mode point-to-disk design and its evaluation, determinism across thread counts, bad
+// input, and a learning signal.
+#include "jobs/synthesis.h"
 
 #include <tbb/global_control.h>
 
@@ -48,7 +49,7 @@ modes:
 )";
 
 fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("lemca_rl_test_" + name);
+  const fs::path dir = fs::temp_directory_path() / ("lemca_synthesis_test_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -60,8 +61,8 @@ fs::path WriteDesign(const fs::path& dir, const std::string& name, const std::st
   return p;
 }
 
-lemca::rl::SynthesisOptions Smoke() {
-  lemca::rl::SynthesisOptions o;
+lemca::SynthesisOptions Smoke() {
+  lemca::SynthesisOptions o;
   o.budget = "smoke";
   o.quiet = true;
   return o;
@@ -81,7 +82,7 @@ const fs::path& TwoModeRun() {
   static const fs::path out = [] {
     const fs::path dir = TempDir("two_mode");
     const fs::path design = WriteDesign(dir, "design_in.yaml", kTwoMode);
-    lemca::rl::Synthesize(design, Smoke(), dir / "run");
+    lemca::jobs::SynthesizeDesign(design, Smoke(), dir / "run");
     return dir / "run";
   }();
   return out;
@@ -126,10 +127,10 @@ TEST_CASE("smoke synthesis writes design, checkpoint and train log", "[rl][synth
 
 TEST_CASE("smoke evaluation writes rollouts and metrics with sane values", "[rl][evaluate]") {
   const fs::path run = TwoModeRun();
-  lemca::rl::EvaluationOptions o;
+  lemca::eval::EvaluationOptions o;
   o.episodes = 40;
   o.keep_observations = 3;
-  const lemca::rl::EvaluationResult r = lemca::rl::Evaluate(run, o);
+  const lemca::eval::EvaluationResult r = lemca::jobs::EvaluateDesign(run, o);
   CHECK(r.episodes == 40);
   CHECK(r.J_mean >= 0.0);
   CHECK(r.J_mean <= 500.0);
@@ -138,7 +139,7 @@ TEST_CASE("smoke evaluation writes rollouts and metrics with sane values", "[rl]
   CHECK(r.cost_structure == "CostlyGPS");
 
   // J_oracle from tasks/point-to-disk/oracle.yaml.
-  const auto oracle = lemca::rl::LoadOracleReference("point-to-disk");
+  const auto oracle = lemca::jobs::OracleReferenceOf("point-to-disk");
   REQUIRE(oracle);
   CHECK(oracle->budget == "cpu");
   REQUIRE(r.J_oracle_ratio);
@@ -182,7 +183,7 @@ TEST_CASE("smoke evaluation writes rollouts and metrics with sane values", "[rl]
 
   // another cost structure reprices the same controller.
   o.cost_structure = "CheapGPS";
-  const lemca::rl::EvaluationResult cheap = lemca::rl::Evaluate(run, o);
+  const lemca::eval::EvaluationResult cheap = lemca::jobs::EvaluateDesign(run, o);
   CHECK(cheap.cost_structure == "CheapGPS");
   CHECK(cheap.J_mean == r.J_mean);
   CHECK(cheap.R_per_step != r.R_per_step);
@@ -193,11 +194,11 @@ TEST_CASE("synthesis is bit-identical on 1 and 2 threads", "[rl][determinism]") 
   const fs::path design = WriteDesign(dir, "d.yaml", kTwoMode);
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    lemca::rl::Synthesize(design, Smoke(), dir / "one");
+    lemca::jobs::SynthesizeDesign(design, Smoke(), dir / "one");
   }
   {
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
-    lemca::rl::Synthesize(design, Smoke(), dir / "two");
+    lemca::jobs::SynthesizeDesign(design, Smoke(), dir / "two");
   }
   const auto a = lemca::io::ReadCheckpoint(dir / "one" / "checkpoint.h5");
   const auto b = lemca::io::ReadCheckpoint(dir / "two" / "checkpoint.h5");
@@ -216,56 +217,57 @@ TEST_CASE("synthesis is bit-identical on 1 and 2 threads", "[rl][determinism]") 
 TEST_CASE("evaluate refuses a foreign design or a broken checkpoint", "[rl][evaluate]") {
   const fs::path dir = TempDir("bad");
   const fs::path gps = WriteDesign(dir, "gps.yaml", kGps);
-  lemca::rl::Synthesize(gps, Smoke(), dir / "run");
+  lemca::jobs::SynthesizeDesign(gps, Smoke(), dir / "run");
   const fs::path run = dir / "run";
   const std::string good_design = lemca::ReadFile(run / "design.yaml");
   const std::string good_ckpt = lemca::ReadFile(run / "checkpoint.h5");
-  lemca::rl::EvaluationOptions o;
+  lemca::eval::EvaluationOptions o;
   o.episodes = 4;
 
   // a design of another task.
   lemca::WriteFileAtomic(run / "design.yaml",
                          "task: cartpole-swingup\nname: x\nmodes:\n  m:\n    sensors: []\n");
-  CHECK(ErrorOf([&] { lemca::rl::Evaluate(run, o); }) ==
+  CHECK(ErrorOf([&] { lemca::jobs::EvaluateDesign(run, o); }) ==
         (run / "design.yaml").string() + ": design is for task 'cartpole-swingup', but " +
             (run / "checkpoint.h5").string() + " was trained for task 'point-to-disk'");
 
   // another point-to-disk design: fingerprint mismatch.
   lemca::WriteFileAtomic(run / "design.yaml", kTwoMode);
-  CHECK_THAT(ErrorOf([&] { lemca::rl::Evaluate(run, o); }),
+  CHECK_THAT(ErrorOf([&] { lemca::jobs::EvaluateDesign(run, o); }),
              Catch::Contains("checkpoint was trained for design"));
   lemca::WriteFileAtomic(run / "design.yaml", good_design);
 
   // not a checkpoint (another lemca format), truncated, garbage.
   fs::copy_file(run / "train.h5", run / "checkpoint.h5", fs::copy_options::overwrite_existing);
-  CHECK_THAT(ErrorOf([&] { lemca::rl::Evaluate(run, o); }),
+  CHECK_THAT(ErrorOf([&] { lemca::jobs::EvaluateDesign(run, o); }),
              Catch::Contains("not a lemca checkpoint"));
   lemca::WriteFileAtomic(run / "checkpoint.h5", good_ckpt.substr(0, good_ckpt.size() / 2));
-  CHECK_THAT(ErrorOf([&] { lemca::rl::Evaluate(run, o); }),
+  CHECK_THAT(ErrorOf([&] { lemca::jobs::EvaluateDesign(run, o); }),
              Catch::Contains("corrupt or truncated HDF5 file"));
   lemca::WriteFileAtomic(run / "checkpoint.h5", std::string(4096, 'x'));
-  CHECK_THAT(ErrorOf([&] { lemca::rl::Evaluate(run, o); }),
+  CHECK_THAT(ErrorOf([&] { lemca::jobs::EvaluateDesign(run, o); }),
              Catch::Contains("corrupt or truncated HDF5 file"));
   fs::remove(run / "checkpoint.h5");
-  CHECK_THAT(ErrorOf([&] { lemca::rl::Evaluate(run, o); }), Catch::Contains("no such checkpoint"));
+  CHECK_THAT(ErrorOf([&] { lemca::jobs::EvaluateDesign(run, o); }),
+             Catch::Contains("no such checkpoint"));
 
   // an unknown cost structure and budget.
   lemca::WriteFileAtomic(run / "checkpoint.h5", good_ckpt);
   o.cost_structure = "FreeGPS";
-  CHECK(ErrorOf([&] { lemca::rl::Evaluate(run, o); }) ==
+  CHECK(ErrorOf([&] { lemca::jobs::EvaluateDesign(run, o); }) ==
         "unknown cost structure 'FreeGPS' for task 'point-to-disk'; known: CostlyGPS, CheapGPS");
   auto bad_budget = Smoke();
   bad_budget.budget = "huge";
-  CHECK_THAT(ErrorOf([&] { lemca::rl::Synthesize(gps, bad_budget, dir / "x"); }),
+  CHECK_THAT(ErrorOf([&] { lemca::jobs::SynthesizeDesign(gps, bad_budget, dir / "x"); }),
              Catch::Contains("unknown budget 'huge'"));
 
   // a task without a simulation runtime, and an invalid design: nothing is written.
   const fs::path cartpole =
       fs::path(LEMCA_SOURCE_DIR) / "tasks/cartpole-swingup/seeds/A_h2_n360.yaml";
-  CHECK(ErrorOf([&] { lemca::rl::Synthesize(cartpole, Smoke(), dir / "cp"); }) ==
+  CHECK(ErrorOf([&] { lemca::jobs::SynthesizeDesign(cartpole, Smoke(), dir / "cp"); }) ==
         "task 'cartpole-swingup' has no simulation runtime yet (built: point-to-disk)");
   const fs::path invalid = WriteDesign(dir, "invalid.yaml", std::string(kGps) + "colour: red\n");
-  CHECK_THAT(ErrorOf([&] { lemca::rl::Synthesize(invalid, Smoke(), dir / "inv"); }),
+  CHECK_THAT(ErrorOf([&] { lemca::jobs::SynthesizeDesign(invalid, Smoke(), dir / "inv"); }),
              Catch::Contains("invalid.yaml:7:1"));
   CHECK(!fs::exists(dir / "cp"));
   CHECK(!fs::exists(dir / "inv"));
@@ -276,13 +278,13 @@ TEST_CASE("the smoke budget learns to reach the disk from GPS", "[rl][learning]"
   // never reaches the disk, the trained one dwells in it for most of the episode.
   const fs::path dir = TempDir("learn");
   const fs::path gps = WriteDesign(dir, "gps.yaml", kGps);
-  lemca::rl::Synthesize(gps, Smoke(), dir / "run");
+  lemca::jobs::SynthesizeDesign(gps, Smoke(), dir / "run");
   const auto log = lemca::io::ReadTrainLog(dir / "run" / "train.h5");
   REQUIRE(log.rows.front().iter == 0);
   const double untrained = log.rows.front().J_eval;
-  lemca::rl::EvaluationOptions eo;
+  lemca::eval::EvaluationOptions eo;
   eo.episodes = 64;
-  const auto r = lemca::rl::Evaluate(dir / "run", eo);
+  const auto r = lemca::jobs::EvaluateDesign(dir / "run", eo);
   CHECK(untrained < 5.0);
   CHECK(r.J_mean > 200.0);
 }

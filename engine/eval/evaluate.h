@@ -1,0 +1,59 @@
+// Evaluation of any synthesized controller (SPEC §7, §12 `lemca evaluate`): fresh episodes
+// of the task under the controller of a design folder, written as rollouts.h5 and metrics.h5
+// (both published atomically), plus the J_oracle reference of a task (oracle.yaml).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/sim/synthesizer.h"
+
+namespace lemca::eval {
+
+// The cap on evaluation episodes (a rollouts.h5 of ~20 MB per 1000 point-to-disk episodes).
+inline constexpr int kMaxEpisodes = 1 << 22;
+
+// Throws lemca::Error "evaluate: episodes must be in [1, kMaxEpisodes], got n".
+void CheckEpisodes(int episodes);
+
+struct EvaluationOptions {
+  int episodes = 1000;
+  uint64_t seed = 12345;
+  std::string cost_structure;  // "" = the one the controller was synthesized with
+  int keep_observations = 5;   // episodes whose observations rollouts.h5 keeps
+};
+
+struct EvaluationResult {
+  double J_mean = 0.0, J_std = 0.0;
+  double R_per_step = 0.0, R_per_episode = 0.0;
+  std::optional<double> J_oracle_ratio;  // when the task has an oracle reference
+  std::vector<std::string> mode_names;
+  std::vector<double> mode_occupancy;
+  int episodes = 0;
+  std::string cost_structure;
+  // the task's summary metrics (TaskEnv::SummarizeEpisodes), e.g. success_rate, inv_cpt90.
+  std::vector<std::pair<std::string, double>> task_metrics;
+};
+
+// J_oracle of a task, from its oracle.yaml.
+struct OracleReference {
+  double J_mean = 0.0, J_std = 0.0;
+  std::string budget, date, code_version;
+  int episodes = 0;
+};
+// Reads `file` (strict), or nullopt when it does not exist.
+std::optional<OracleReference> LoadOracleReference(const std::filesystem::path& file);
+
+// Runs `controller` (loaded from `dir`) on options.episodes fresh episodes in batches of 1024;
+// batch b's environments draw from StreamKey(seed, b). Writes dir/rollouts.h5 and
+// dir/metrics.h5. Throws lemca::Error for an unknown cost structure, a bad episode count or a
+// NaN in an episode.
+EvaluationResult Evaluate(const TaskHandle& task, LoadedController* controller,
+                          const std::filesystem::path& dir, const EvaluationOptions& options,
+                          const std::optional<OracleReference>& oracle);
+
+}  // namespace lemca::eval

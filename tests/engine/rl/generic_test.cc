@@ -1,0 +1,120 @@
+// MSC-PPO on a task that is not point-to-disk (tests/engine/sim/fake_task.h), through the
+// synthesizer seam only: train a two-mode design, load it back as a Controller, evaluate it
+// with engine/eval; shaping needs the task's potential. Nothing here names a registered task.
+#include <catch2/catch.hpp>
+#include <filesystem>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/check.h"
+#include "engine/design/validate.h"
+#include "engine/eval/evaluate.h"
+#include "engine/io/artifacts.h"
+#include "engine/rl/msc_synthesizer.h"
+#include "tests/engine/sim/fake_task.h"
+
+namespace lemca {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kBudget = R"(rollout: {envs: 64, steps: 20, distill_steps: 20, minibatch: 640}
+epochs: {critic: 1, actor: 1, monitor: 1}
+batches: {stage1: 6, stage2: 2, stage3: 2}
+networks:
+  actor: {depth: 1, width: 16}
+  critic: {depth: 1, width: 16}
+  monitor: {depth: 1, width: 16}
+  value_bins: 255
+  value_support: 20.0
+ppo: {gamma: 0.99, gae_lambda: 0.95, clip: 0.2, entropy: 1.0e-3}
+optimizer: {lr: 1.0e-3, beta1: 0.9, beta2: 0.999, weight_decay: 1.0e-4, grad_clip: 10.0}
+schedule: {actor_warmup: 2, actor_cooldown: 0, critic_warmup: 2, monitor_warmup: 1}
+evaluation: {every: 3, episodes: 16}
+seeds: 1
+shaping_k: SHAPING
+)";
+
+constexpr const char* kTwoMode = R"(task: fake-line
+name: far-near
+modes:
+  far:
+    sensors: [{type: Probe, scale: 1.0}]
+  near:
+    sensors: []
+transitions:
+  - {from: far, to: near, when: "abs(p) < 0.2"}
+  - {from: near, to: far, when: "abs(p) >= 0.2"}
+initial:
+  - {mode: near, when: "abs(p) < 0.2"}
+  - {mode: far}
+)";
+
+// a task folder with budgets/tiny.yaml (shaping k) under the temp dir.
+fs::path TaskFolder(const std::string& name, const std::string& shaping) {
+  const fs::path dir = fs::temp_directory_path() / ("lemca_rl_generic_" + name);
+  fs::remove_all(dir);
+  std::string text = kBudget;
+  text.replace(text.find("SHAPING"), 7, shaping);
+  WriteFileAtomic(dir / "budgets" / "tiny.yaml", text);
+  return dir;
+}
+
+SynthesisOptions Tiny() {
+  SynthesisOptions o;
+  o.budget = "tiny";
+  o.quiet = true;
+  return o;
+}
+
+TEST_CASE("msc-ppo synthesizes, loads and evaluates a design of any task", "[rl][generic]") {
+  const test::FakeInfo info;
+  const test::FakeEnv env({.potential = true});
+  const fs::path dir = TaskFolder("two_mode", "1.0");
+  const TaskHandle task{&info, &env, dir};
+  const Validation v = ValidateDesignText(
+      kTwoMode, "far-near.yaml", [&](std::string_view) -> const TaskInfo& { return info; });
+  REQUIRE(v.ok());
+  const rl::MscSynthesizer msc;
+  const fs::path out = dir / "run";
+  const SynthesisResult r = msc.Synthesize(task, v.design, Tiny(), out);
+  CHECK(r.out == out);
+  for (const std::string& file : msc.outputs()) CHECK(fs::exists(out / file));
+  CHECK(msc.outputs().back() == "checkpoint.h5");  // the controller file, published last
+
+  LoadedController loaded = msc.Load(task, v.design, out);
+  REQUIRE(loaded.controller != nullptr);
+  CHECK(loaded.controller->switches_modes());  // learned monitors
+  CHECK(loaded.cost_structure == "Unit");
+  CHECK(loaded.per_seed.size() == 1);
+  eval::EvaluationOptions eo;
+  eo.episodes = 40;
+  const eval::EvaluationResult e = eval::Evaluate(task, &loaded, out, eo, std::nullopt);
+  CHECK(e.episodes == 40);
+  CHECK(e.mode_names == std::vector<std::string>{"far", "near"});
+  REQUIRE(e.task_metrics.size() == 1);
+  CHECK(e.task_metrics[0].first == "inside_rate");
+  // the task metric is in metrics.h5 beside the standard ones.
+  const io::MetricsSummary m = io::ReadMetrics(out / "metrics.h5");
+  CHECK(m.task == "fake-line");
+  CHECK(m.task_metrics.at("inside_rate") == e.task_metrics[0].second);
+  CHECK(m.J_mean == e.J_mean);
+}
+
+TEST_CASE("shaping needs the task's potential, a missing checkpoint is named", "[rl][generic]") {
+  const test::FakeInfo info;
+  const test::FakeEnv flat;  // no potential
+  const fs::path dir = TaskFolder("shaping", "0.5");
+  const TaskHandle task{&info, &flat, dir};
+  const Validation v = ValidateDesignText(
+      kTwoMode, "far-near.yaml", [&](std::string_view) -> const TaskInfo& { return info; });
+  REQUIRE(v.ok());
+  const rl::MscSynthesizer msc;
+  CHECK_THROWS_WITH(msc.Synthesize(task, v.design, Tiny(), dir / "run"),
+                    Catch::Contains("tiny.yaml: shaping_k needs a shaping potential, and task "
+                                    "'fake-line' defines none"));
+  CHECK_THROWS_WITH(msc.Load(task, v.design, dir / "nothing"),
+                    Catch::Contains("checkpoint.h5: no such checkpoint"));
+}
+
+}  // namespace
+}  // namespace lemca

@@ -3,24 +3,14 @@
 #include <algorithm>
 #include <cctype>
 
+#include "engine/core/text.h"
+
 namespace lemca {
 
 namespace {
 
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::string Join(const std::vector<std::string>& names) {
-  std::string out;
-  for (size_t i = 0; i < names.size(); ++i) {
-    if (i > 0) out += ", ";
-    out += names[i];
-  }
-  return out;
-}
+using text::Join;
+using text::Lower;
 
 }  // namespace
 

@@ -13,6 +13,7 @@
 
 #include "engine/core/check.h"
 #include "engine/core/spellcheck.h"
+#include "engine/core/text.h"
 
 namespace lemca {
 
@@ -42,48 +43,22 @@ std::string Hex(unsigned char c) {
   return std::string("0x") + digits[c >> 4] + digits[c & 15];
 }
 
-// text files only: well-formed utf-8 (no overlong forms, no surrogates) and no control
-// characters other than tab, newline and carriage return.
+// text files only: well-formed utf-8 (text::IsUtf8) and no control characters other than
+// tab, newline and carriage return; the first problem in the file is reported.
 void CheckText(std::string_view text, const std::string& file) {
-  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
-  const size_t n = text.size();
-  size_t i = 0;
-  while (i < n) {
-    const unsigned char c = s[i];
-    if (c < 0x80) {
-      if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) {
-        throw Error(
-            Located(file, MarkAtByte(text, i), "not a text file: control character " + Hex(c)));
-      }
-      ++i;
-      continue;
+  size_t bad = text.size();
+  const bool utf8 = text::IsUtf8(text, &bad);
+  // control characters are ascii, so never part of a valid multi-byte sequence.
+  for (size_t i = 0; i < bad; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) {
+      throw Error(
+          Located(file, MarkAtByte(text, i), "not a text file: control character " + Hex(c)));
     }
-    int length = 0;
-    uint32_t code = 0;
-    if (c >= 0xc2 && c <= 0xdf) {
-      length = 2;
-      code = c & 0x1f;
-    } else if (c >= 0xe0 && c <= 0xef) {
-      length = 3;
-      code = c & 0x0f;
-    } else if (c >= 0xf0 && c <= 0xf4) {
-      length = 4;
-      code = c & 0x07;
-    }
-    bool ok = length > 0 && i + length <= n;
-    for (int k = 1; ok && k < length; ++k) {
-      ok = (s[i + k] & 0xc0) == 0x80;
-      code = (code << 6) | (s[i + k] & 0x3f);
-    }
-    if (ok) {
-      ok = !(length == 3 && code < 0x800) &&
-           !(length == 4 && (code < 0x10000 || code > 0x10ffff)) &&
-           !(code >= 0xd800 && code <= 0xdfff);
-    }
-    if (!ok) {
-      throw Error(Located(file, MarkAtByte(text, i), "invalid UTF-8 (byte " + Hex(c) + ")"));
-    }
-    i += length;
+  }
+  if (!utf8) {
+    const auto c = static_cast<unsigned char>(text[bad]);
+    throw Error(Located(file, MarkAtByte(text, bad), "invalid UTF-8 (byte " + Hex(c) + ")"));
   }
 }
 
@@ -329,8 +304,7 @@ NumberText ScanNumber(std::string_view text, double* value) {
   if (!digits.empty() && digits[0] == '+') digits.remove_prefix(1);
   if (digits.empty() || (digits[0] == '-' && text[0] == '+')) return NumberText::kNotNumber;
   // yaml's and C's spellings of infinity and not-a-number.
-  std::string lower;
-  for (char c : digits) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::string lower = text::Lower(digits);
   if (!lower.empty() && lower[0] == '-') lower.erase(0, 1);
   if (lower == ".inf" || lower == ".nan" || lower == "inf" || lower == "nan" ||
       lower == "infinity") {

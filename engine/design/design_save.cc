@@ -5,6 +5,7 @@
 #include <cctype>
 #include <set>
 
+#include "engine/core/text.h"
 #include "engine/core/yaml_io.h"
 #include "engine/design/design_yaml.h"
 #include "engine/design/task_info.h"
@@ -16,8 +17,7 @@ namespace {
 constexpr size_t kWrapColumn = 96;  // flow maps longer than this continue on the next line
 
 bool IsReservedWord(std::string_view s) {
-  std::string lower;
-  for (char c : s) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string lower = text::Lower(s);
   static const std::set<std::string> kWords = {"true", "false", "yes",  "no", "on",  "off",
                                                "y",    "n",     "null", "~",  "nan", "inf"};
   return kWords.count(lower) > 0;

@@ -8,6 +8,7 @@
 
 #include "engine/core/check.h"
 #include "engine/core/spellcheck.h"
+#include "engine/core/text.h"
 #include "engine/core/yaml_io.h"
 #include "engine/design/design_yaml.h"
 #include "engine/design/predicate.h"
@@ -18,11 +19,7 @@ namespace lemca {
 
 namespace {
 
-std::string Join(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& name : names) out += (out.empty() ? "" : ", ") + name;
-  return out;
-}
+using text::Join;
 
 // an omitted optional parameter takes its ParamSpec default.
 void FillDefault(const ParamSpec& spec, SensorSpec* sensor) {

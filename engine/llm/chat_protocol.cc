@@ -5,22 +5,15 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
+#include "engine/core/text.h"
+
 namespace lemca {
 namespace {
 
 using Json = nlohmann::json;
 
-std::string Lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
-std::string Trim(const std::string& s) {
-  size_t b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
-}
+using text::Lower;
+using text::Trim;
 
 // a json value as text: strings verbatim, numbers and others dumped, null as "".
 std::string AsText(const Json& v) {

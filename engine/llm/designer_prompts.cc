@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "engine/llm/text.h"
+#include "engine/core/text.h"
 
 namespace lemca {
 namespace {

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "engine/core/rng.h"
+#include "engine/core/text.h"
 #include "engine/llm/chat_protocol.h"
 
 namespace lemca {
@@ -47,13 +48,7 @@ size_t OnHeader(char* data, size_t size, size_t count, void* user) {
   }
   const size_t colon = line.find(':');
   if (colon == std::string::npos) return n;
-  std::string name = line.substr(0, colon);
-  std::transform(name.begin(), name.end(), name.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  std::string value = line.substr(colon + 1);
-  const size_t b = value.find_first_not_of(" \t");
-  const size_t e = value.find_last_not_of(" \t\r\n");
-  (*headers)[name] = b == std::string::npos ? "" : value.substr(b, e - b + 1);
+  (*headers)[text::Lower(line.substr(0, colon))] = text::Trim(line.substr(colon + 1));
   return n;
 }
 

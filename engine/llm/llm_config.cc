@@ -6,17 +6,13 @@
 #include <sstream>
 
 #include "engine/core/check.h"
+#include "engine/core/text.h"
 
 namespace lemca {
 namespace {
 
-// trims blanks at both ends (values pasted into shells often carry them).
-std::string Trim(const std::string& s) {
-  size_t b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  size_t e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
+// values pasted into shells often carry blanks at either end.
+using text::Trim;
 
 double ParseReal(const char* name, const std::string& text) {
   const std::string t = Trim(text);

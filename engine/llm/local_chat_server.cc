@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "engine/core/check.h"
+#include "engine/core/text.h"
 
 namespace lemca {
 
@@ -71,12 +72,7 @@ LocalChatServer::LocalChatServer() : state_(std::make_unique<State>()) {
     rec.method = req.method;
     rec.path = req.path;
     rec.body = req.body;
-    for (const auto& [name, value] : req.headers) {
-      std::string lower = name;
-      std::transform(lower.begin(), lower.end(), lower.begin(),
-                     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-      rec.headers[lower] = value;
-    }
+    for (const auto& [name, value] : req.headers) rec.headers[text::Lower(name)] = value;
     ScriptedResponse answer;
     {
       std::unique_lock<std::mutex> lock(s->mutex);

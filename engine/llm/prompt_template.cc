@@ -6,7 +6,8 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
-#include "engine/llm/text.h"
+#include "engine/core/hash.h"
+#include "engine/core/text.h"
 
 #ifndef LEMCA_LLM_SOURCE_DIR
 #define LEMCA_LLM_SOURCE_DIR "."
@@ -136,14 +137,14 @@ PromptSet LoadPromptDir(const std::filesystem::path& dir) {
     }
   }
   // the hash covers names and contents in sorted order (std::map iteration).
-  uint64_t h = text::Fnv1a("lemca-prompts-v1");
+  uint64_t h = Hash64("lemca-prompts-v1");
   for (const auto& [name, content] : set.templates) {
-    h = text::Fnv1a(name, h);
-    h = text::Fnv1a(std::string_view("\0", 1), h);
-    h = text::Fnv1a(content, h);
-    h = text::Fnv1a(std::string_view("\0", 1), h);
+    h = Hash64(name, h);
+    h = Hash64(std::string_view("\0", 1), h);
+    h = Hash64(content, h);
+    h = Hash64(std::string_view("\0", 1), h);
   }
-  set.hash = text::Hex64(h);
+  set.hash = Hex64(h);
   return set;
 }
 

@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "engine/core/check.h"
-#include "engine/llm/diff.h"
 
 namespace lemca {
 
@@ -55,7 +54,6 @@ struct ProposalResult {
   std::string new_yaml;     // the child design text (ends with a newline)
   std::string name;         // NAME:, else the YAML's top-level name
   std::string description;  // DESCRIPTION:, else the YAML's top-level rationale
-  std::string diff_text;    // UnifiedDiff(parent, new_yaml)
   int blocks_applied = 0;   // 0 for a full-YAML reply
   bool full_rewrite = false;
   std::vector<std::string> notes;

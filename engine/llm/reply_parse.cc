@@ -3,8 +3,8 @@
 #include <regex>
 #include <set>
 
+#include "engine/core/text.h"
 #include "engine/llm/reply.h"
-#include "engine/llm/text.h"
 
 namespace lemca {
 namespace {
@@ -36,12 +36,6 @@ bool IsDesignFile(const std::string& path) {
   const size_t slash = base.find_last_of("/\\");
   if (slash != std::string::npos) base = base.substr(slash + 1);
   return base == "design.yaml" || base == "design.yml";
-}
-
-std::string Lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
 }
 
 // strips markdown emphasis and backticks around a captured value.
@@ -220,7 +214,7 @@ ParsedReply ParseReply(const std::string& reply) {
     if (Matches(line, m, kFenceLine)) {
       if (!fence) {
         fence.emplace();
-        fence->lang = Lower(m[2].str());
+        fence->lang = text::Lower(m[2].str());
         fence->line = lineno;
         if (kShellLanguages.count(fence->lang)) {
           throw ReplyError("reply line " + std::to_string(lineno) + " opens a ```" + fence->lang +
@@ -249,7 +243,7 @@ ParsedReply ParseReply(const std::string& reply) {
 
     // NAME: and DESCRIPTION: lines (the first of each), descriptions may run on.
     if (Matches(line, m, kKeyLine)) {
-      const std::string key = Lower(m[1].str());
+      const std::string key = text::Lower(m[1].str());
       std::string* field = key == "name" ? &out.name : &out.description;
       open_description = nullptr;
       if (field->empty()) {
@@ -338,7 +332,8 @@ std::string ParseDesignLog(const std::string& reply) {
   // one fence around the whole log is a wrapper, not content.
   std::smatch m;
   if (lines.size() >= 2 && Matches(lines.front(), m, kFenceLine) &&
-      (m[2].str().empty() || Lower(m[2].str()) == "markdown" || Lower(m[2].str()) == "md") &&
+      (m[2].str().empty() || text::Lower(m[2].str()) == "markdown" ||
+       text::Lower(m[2].str()) == "md") &&
       Matches(lines.back(), kFenceLine)) {
     lines.erase(lines.begin());
     lines.pop_back();

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 
+#include "engine/core/text.h"
 #include "engine/llm/reply.h"
-#include "engine/llm/text.h"
 
 namespace lemca {
 namespace {
@@ -231,7 +231,6 @@ ProposalResult ApplyReply(const std::string& parent_yaml, const std::string& rep
   result.name = parsed.name.empty() ? TopLevelString(result.new_yaml, "name") : parsed.name;
   result.description = parsed.description.empty() ? TopLevelString(result.new_yaml, "rationale")
                                                   : parsed.description;
-  result.diff_text = UnifiedDiff(parent_nl, result.new_yaml);
   return result;
 }
 

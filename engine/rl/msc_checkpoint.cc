@@ -1,8 +1,7 @@
 #include "engine/rl/msc_checkpoint.h"
 
-#include <cstdio>
-
 #include "engine/core/check.h"
+#include "engine/core/hash.h"
 #include "engine/design/design_yaml.h"
 #include "engine/design/task_info.h"
 
@@ -61,14 +60,7 @@ constexpr const char* kPerSeed[] = {"seed",      "J_mean",    "J_std", "R_per_st
 std::string DesignFingerprint(const Design& design, const TaskInfo& task) {
   const std::string text =
       "lemca-design-v1\n" + std::string(task.name()) + "\n" + SaveDesign(design, &task);
-  uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char ch : text) {
-    h ^= ch;
-    h *= 0x100000001b3ULL;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return HashHex(text);
 }
 
 io::Checkpoint ToCheckpoint(const MscPolicy& policy, const Design& design, const MscMeta& meta) {

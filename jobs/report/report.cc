@@ -7,13 +7,14 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/check.h"
+#include "engine/core/diff.h"
+#include "engine/core/hash.h"
 #include "engine/core/yaml_io.h"
-#include "jobs/scheduler/command_runner.h"
 #include "jobs/generation.h"
+#include "jobs/scheduler/command_runner.h"
 #include "jobs/scheduler/job.h"
 #include "jobs/search/selection.h"
 #include "jobs/stages/stage.h"
-#include "jobs/search/text_diff.h"
 
 namespace lemca::jobs {
 namespace {

@@ -2,31 +2,15 @@
 
 #include <chrono>
 #include <cstdint>
-#include <cstring>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 
 #include "engine/core/check.h"
 #include "engine/core/clock.h"
+#include "engine/core/hash.h"
 
 namespace lemca::jobs {
 namespace {
-
-uint64_t Mix(uint64_t h) {
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdULL;
-  h ^= h >> 33;
-  h *= 0xc4ceb9fe1a85ec53ULL;
-  h ^= h >> 33;
-  return h;
-}
-
-std::string Hex(uint64_t v) {
-  static const char* kDigits = "0123456789abcdef";
-  std::string out(16, '0');
-  for (int i = 15; i >= 0; --i, v >>= 4) out[i] = kDigits[v & 15];
-  return out;
-}
 
 Outcome ParseOutcome(const std::string& name) {
   if (name == "ok") return Outcome::kOk;
@@ -53,22 +37,6 @@ const char* OutcomeName(Outcome outcome) {
       return "skipped";
   }
   return "?";
-}
-
-// 8-byte words through a multiply-rotate chain, then the length and a final avalanche.
-std::string HashHex(std::string_view bytes) {
-  uint64_t h = 0x6a09e667f3bcc908ULL;
-  size_t i = 0;
-  for (; i + 8 <= bytes.size(); i += 8) {
-    uint64_t w;
-    std::memcpy(&w, bytes.data() + i, 8);
-    h = (h ^ Mix(w)) * 0x9e3779b97f4a7c15ULL;
-    h = (h << 31) | (h >> 33);
-  }
-  uint64_t tail = 0;
-  std::memcpy(&tail, bytes.data() + i, bytes.size() - i);
-  h = (h ^ Mix(tail ^ 0x5bd1e995ULL)) * 0x9e3779b97f4a7c15ULL;
-  return Hex(Mix(h ^ bytes.size()));
 }
 
 std::string ComputeFingerprint(const FileSystem& fs, const JobSpec& spec,

@@ -62,9 +62,6 @@ struct JobRecord {
   std::string code_version;
 };
 
-// 64-bit content hash (own mixer over 8-byte words), as 16 hex digits.
-std::string HashHex(std::string_view bytes);
-
 // The fingerprint of a job now, and its parts (e.g. "input:design.yaml" -> hash).
 std::string ComputeFingerprint(const FileSystem& fs, const JobSpec& spec,
                                std::map<std::string, std::string>* parts = nullptr);

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "engine/core/check.h"
+#include "engine/core/text.h"
 #include "jobs/scheduler/executor.h"
 
 namespace lemca::jobs {
@@ -19,11 +20,7 @@ std::string ShellQuote(const std::string& s) {
   return q + "'";
 }
 
-std::string Join(const std::vector<std::string>& v, const std::string& sep) {
-  std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
+using text::Join;
 
 // the last non-empty line of a log (progress bars end lines with '\r').
 std::string LastLine(const fs::path& log) {

@@ -290,8 +290,6 @@ Proposal LlmDesigner::Propose(const ProposalContext& c) {
                   " time(s); last: " + one_line;
     outcome += "result: invalid: " + reason + "\n";
   }
-  WriteFileAtomic(c.proposal_dir / "diff.patch",
-                  Scrub(out.result ? out.result->diff_text : std::string(), config_.api_key));
   if (!out.attempts.empty()) {
     const json exchange = {{"offspring", c.offspring_id},
                            {"user", own_turn},

@@ -37,7 +37,7 @@ class LlmDesigner : public Designer {
 
   // Writes to proposal/: call_<n>.messages.json and call_<n>.prompt.md (what was sent),
   // call_<n>.reply.md (what came back), call_<n>.json (retry round, tokens, latency, model,
-  // finish reason, error), diff.patch (the accepted edit), outcome.md, usage.json and
+  // finish reason, error), outcome.md, usage.json and
   // exchange.json (this proposal's own user turn and its accepted or last reply: what a later
   // single-chat conversation replays). Variant single-chat: the conversation is rebuilt from
   // the exchange.json files of context.chat_history (BuildChatMessages). A reply that fails twice

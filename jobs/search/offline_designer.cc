@@ -8,7 +8,6 @@
 #include "jobs/search/design_log.h"
 #include "jobs/search/mutation_params.h"
 #include "jobs/search/mutations.h"
-#include "jobs/search/text_diff.h"
 #include "tasks/task_registry.h"
 
 namespace lemca::jobs {
@@ -113,9 +112,6 @@ Proposal OfflineDesigner::Propose(const ProposalContext& c) {
     }
     log += "  accepted\n";
     WriteFileAtomic(c.proposal_dir / "operators.md", log);
-    WriteFileAtomic(c.proposal_dir / "diff.patch",
-                    UnifiedDiff(c.parent.yaml, last.yaml, c.parent.id + "/design.yaml",
-                                c.offspring_id + "/design.yaml"));
     return last;
   }
   // nothing valid: the last candidate goes to validation, which records why.
@@ -124,9 +120,6 @@ Proposal OfflineDesigner::Propose(const ProposalContext& c) {
   if (last.yaml.empty()) {
     last.rationale = "the offline designer found no mutation that applies to " + c.parent.id;
   }
-  WriteFileAtomic(c.proposal_dir / "diff.patch",
-                  UnifiedDiff(c.parent.yaml, last.yaml, c.parent.id + "/design.yaml",
-                              c.offspring_id + "/design.yaml"));
   return last;
 }
 

@@ -24,8 +24,8 @@ class OfflineDesigner : public Designer {
   std::string_view kind() const override { return "offline"; }
   std::string Fingerprint() const override { return "offline-designer-v2"; }
   bool UsesArchive() const override { return true; }
-  // Writes proposal/operators.md (every attempt and why a rejected one failed) and
-  // proposal/diff.patch (parent -> offspring).
+  // Writes proposal/operators.md (every attempt and why a rejected one failed); the propose
+  // stage adds proposal/diff.patch.
   Proposal Propose(const ProposalContext& context) override;
   std::string Summarize(const SummaryContext& context) override;
 };

@@ -3,6 +3,7 @@
 #include <initializer_list>
 
 #include "engine/core/check.h"
+#include "engine/core/diff.h"
 #include "engine/core/rng.h"
 #include "engine/core/yaml_io.h"
 #include "engine/design/validate.h"
@@ -181,9 +182,13 @@ class Propose : public Stage {
     }
     c.fs->MakeDirs(pc.proposal_dir);
     const Proposal p = c.designer->Propose(pc);
-    // an empty proposal still leaves a design file: validation then records why.
+    // an empty proposal still leaves a design file: validation then records why. diff.patch
+    // is the diff to the file as written (the same diff the report shows), written first.
     const std::string yaml =
         p.yaml.empty() ? "# no design was proposed: " + p.rationale + "\n" : p.yaml;
+    c.fs->Write(pc.proposal_dir / "diff.patch",
+                UnifiedDiff(pc.parent.yaml, yaml, pc.parent.id + "/design.yaml",
+                            c.design + "/design.yaml"));
     c.fs->Write(dir / "design.yaml", yaml);
     return {};
   }

@@ -87,8 +87,6 @@ TEST_CASE("llm designer: a good diff is accepted and every call is saved", "[fas
   CHECK(meta["retry_round"] == 0);
   CHECK(meta["accepted"] == true);
   CHECK(meta["latency_s"].get<double>() > 0.0);
-  CHECK(ReadFile(c.proposal_dir / "diff.patch").find("+      - {type: SectorRadar, sectors: 7,") !=
-        std::string::npos);
   const auto usage = nlohmann::json::parse(ReadFile(c.proposal_dir / "usage.json"));
   CHECK(usage["total_tokens"] == 150);
 
@@ -145,7 +143,6 @@ TEST_CASE("llm designer: a reply that fails twice leaves an invalid offspring", 
   CHECK_FALSE(ValidateDesignText(p.yaml, "design.yaml", Lookup).ok());
   CHECK(p.rationale.find("failed 2 time(s)") != std::string::npos);
   CHECK(ReadFile(c.proposal_dir / "outcome.md").find("result: invalid") != std::string::npos);
-  CHECK(ReadFile(c.proposal_dir / "diff.patch").empty());
   CHECK(FilesContaining(run, kKey).empty());
   fs::remove_all(run);
 }

@@ -14,7 +14,6 @@
 #include "engine/design/validate.h"
 #include "jobs/search/mutation_params.h"
 #include "jobs/search/mutations.h"
-#include "jobs/search/text_diff.h"
 #include "tasks/task_registry.h"
 
 namespace lemca::jobs {
@@ -196,7 +195,6 @@ TEST_CASE("every offline proposal validates and stays in domain and differs from
     REQUIRE(v.ok());
     CHECK_FALSE(SameController(v.design, c.parent.design));
     CHECK(v.design.rationale.rfind("offline designer, objective " + c.objective, 0) == 0);
-    CHECK(fs::exists(c.proposal_dir / "diff.patch"));
     CHECK(ReadFile(c.proposal_dir / "operators.md").find("accepted") != std::string::npos);
     for (const auto& op : OperatorsOf(v.design.rationale)) ops[op]++;
     ++n;
@@ -314,13 +312,6 @@ TEST_CASE(
   CHECK(detector > 0);
   CHECK(blind > 0);
   fs::remove_all(dir);
-}
-
-TEST_CASE("unified diffs of design files", "[fast]") {
-  const std::string a = "a\nb\nc\nd\ne\nf\ng\nh\n", b = "a\nb\nc\nD\ne\nf\ng\nh\nI\n";
-  CHECK(UnifiedDiff(a, b, "x", "y") ==
-        "--- x\n+++ y\n@@ -1,8 +1,9 @@\n a\n b\n c\n-d\n+D\n e\n f\n g\n h\n+I\n");
-  CHECK(UnifiedDiff(a, a, "x", "y").empty());
 }
 
 }  // namespace lemca::jobs

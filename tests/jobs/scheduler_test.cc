@@ -382,8 +382,6 @@ TEST_CASE("the in-memory filesystem lists and removes trees and counts writes", 
   fs.Remove("run/gen_000/designs/a");
   CHECK(fs.List("run/gen_000/designs") == std::vector<std::string>{"b"});
   CHECK_THROWS_WITH(fs.Read("nope"), "nope: cannot open: No such file or directory");
-  CHECK(HashHex("abc") != HashHex("abd"));
-  CHECK(HashHex("").size() == 16);
 }
 
 }  // namespace lemca::jobs

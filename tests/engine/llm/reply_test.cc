@@ -1,4 +1,4 @@
-// Reply parsing and SEARCH/REPLACE application against a design, and the unified diff.
+// Reply parsing and SEARCH/REPLACE application against a design.
 #include "engine/llm/reply.h"
 
 #include <catch2/catch.hpp>
@@ -43,8 +43,6 @@ TEST_CASE("exact blocks apply in order, each on the previous result", "[llm][rep
   CHECK_THAT(r.new_yaml, Catch::Contains("  far:\n    sensors:\n      - {type: GPS}\n"));
   CHECK(r.new_yaml.find("  - {mode: far, when: \"r > 0.5\"}\n  - {mode: approach}\n") !=
         std::string::npos);
-  CHECK(r.diff_text.rfind("--- parent/design.yaml\n+++ child/design.yaml\n@@ ", 0) == 0);
-  CHECK_THAT(r.diff_text, Catch::Contains("+  far:\n"));
 }
 
 TEST_CASE("a partial-line SEARCH and an empty REPLACE", "[llm][reply]") {
@@ -180,23 +178,6 @@ TEST_CASE("design log replies", "[llm][reply]") {
   CHECK(ParseDesignLog("<think>x</think>\n```markdown\n## Strategies tried\n- a   \n```\n") ==
         "## Strategies tried\n- a\n");
   CHECK_THROWS_WITH(ParseDesignLog("<think>only thoughts</think>\n"), "design-log reply is empty");
-}
-
-TEST_CASE("unified diff", "[llm][diff]") {
-  CHECK(UnifiedDiff("a\nb\n", "a\nb\n").empty());
-  CHECK(UnifiedDiff("a\nb\nc\n", "a\nB\nc\n", "x", "y") ==
-        "--- x\n+++ y\n@@ -1,3 +1,3 @@\n a\n-b\n+B\n c\n");
-  // far-apart changes make two hunks with context 1.
-  std::string a, b;
-  for (int i = 0; i < 20; ++i) {
-    a += "l" + std::to_string(i) + "\n";
-    b += (i == 2 ? "X" : i == 15 ? "Y" : "l" + std::to_string(i)) + "\n";
-  }
-  b += "tail\n";
-  CHECK(UnifiedDiff(a, b, "a", "b", 1) ==
-        "--- a\n+++ b\n@@ -2,3 +2,3 @@\n l1\n-l2\n+X\n l3\n@@ -15,3 +15,3 @@\n l14\n-l15\n+Y\n"
-        " l16\n@@ -20,1 +20,2 @@\n l19\n+tail\n");
-  CHECK(UnifiedDiff("", "new\n", "a", "b") == "--- a\n+++ b\n@@ -0,0 +1,1 @@\n+new\n");
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "engine/core/check.h"
+#include "engine/core/hash.h"
 #include "engine/design/design_yaml.h"
 #include "engine/design/validate.h"
 #include "tasks/point-to-disk/point_to_disk_sensors.h"
@@ -117,8 +118,7 @@ bool Near(const std::vector<float>& a, const std::vector<float>& b) {
 
 template <typename T>
 void Mix(uint64_t* h, std::span<const T> data) {
-  const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
-  for (size_t k = 0; k < data.size_bytes(); ++k) *h = (*h ^ bytes[k]) * 0x100000001b3ULL;
+  *h = Hash64({reinterpret_cast<const char*>(data.data()), data.size_bytes()}, *h);
 }
 
 // one fnv-1a hash of every buffer after each step.
@@ -133,7 +133,7 @@ std::vector<uint64_t> Trace(const P2d& p2d, const Design& design, BatchConfig co
   for (int t = 0; t < steps; ++t) {
     Controller(env, 3.0, 0.3, &rng, actions.data());
     env.Step(actions.data());
-    uint64_t h = 0xcbf29ce484222325ULL;
+    uint64_t h = kHashSeed;
     Mix(&h, env.obs());
     Mix(&h, env.modes());
     Mix(&h, env.priv());

@@ -1,6 +1,6 @@
-#include "engine/llm/text.h"
+#include "engine/core/text.h"
 
-#include <cstdio>
+#include <cstdint>
 
 namespace lemca::text {
 
@@ -68,6 +68,15 @@ std::string JoinLines(const std::vector<std::string>& lines) {
   return out;
 }
 
+std::string Join(const std::vector<std::string>& parts, std::string_view separator) {
+  std::string out;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    if (i > 0) out += separator;
+    out += parts[i];
+  }
+  return out;
+}
+
 std::string NormalizeNewlines(std::string_view s) {
   std::string out;
   out.reserve(s.size());
@@ -99,18 +108,12 @@ size_t Indent(std::string_view line) {
   return n;
 }
 
-uint64_t Fnv1a(std::string_view s, uint64_t h) {
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
+std::string Lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
   }
-  return h;
-}
-
-std::string Hex64(uint64_t v) {
-  char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(v));
-  return buf;
+  return out;
 }
 
 }  // namespace lemca::text

@@ -12,13 +12,17 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/design/design.h"  // lemca::Mark
-
 namespace YAML {
 class Node;
 }
 
 namespace lemca {
+
+// A position in a source file (1-based line and column; 0 = unknown).
+struct Mark {
+  int line = 0;
+  int column = 0;
+};
 
 struct YamlLimits {
   size_t max_bytes = size_t{1} << 20;  // 1 MiB

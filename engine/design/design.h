@@ -7,13 +7,9 @@
 #include <string>
 #include <vector>
 
-namespace lemca {
+#include "engine/core/yaml_io.h"  // Mark
 
-// A position in a source file (1-based line and column; 0 = unknown).
-struct Mark {
-  int line = 0;
-  int column = 0;
-};
+namespace lemca {
 
 // One sensor of a mode, e.g. {type: SectorRadar, sectors: 8, bands: [0.05, 0.2]}.
 // Parameters are kept by kind; which names and kinds a type takes is the task's SensorType.

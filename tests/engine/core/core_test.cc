@@ -67,3 +67,21 @@ TEST_CASE("mujoco errors throw instead of waiting for enter", "[core]") {
   REQUIRE(std::string(err).size() > 0);
   REQUIRE_THROWS_AS(mju_error("boom"), lemca::MujocoError);
 }
+
+TEST_CASE("engine/core includes nothing of the folders above it", "[core]") {
+  // core is the bottom layer: a design, task or run type here would invert the dependencies.
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(LEMCA_SOURCE_DIR) / "engine/core")) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".h" && ext != ".cc") continue;
+    ++files;
+    const std::string text = lemca::ReadFile(entry.path());
+    for (size_t at = text.find("#include \""); at != std::string::npos;
+         at = text.find("#include \"", at + 1)) {
+      const std::string header = text.substr(at + 10, text.find('"', at + 10) - at - 10);
+      INFO(entry.path().filename().string() << " includes " << header);
+      CHECK(header.rfind("engine/core/", 0) == 0);
+    }
+  }
+  CHECK(files >= 10);
+}

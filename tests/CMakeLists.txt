@@ -8,6 +8,8 @@ foreach(lib lemca_core lemca_design lemca_nn lemca_io lemca_llm lemca_sim lemca_
   endif()
 endforeach()
 
+set(LEMCA_CLI_TESTS test_engine_design test_engine_rl test_jobs)
+
 add_library(lemca_test_main OBJECT main.cc)
 target_link_libraries(lemca_test_main PUBLIC Catch2::Catch2 lemca_core)
 
@@ -24,6 +26,11 @@ foreach(folder ${LEMCA_MODULES})
     # passing without running anything.
     catch_discover_tests(${test_name} TEST_PREFIX "${folder}: " EXTRA_ARGS --warn NoTests
                          PROPERTIES TIMEOUT 600)
+    # tests that run build/lemca (cli, seeds, pipeline): the binary is built with them, so
+    # any build that makes the test binary (make test, cmake --build) makes a current lemca.
+    if(TARGET lemca AND test_name IN_LIST LEMCA_CLI_TESTS)
+      add_dependencies(${test_name} lemca)
+    endif()
   endif()
 endforeach()
 

@@ -1,7 +1,8 @@
 // The Slurm executor against a real single-node Slurm that the test starts and stops itself
 // (scripts/slurm_local.sh, state under a scratch folder): the smoke run gives the same
 // metrics as the local executor. Run it alone with `ctest -R slurm` or
-// `build/tests/test_jobs "[slurm]"`. Needs root and slurm-wlm + munge (scripts/install-deps.sh).
+// `build/tests/test_jobs "[slurm]"`. Needs root and slurm-wlm + munge (scripts/install-deps.sh):
+// without them it fails.
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <cstdlib>
@@ -38,10 +39,10 @@ struct LocalSlurm {
 }  // namespace
 
 TEST_CASE("slurm executor: job arrays with afterok give the local results", "[slurm][e2e]") {
-  if (::geteuid() != 0 || !fs::exists("/usr/sbin/slurmctld") || !fs::exists("/usr/sbin/munged")) {
-    WARN("skipped: the slurm test needs root and slurm-wlm + munge (scripts/install-deps.sh)");
-    return;
-  }
+  // CI runs as root with every package installed: a missing one fails, naming it.
+  if (::geteuid() != 0) FAIL("the slurm test starts slurmctld and munged and must run as root");
+  if (!fs::exists("/usr/sbin/slurmctld")) FAIL("no /usr/sbin/slurmctld: install slurm-wlm");
+  if (!fs::exists("/usr/sbin/munged")) FAIL("no /usr/sbin/munged: install munge");
   REQUIRE(fs::exists(LemcaBinary()));
   const fs::path dir = ScratchDir("slurm");
   const auto start = std::chrono::steady_clock::now();

@@ -30,9 +30,16 @@ Run Shell(const std::string& command) {
   return run;
 }
 
-bool HaveH5py() {
+// the tools CI installs (scripts/install-deps.sh); a missing one fails the test, naming the
+// package, rather than letting it pass untested.
+void RequireH5py() {
   static const bool have = Shell(std::string(kPython) + " -c 'import h5py'").status == 0;
-  return have;
+  if (!have) FAIL(kPython << " cannot import h5py: install the Debian package python3-h5py");
+}
+
+void RequireH5dump() {
+  static const bool have = Shell("command -v h5dump").status == 0;
+  if (!have) FAIL("h5dump is not on PATH: install the Debian package hdf5-tools");
 }
 
 // writes one of each artifact into dir with known values.
@@ -177,10 +184,7 @@ print("h5py ok")
 )PY";
 
 TEST_CASE("h5py reads the SPEC §7 names, dtypes and values", "[io][external]") {
-  if (!HaveH5py()) {
-    WARN("skipped: /usr/bin/python3 lacks h5py (scripts/install-deps.sh installs python3-h5py)");
-    return;
-  }
+  RequireH5py();
   TempDir dir("h5py");
   WriteSamples(dir);
   const auto script = dir / "check.py";
@@ -192,13 +196,10 @@ TEST_CASE("h5py reads the SPEC §7 names, dtypes and values", "[io][external]") 
 }
 
 TEST_CASE("h5dump -H and h5inspect.py show every file's layout", "[io][external]") {
+  RequireH5dump();
   TempDir dir("dump");
   WriteSamples(dir);
   const Run metrics = Shell("h5dump -H " + (dir / "metrics.h5").string());
-  if (metrics.status != 0 && metrics.output.find("not found") != std::string::npos) {
-    WARN("skipped: h5dump is not installed (hdf5-tools)");
-    return;
-  }
   INFO(metrics.output);
   CHECK(metrics.status == 0);
   CHECK_THAT(metrics.output, Catch::Contains("GROUP \"summary\""));
@@ -213,7 +214,7 @@ TEST_CASE("h5dump -H and h5inspect.py show every file's layout", "[io][external]
   CHECK_THAT(Shell("h5dump -H " + (dir / "rollouts.h5").string()).output,
              Catch::Contains("DATASET \"actions\""));
 
-  if (!HaveH5py()) return;
+  RequireH5py();
   const std::string inspect = std::string(kPython) + " " LEMCA_SOURCE_DIR "/scripts/h5inspect.py ";
   const Run summary = Shell(inspect + (dir / "metrics.h5").string());
   INFO(summary.output);

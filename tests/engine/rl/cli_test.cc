@@ -44,10 +44,9 @@ std::vector<std::string> Keys(const nlohmann::ordered_json& j) {
 }  // namespace
 
 TEST_CASE("lemca synthesize and evaluate print the documented json", "[rl][cli]") {
-  if (!fs::exists(fs::path(LEMCA_BINARY_DIR) / "lemca")) {
-    WARN("build/lemca is not built; skipping the cli test");
-    return;
-  }
+  // tests/CMakeLists.txt builds build/lemca with this test binary.
+  INFO("build/lemca is missing: cmake --build build builds it with the tests");
+  REQUIRE(fs::exists(fs::path(LEMCA_BINARY_DIR) / "lemca"));
   const fs::path dir = fs::temp_directory_path() / "lemca_rl_cli";
   fs::remove_all(dir);
   fs::create_directories(dir);

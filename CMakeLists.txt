@@ -31,7 +31,9 @@ find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
 
-# hdf5 through one interface target (findhdf5 module, four libraries).
+# hdf5 through one interface target (findhdf5 module, four libraries). engine/io uses the C
+# and HL C APIs only; the C++ libraries (hdf5_cpp, hdf5_hl_cpp) are linked because SPEC §2
+# asks for all four to be.
 add_library(lemca_hdf5 INTERFACE)
 target_include_directories(lemca_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(lemca_hdf5 INTERFACE ${HDF5_HL_LIBRARIES} ${HDF5_CXX_LIBRARIES}

@@ -36,15 +36,6 @@ long long ParseInteger(const char* name, const std::string& text) {
   return v;
 }
 
-bool StartsWith(const std::string& s, const std::string& prefix) {
-  return s.compare(0, prefix.size(), prefix) == 0;
-}
-
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 }  // namespace
 
 std::optional<LlmConfig> LlmConfig::FromEnv() {
@@ -120,7 +111,7 @@ std::optional<LlmConfig> LlmConfig::FromVariables(
 }
 
 void LlmConfig::Check() const {
-  if (!StartsWith(base_url, "http://") && !StartsWith(base_url, "https://")) {
+  if (!base_url.starts_with("http://") && !base_url.starts_with("https://")) {
     throw Error("LEMCA_LLM_BASE_URL: '" + base_url + "' must start with http:// or https://");
   }
   if (model.empty()) throw Error("LEMCA_LLM_MODEL: the model name is empty");
@@ -164,7 +155,7 @@ void LlmConfig::Check() const {
 std::string LlmConfig::ChatUrl() const {
   std::string base = base_url;
   while (!base.empty() && base.back() == '/') base.pop_back();
-  if (EndsWith(base, "/chat/completions")) return base;
+  if (base.ends_with("/chat/completions")) return base;
   return base + "/chat/completions";
 }
 

@@ -152,7 +152,14 @@ void BatchEnv::StepChunk(int chunk, const float* actions, const int32_t* next_mo
     for (int j = 0; j < act_dim_; ++j) {
       a[j] = std::clamp(actions[size_t(i) * act_dim_ + j], -1.0f, 1.0f);
     }
-    const StepOut out = task_.Step(env, a, &dyn_rng_[i]);
+    // a task error mid-episode (a MuJoCo instability) stops the run naming env and step.
+    StepOut out;
+    try {
+      out = task_.Step(env, a, &dyn_rng_[i]);
+    } catch (const Error& e) {
+      throw Error("env " + std::to_string(i) + ", episode step " +
+                  std::to_string(episode_step_[i] + 1) + ": " + e.what());
+    }
     const double cost = mode_costs_[mode];
     rewards_[i] = static_cast<float>(out.reward);
     costs_[i] = static_cast<float>(cost);

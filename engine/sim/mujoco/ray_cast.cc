@@ -1,0 +1,98 @@
+#include "engine/sim/mujoco/ray_cast.h"
+
+#include <cmath>
+#include <string>
+
+#include "engine/core/check.h"
+
+namespace lemca::mj {
+namespace {
+
+// point and direction in a geom's frame: l = R^T (p - pos), R row-major.
+void ToLocal(const std::array<double, 3>& pos, const std::array<double, 9>& mat,
+             const double pnt[3], const double vec[3], double lpnt[3], double lvec[3]) {
+  const double d[3] = {pnt[0] - pos[0], pnt[1] - pos[1], pnt[2] - pos[2]};
+  for (int i = 0; i < 3; ++i) {
+    lpnt[i] = mat[i] * d[0] + mat[3 + i] * d[1] + mat[6 + i] * d[2];
+    lvec[i] = mat[i] * vec[0] + mat[3 + i] * vec[1] + mat[6 + i] * vec[2];
+  }
+}
+
+// MuJoCo's ray_plane: only the front (+z) face, within the plane's half-extents when > 0.
+double RayPlane(const double lpnt[3], const double lvec[3], const std::array<double, 3>& size) {
+  if (lvec[2] > -mjMINVAL) return -1.0;
+  const double x = -lpnt[2] / lvec[2];
+  if (x < 0.0) return -1.0;
+  const double p0 = lpnt[0] + x * lvec[0];
+  const double p1 = lpnt[1] + x * lvec[1];
+  if ((size[0] <= 0.0 || std::abs(p0) <= size[0]) && (size[1] <= 0.0 || std::abs(p1) <= size[1]))
+    return x;
+  return -1.0;
+}
+
+// MuJoCo's ray_box: the nearest non-negative hit over the six faces.
+double RayBox(const double lpnt[3], const double lvec[3], const std::array<double, 3>& size) {
+  double best = -1.0;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(lvec[i]) <= mjMINVAL) continue;
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    for (const double side : {-1.0, 1.0}) {
+      const double x = (side * size[i] - lpnt[i]) / lvec[i];
+      if (x < 0.0 || (best >= 0.0 && x >= best)) continue;
+      if (std::abs(lpnt[j] + x * lvec[j]) <= size[j] && std::abs(lpnt[k] + x * lvec[k]) <= size[k])
+        best = x;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+EnclosureCaster::EnclosureCaster(const mjModel* model, int group) : group_(group) {
+  LEMCA_CHECK(group >= 0 && group < mjNGROUP, "geom group out of range");
+  filter_[group] = 1;
+  for (int g = 0; g < model->ngeom; ++g) {
+    if (model->geom_group[g] != group) continue;
+    // mj_ray skips invisible geoms (alpha 0 in the geom's or its material's rgba); so do we.
+    const int mat = model->geom_matid[g];
+    if ((mat < 0 ? model->geom_rgba[4 * g + 3] : model->mat_rgba[4 * mat + 3]) == 0.0f) continue;
+    ++num_geoms_;
+    const int type = model->geom_type[g];
+    const bool on_world = model->geom_bodyid[g] == 0;
+    if (!on_world || (type != mjGEOM_BOX && type != mjGEOM_PLANE)) {
+      analytic_ = false;
+      continue;
+    }
+    Surface s;
+    s.plane = type == mjGEOM_PLANE;
+    for (int i = 0; i < 3; ++i) {
+      s.pos[i] = model->geom_pos[3 * g + i];
+      s.size[i] = model->geom_size[3 * g + i];
+    }
+    mju_quat2Mat(s.mat.data(), model->geom_quat + 4 * g);
+    surfaces_.push_back(s);
+  }
+  if (num_geoms_ == 0) {
+    throw Error("the model has no geom in the enclosure's geom group " + std::to_string(group));
+  }
+  if (!analytic_) surfaces_.clear();
+}
+
+double EnclosureCaster::CastMujoco(const mjModel* model, const mjData* data, const double pnt[3],
+                                   const double vec[3]) const {
+  int geom = -1;
+  return mj_ray(model, data, pnt, vec, filter_.data(), 1, -1, &geom);
+}
+
+double EnclosureCaster::CastAnalytic(const double pnt[3], const double vec[3]) const {
+  double best = -1.0;
+  for (const Surface& s : surfaces_) {
+    double lpnt[3], lvec[3];
+    ToLocal(s.pos, s.mat, pnt, vec, lpnt, lvec);
+    const double x = s.plane ? RayPlane(lpnt, lvec, s.size) : RayBox(lpnt, lvec, s.size);
+    if (x >= 0.0 && (best < 0.0 || x < best)) best = x;
+  }
+  return best;
+}
+
+}  // namespace lemca::mj

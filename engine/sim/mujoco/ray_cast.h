@@ -1,0 +1,48 @@
+// Rays against a scene's enclosure: the geoms of one geom group (the rangefinder walls, which
+// the dynamics ignore). Two casts that agree to rounding:
+//   CastMujoco    mj_ray restricted to the group (static geoms included, no body excluded);
+//   CastAnalytic  the same face tests as MuJoCo's ray_box / ray_plane, against the group's
+//                 boxes and planes read once from the model; 8-10x cheaper (research anchors
+//                 §3), and needs no mjData.
+// The analytic cast exists when every geom of the group is a box or plane on the world body
+// (static, so its pose is the model's); otherwise analytic() is false and callers use mj_ray.
+// Both return the distance along the unit direction to the first hit, or -1 when nothing of
+// the group lies ahead.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <vector>
+
+namespace lemca::mj {
+
+class EnclosureCaster {
+ public:
+  // Throws lemca::Error when the group has no geom.
+  EnclosureCaster(const mjModel* model, int group);
+
+  int group() const { return group_; }
+  bool analytic() const { return analytic_; }
+  int num_geoms() const { return num_geoms_; }
+
+  double CastMujoco(const mjModel* model, const mjData* data, const double pnt[3],
+                    const double vec[3]) const;
+  double CastAnalytic(const double pnt[3], const double vec[3]) const;  // requires analytic()
+
+ private:
+  struct Surface {
+    bool plane;                  // else a box
+    std::array<double, 3> pos;   // world position of the geom's frame
+    std::array<double, 9> mat;   // world orientation, row-major (MuJoCo's xmat)
+    std::array<double, 3> size;  // box half-sizes; plane half-extents x, y (0 = infinite)
+  };
+
+  int group_;
+  bool analytic_ = true;
+  int num_geoms_ = 0;
+  std::array<mjtByte, mjNGROUP> filter_{};
+  std::vector<Surface> surfaces_;
+};
+
+}  // namespace lemca::mj

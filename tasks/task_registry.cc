@@ -4,9 +4,12 @@
 
 #include "engine/core/check.h"
 #include "engine/core/spellcheck.h"
+#include "tasks/cartpole-swingup/cartpole_swingup_env.h"
 #include "tasks/cartpole-swingup/cartpole_swingup_info.h"
 #include "tasks/clutter-nav/clutter_nav_info.h"
+#include "tasks/cup-catch/cup_catch_env.h"
 #include "tasks/cup-catch/cup_catch_info.h"
+#include "tasks/finger-spin/finger_spin_env.h"
 #include "tasks/finger-spin/finger_spin_info.h"
 #include "tasks/point-to-disk/point_to_disk_env.h"
 #include "tasks/point-to-disk/point_to_disk_info.h"
@@ -29,14 +32,20 @@ std::unique_ptr<TaskEnv> Runtime(const fs::path&) {
   return std::make_unique<Env>();
 }
 
+// a MuJoCo runtime: loads <task folder>/model.xml once, here.
+template <typename Env>
+std::unique_ptr<TaskEnv> MujocoRuntime(const fs::path& dir) {
+  return std::make_unique<Env>(dir);
+}
+
 // every task, in the order of TaskNames(). One entry per task: its static side, the kind of
-// controller its designs become, and its runtime factory (none yet for RF-DMC, clutter-nav).
+// controller its designs become, and its runtime factory (none yet for clutter-nav).
 const std::vector<TaskEntry>& Entries() {
   static const std::vector<TaskEntry> entries = {
       {Static<PointToDiskInfo>(), kMscPpo, Runtime<p2d::PointToDiskEnv>},
-      {Static<CartpoleSwingupInfo>(), kMscPpo, nullptr},
-      {Static<CupCatchInfo>(), kMscPpo, nullptr},
-      {Static<FingerSpinInfo>(), kMscPpo, nullptr},
+      {Static<CartpoleSwingupInfo>(), kMscPpo, MujocoRuntime<cartpole::CartpoleSwingupEnv>},
+      {Static<CupCatchInfo>(), kMscPpo, MujocoRuntime<cup::CupCatchEnv>},
+      {Static<FingerSpinInfo>(), kMscPpo, MujocoRuntime<finger::FingerSpinEnv>},
       {Static<ClutterNavInfo>(), kMppi, nullptr},
   };
   return entries;

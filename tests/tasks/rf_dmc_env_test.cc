@@ -1,0 +1,266 @@
+// the three rf-dmc runtimes: dimensions, resets, rewards (dm_control's, the paper's training
+// variants), variables in the TaskInfo's order, and the RayScan sensor (analytic = mj_ray, the
+// beam mixture, rigid attachment to the site).
+#include "tasks/rf-dmc/rf_dmc_env.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "engine/core/check.h"
+#include "tasks/cartpole-swingup/cartpole_swingup_env.h"
+#include "tasks/cup-catch/cup_catch_env.h"
+#include "tasks/finger-spin/finger_spin_env.h"
+#include "tasks/runtime_registry.h"
+#include "tasks/task_registry.h"
+#include "tests/engine/sim/mujoco_warnings.h"
+#include "tests/tasks/spec_builders.h"
+
+namespace lemca {
+namespace {
+
+using testing::NoMujocoWarnings;
+constexpr double kPi = std::numbers::pi;
+const char* const kTasks[] = {"cartpole-swingup", "cup-catch", "finger-spin"};
+
+mjData* Data(EnvInstance* env) { return static_cast<mj::MujocoInstance*>(env)->data; }
+
+const rfdmc::RfDmcEnv& AsRf(const TaskEnv& task) {
+  return dynamic_cast<const rfdmc::RfDmcEnv&>(task);
+}
+
+TEST_CASE_METHOD(NoMujocoWarnings, "rf-dmc runtimes: sizes of the paper and of the task info",
+                 "[rfdmc]") {
+  const int priv[] = {5, 10, 19};  // the paper's privileged state sizes
+  const int act[] = {1, 2, 2};
+  const double dt[] = {0.01, 0.02, 0.02};
+  for (int k = 0; k < 3; ++k) {
+    INFO(kTasks[k]);
+    const auto task = MakeTaskEnv(kTasks[k]);
+    const TaskInfo& info = GetTaskInfo(kTasks[k]);
+    CHECK(task->name() == info.name());
+    CHECK(task->priv_dim() == priv[k]);
+    CHECK(task->act_dim() == act[k]);
+    CHECK(task->horizon() == 1000);
+    CHECK(task->horizon() == info.horizon());
+    CHECK(task->num_vars() == static_cast<int>(info.variables().size()));
+    CHECK(AsRf(*task).control_dt() == Approx(info.control_dt()));
+    CHECK(info.control_dt() == Approx(dt[k]));
+    CHECK(AsRf(*task).caster().analytic());
+  }
+}
+
+TEST_CASE_METHOD(NoMujocoWarnings, "cartpole-swingup: dm_control's reward, reset and variables",
+                 "[rfdmc]") {
+  const cartpole::CartpoleSwingupEnv task(TaskDir("cartpole-swingup"));
+  auto env = task.NewInstance();
+  mjData* d = Data(env.get());
+  // upright, centred, still, no force: every factor is 1.
+  mju_zero(d->qpos, 2);
+  mju_zero(d->qvel, 2);
+  CHECK(task.Reward(d, 0.0) == Approx(1.0));
+  // hanging at x = 2 with thetadot = 5 and u = 1: 0 * ... = 0; and a mid case by hand.
+  d->qpos[1] = kPi / 2;
+  d->qpos[0] = 2.0;
+  d->qvel[1] = 5.0;
+  const double centered = (1 + 0.1) / 2, velocity = (1 + 0.1) / 2, control = (4 + 0.0) / 5;
+  CHECK(task.Reward(d, 1.0) == Approx(0.5 * centered * control * velocity));
+
+  // evaluation resets hang down; training starts half of them roughly upright.
+  Rng rng(11, 0);
+  int upright = 0;
+  double vars[4];
+  for (int n = 0; n < 400; ++n) {
+    task.Reset(env.get(), &rng, false);
+    task.Variables(*env, vars);
+    CHECK(std::abs(std::abs(vars[2]) - kPi) < 0.06);
+    CHECK(std::abs(vars[0]) < 0.06);
+    task.Reset(env.get(), &rng, true);
+    task.Variables(*env, vars);
+    if (std::abs(vars[2]) < 0.035) ++upright;
+  }
+  CHECK(upright > 160);
+  CHECK(upright < 240);
+
+  // variables in the info's order: cart_pos cart_vel pole_angle pole_angvel.
+  d->qpos[0] = 0.3;
+  d->qpos[1] = 2 * kPi + 0.25;
+  d->qvel[0] = -1.5;
+  d->qvel[1] = 4.0;
+  task.Variables(*env, vars);
+  CHECK(vars[0] == Approx(0.3));
+  CHECK(vars[1] == Approx(-1.5));
+  CHECK(vars[2] == Approx(0.25));
+  CHECK(vars[3] == Approx(4.0));
+  float priv[5];
+  task.Privileged(*env, priv);
+  CHECK(priv[1] == Approx(std::cos(0.25)));
+  CHECK(priv[2] == Approx(std::sin(0.25)));
+}
+
+TEST_CASE_METHOD(NoMujocoWarnings, "cup-catch: the ball starts free and is caught in the target",
+                 "[rfdmc]") {
+  const cup::CupCatchEnv task(TaskDir("cup-catch"));
+  auto env = task.NewInstance();
+  mjData* d = Data(env.get());
+  Rng rng(5, 0);
+  for (int n = 0; n < 200; ++n) {
+    task.Reset(env.get(), &rng, n % 2 == 0);
+    CHECK(d->ncon == 0);
+    CHECK(d->qpos[0] == 0.0);
+    CHECK(d->qpos[1] == 0.0);
+    CHECK(std::abs(d->qpos[2]) <= 0.2);
+    CHECK(d->qpos[3] >= 0.2);
+    CHECK(d->qpos[3] <= 0.5);
+  }
+  // the ball at the target point (cup frame (0, -0.05), world (0, 0.55); its body sits at
+  // z = 0.2) is caught; 0.03 m off in x is not (0.05 - 0.025 = 0.025).
+  mj_resetData(task.model(), d);
+  d->qpos[3] = 0.35;
+  task.Forward(static_cast<mj::MujocoInstance*>(env.get()));
+  CHECK(task.InTarget(d));
+  double vars[7];
+  task.Variables(*env, vars);
+  CHECK(vars[0] == Approx(0.0).margin(1e-12));
+  CHECK(vars[1] == Approx(0.0).margin(1e-12));
+  d->qpos[2] = 0.03;
+  task.Forward(static_cast<mj::MujocoInstance*>(env.get()));
+  CHECK(!task.InTarget(d));
+  task.Variables(*env, vars);
+  CHECK(vars[0] == Approx(-0.03));  // target - ball
+  CHECK(vars[2] == Approx(0.03));
+}
+
+TEST_CASE_METHOD(NoMujocoWarnings, "finger-spin: binary reward at evaluation, dense in training",
+                 "[rfdmc]") {
+  const finger::FingerSpinEnv task(TaskDir("finger-spin"));
+  auto env = task.NewInstance();
+  auto* inst = static_cast<mj::MujocoInstance*>(env.get());
+  Rng rng(9, 0);
+  for (int n = 0; n < 100; ++n) {
+    task.Reset(env.get(), &rng, true);
+    CHECK(inst->data->ncon == 0);
+    CHECK(std::abs(inst->data->qpos[0]) <= 110 * kPi / 180);
+  }
+  const int hinge = task.model()->jnt_dofadr[mj_name2id(task.model(), mjOBJ_JOINT, "hinge")];
+  const double omegas[] = {-16.0, -15.0, -7.5, 3.0};
+  const double train[] = {1.0, 1.0, 0.5, 0.0};
+  const double eval[] = {1.0, 1.0, 0.0, 0.0};
+  for (int k = 0; k < 4; ++k) {
+    inst->data->qvel[hinge] = omegas[k];
+    inst->training = true;
+    CHECK(task.Reward(*inst) == Approx(train[k]));
+    inst->training = false;
+    CHECK(task.Reward(*inst) == Approx(eval[k]));
+  }
+  double vars[5];
+  task.Variables(*env, vars);
+  CHECK(vars[1] == 3.0);  // hinge_angvel
+  CHECK(vars[2] > 0.0);
+  CHECK(vars[2] < 0.8);
+}
+
+TEST_CASE_METHOD(NoMujocoWarnings, "RayScan: the analytic cast equals mj_ray on random states",
+                 "[rfdmc]") {
+  for (const char* name : kTasks) {
+    INFO(name);
+    const auto task = MakeTaskEnv(name);
+    const auto& rf = AsRf(*task);
+    const auto analytic =
+        rf.MakeRayScan(rfdmc::kRayScanGrades[0], 360, 0.1, rfdmc::RayMethod::kAnalytic);
+    const auto ray = rf.MakeRayScan(rfdmc::kRayScanGrades[0], 360, 0.1, rfdmc::RayMethod::kMujoco);
+    auto env = task->NewInstance();
+    auto* inst = static_cast<mj::MujocoInstance*>(env.get());
+    Rng rng(21, 0);
+    std::vector<float> action(task->act_dim());
+    std::vector<double> a(360), b(360);
+    double worst = 0.0;
+    for (int state = 0; state < 40; ++state) {
+      task->Reset(env.get(), &rng, state % 2 == 0);
+      for (int t = 0; t < 25; ++t) {
+        for (float& u : action) u = static_cast<float>(rng.Uniform(-1.0, 1.0));
+        task->Step(env.get(), action.data(), &rng);
+      }
+      analytic->TrueRanges(*inst, a.data());
+      ray->TrueRanges(*inst, b.data());
+      for (int k = 0; k < 360; ++k) {
+        worst = std::max(worst, std::abs(a[k] - b[k]));
+        CHECK(a[k] > 0.0);
+        CHECK(a[k] < rfdmc::kZMax);  // the enclosure closes every direction
+      }
+    }
+    CHECK(worst < 1e-9);
+  }
+}
+
+TEST_CASE_METHOD(NoMujocoWarnings, "RayScan: rays are rigidly attached to the pole tip",
+                 "[rfdmc]") {
+  const cartpole::CartpoleSwingupEnv task(TaskDir("cartpole-swingup"));
+  auto env = task.NewInstance();
+  auto* inst = static_cast<mj::MujocoInstance*>(env.get());
+  // ray 1 of 4 points along the site's +z: up the pole.
+  const auto scan = task.MakeRayScan(rfdmc::kRayScanGrades[0], 4, 0.0, rfdmc::RayMethod::kAuto);
+  double ranges[4];
+  mj_resetData(task.model(), inst->data);
+  task.Forward(inst);  // upright: tip at z = 2, ceiling at 2.5
+  scan->TrueRanges(*inst, ranges);
+  CHECK(ranges[1] == Approx(0.5));
+  CHECK(ranges[0] + ranges[2] == Approx(6.0));  // the walls at x = -3 and 3
+  inst->data->qpos[1] = kPi;                    // hanging: tip at z = 0, +z now points down
+  task.Forward(inst);
+  scan->TrueRanges(*inst, ranges);
+  CHECK(ranges[1] == Approx(0.05));  // the floor's inner face at z = -0.05
+  CHECK(ranges[3] == Approx(2.5));
+}
+
+TEST_CASE("RayScan: the beam mixture of each grade, quantised and normalised", "[rfdmc]") {
+  Rng rng(4, 0);
+  const double z_true = 2.5;
+  for (const rfdmc::RayScanGrade& grade : rfdmc::kRayScanGrades) {
+    INFO(grade.name);
+    const int n = 20000;
+    int at_max = 0, near_hit = 0;
+    for (int k = 0; k < n; ++k) {
+      const double z = rfdmc::SampleBeam(grade, z_true, &rng);
+      REQUIRE(z >= 0.0);
+      REQUIRE(z <= 1.0);
+      const double steps = z * rfdmc::kZMax / rfdmc::kZRes;
+      REQUIRE(std::abs(steps - std::round(steps)) < 1e-6);
+      if (z == 1.0) ++at_max;
+      if (std::abs(z * rfdmc::kZMax - z_true) < 3 * grade.sigma_hit + rfdmc::kZRes) ++near_hit;
+    }
+    // within 3 sigma: c_hit * 0.997 of the hits plus the uniform draws that land there.
+    const double window = 6 * grade.sigma_hit / (rfdmc::kZMax - rfdmc::kZMin);
+    CHECK(near_hit / double(n) == Approx(grade.c_hit * 0.997 + grade.c_rand * window).margin(0.01));
+    CHECK(at_max / double(n) == Approx(grade.c_max).margin(0.006));
+  }
+}
+
+TEST_CASE_METHOD(NoMujocoWarnings, "RayScan: sensors from design entries, bad ones named",
+                 "[rfdmc]") {
+  const auto task = MakeTaskEnv("cup-catch");
+  using testing::Sensor;
+  const auto reader = task->MakeSensor(
+      Sensor("RayScan", {{"nrays", 60}, {"offset", 0.1}, {"history", 4}}, {}, {{"quality", "C"}}));
+  CHECK(reader->width() == 60);
+  auto env = task->NewInstance();
+  Rng rng(1, 0);
+  task->Reset(env.get(), &rng, false);
+  std::vector<float> out(60);
+  reader->Read(*env, &rng, out.data());
+  for (float v : out) {
+    CHECK(v >= 0.0f);
+    CHECK(v <= 1.0f);
+  }
+  CHECK_THROWS_WITH(task->MakeSensor(Sensor("RayScan", {{"nrays", 7}}, {}, {{"quality", "A"}})),
+                    Catch::Contains("divisor of 360"));
+  CHECK_THROWS_WITH(task->MakeSensor(Sensor("RayScan", {{"nrays", 4}}, {}, {{"quality", "G"}})),
+                    Catch::Contains("quality"));
+  CHECK_THROWS_WITH(task->MakeSensor(Sensor("GPS", {{"sigma_xy", 0.1}})),
+                    Catch::Contains("no sensor type 'GPS'"));
+}
+
+}  // namespace
+}  // namespace lemca

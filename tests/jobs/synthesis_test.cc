@@ -262,10 +262,10 @@ TEST_CASE("evaluate refuses a foreign design or a broken checkpoint", "[rl][eval
              Catch::Contains("unknown budget 'huge'"));
 
   // a task without a simulation runtime, and an invalid design: nothing is written.
-  const fs::path cartpole =
-      fs::path(LEMCA_SOURCE_DIR) / "tasks/cartpole-swingup/seeds/A_h2_n360.yaml";
-  CHECK(ErrorOf([&] { lemca::jobs::SynthesizeDesign(cartpole, Smoke(), dir / "cp"); }) ==
-        "task 'cartpole-swingup' has no simulation runtime yet (built: point-to-disk)");
+  const fs::path nav = fs::path(LEMCA_SOURCE_DIR) / "tasks/clutter-nav/seeds/q00_cost0.25.yaml";
+  CHECK(ErrorOf([&] { lemca::jobs::SynthesizeDesign(nav, Smoke(), dir / "cp"); }) ==
+        "task 'clutter-nav' has no simulation runtime yet (built: point-to-disk, "
+        "cartpole-swingup, cup-catch, finger-spin)");
   const fs::path invalid = WriteDesign(dir, "invalid.yaml", std::string(kGps) + "colour: red\n");
   CHECK_THAT(ErrorOf([&] { lemca::jobs::SynthesizeDesign(invalid, Smoke(), dir / "inv"); }),
              Catch::Contains("invalid.yaml:7:1"));

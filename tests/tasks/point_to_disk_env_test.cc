@@ -239,7 +239,7 @@ TEST_CASE("runtime registry builds point-to-disk and names what is missing") {
   CHECK(env->name() == "point-to-disk");
   CHECK(env->act_dim() == 2);
   CHECK(env->priv_dim() == 3);
-  CHECK_THROWS_WITH(MakeTaskEnv("cartpole-swingup"), Catch::Contains("no simulation runtime"));
+  CHECK_THROWS_WITH(MakeTaskEnv("clutter-nav"), Catch::Contains("no simulation runtime"));
   CHECK_THROWS_WITH(MakeTaskEnv("point-to-dsk"), Catch::Contains("point-to-disk"));
 }
 

@@ -5,11 +5,14 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include "engine/core/check.h"
+#include "engine/rl/synthesize.h"
 #include "tasks/cartpole-swingup/cartpole_swingup_env.h"
 #include "tasks/cup-catch/cup_catch_env.h"
 #include "tasks/finger-spin/finger_spin_env.h"
@@ -260,6 +263,47 @@ TEST_CASE_METHOD(NoMujocoWarnings, "RayScan: sensors from design entries, bad on
                     Catch::Contains("quality"));
   CHECK_THROWS_WITH(task->MakeSensor(Sensor("GPS", {{"sigma_xy", 0.1}})),
                     Catch::Contains("no sensor type 'GPS'"));
+}
+
+TEST_CASE_METHOD(NoMujocoWarnings, "rf-dmc: a seed synthesizes and evaluates at the smoke budget",
+                 "[rfdmc][synthesize]") {
+  // a two-mode cartpole design (swing-up scan, a cheaper one near upright) end to end.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "rf-dmc-smoke";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path design = dir / "two_mode.yaml";
+  std::ofstream(design) << R"(task: cartpole-swingup
+name: two-mode
+modes:
+  swing:
+    sensors: [{type: RayScan, quality: B, nrays: 12, history: 2}]
+  balance:
+    sensors: [{type: RayScan, quality: E, nrays: 4, offset: 0.3}]
+transitions:
+  - {from: swing, to: balance, when: "abs(pole_angle) < 0.5"}
+  - {from: balance, to: swing, when: "abs(pole_angle) >= 0.5"}
+initial:
+  - {mode: balance, when: "abs(pole_angle) < 0.5"}
+  - {mode: swing}
+)";
+  rl::SynthesisOptions options;
+  options.budget = "smoke";
+  options.quiet = true;
+  rl::Synthesize(design, options, dir / "run");
+  CHECK(fs::exists(dir / "run" / "checkpoint.h5"));
+  rl::EvaluationOptions eval;
+  eval.episodes = 4;
+  const rl::EvaluationResult r = rl::Evaluate(dir / "run", eval);
+  CHECK(r.episodes == 4);
+  CHECK(r.J_mean >= 0.0);
+  CHECK(r.J_mean <= 1000.0);
+  REQUIRE(r.mode_occupancy.size() == 2);
+  CHECK(r.mode_occupancy[0] + r.mode_occupancy[1] == Approx(1.0));
+  // (B 15.39 + 0.5 log2 2) * 12 and E 2.44 * 4, weighted by occupancy.
+  const double expect = r.mode_occupancy[0] * 15.89 * 12 + r.mode_occupancy[1] * 2.44 * 4;
+  CHECK(r.R_per_step == Approx(expect).epsilon(1e-4));
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 #include "engine/sim/mujoco/ray_cast.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "engine/core/check.h"
 
@@ -70,12 +72,25 @@ EnclosureCaster::EnclosureCaster(const mjModel* model, int group) : group_(group
       s.size[i] = model->geom_size[3 * g + i];
     }
     mju_quat2Mat(s.mat.data(), model->geom_quat + 4 * g);
+    const bool aligned = s.mat == std::array<double, 9>{1, 0, 0, 0, 1, 0, 0, 0, 1};
+    if (aligned && !s.plane) {
+      Aabb box;
+      for (int i = 0; i < 3; ++i) {
+        box.lo[i] = s.pos[i] - s.size[i];
+        box.hi[i] = s.pos[i] + s.size[i];
+      }
+      aabbs_.push_back(box);
+      continue;
+    }
     surfaces_.push_back(s);
   }
   if (num_geoms_ == 0) {
     throw Error("the model has no geom in the enclosure's geom group " + std::to_string(group));
   }
-  if (!analytic_) surfaces_.clear();
+  if (!analytic_) {
+    surfaces_.clear();
+    aabbs_.clear();
+  }
 }
 
 double EnclosureCaster::CastMujoco(const mjModel* model, const mjData* data, const double pnt[3],
@@ -86,6 +101,27 @@ double EnclosureCaster::CastMujoco(const mjModel* model, const mjData* data, con
 
 double EnclosureCaster::CastAnalytic(const double pnt[3], const double vec[3]) const {
   double best = -1.0;
+  // slab test: the entry distance from outside a box, the exit distance from inside it (what
+  // the face tests give); an axis the ray runs parallel to either misses or does not bound t.
+  double inv[3];
+  for (int i = 0; i < 3; ++i) inv[i] = std::abs(vec[i]) > mjMINVAL ? 1.0 / vec[i] : 0.0;
+  for (const Aabb& box : aabbs_) {
+    double enter = -mjMAXVAL, leave = mjMAXVAL;
+    bool miss = false;
+    for (int i = 0; i < 3 && !miss; ++i) {
+      if (inv[i] == 0.0) {
+        miss = pnt[i] < box.lo[i] || pnt[i] > box.hi[i];
+        continue;
+      }
+      double t0 = (box.lo[i] - pnt[i]) * inv[i], t1 = (box.hi[i] - pnt[i]) * inv[i];
+      if (t0 > t1) std::swap(t0, t1);
+      enter = std::max(enter, t0);
+      leave = std::min(leave, t1);
+    }
+    if (miss || enter > leave || leave < 0.0) continue;
+    const double x = enter >= 0.0 ? enter : leave;
+    if (best < 0.0 || x < best) best = x;
+  }
   for (const Surface& s : surfaces_) {
     double lpnt[3], lvec[3];
     ToLocal(s.pos, s.mat, pnt, vec, lpnt, lvec);

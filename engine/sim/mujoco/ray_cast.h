@@ -1,9 +1,9 @@
 // Rays against a scene's enclosure: the geoms of one geom group (the rangefinder walls, which
 // the dynamics ignore). Two casts that agree to rounding:
 //   CastMujoco    mj_ray restricted to the group (static geoms included, no body excluded);
-//   CastAnalytic  the same face tests as MuJoCo's ray_box / ray_plane, against the group's
-//                 boxes and planes read once from the model; 8-10x cheaper (research anchors
-//                 §3), and needs no mjData.
+//   CastAnalytic  the same hits as MuJoCo's ray_box / ray_plane against the group's boxes and
+//                 planes read once from the model (world-aligned boxes by a slab test, others
+//                 by MuJoCo's face tests in the geom frame); needs no mjData.
 // The analytic cast exists when every geom of the group is a box or plane on the world body
 // (static, so its pose is the model's); otherwise analytic() is false and callers use mj_ray.
 // Both return the distance along the unit direction to the first hit, or -1 when nothing of
@@ -38,8 +38,14 @@ class EnclosureCaster {
     std::array<double, 3> size;  // box half-sizes; plane half-extents x, y (0 = infinite)
   };
 
+  // a box whose frame is the world's, as its min and max corners: slab test.
+  struct Aabb {
+    std::array<double, 3> lo, hi;
+  };
+
   int group_;
   bool analytic_ = true;
+  std::vector<Aabb> aabbs_;
   int num_geoms_ = 0;
   std::array<mjtByte, mjNGROUP> filter_{};
   std::vector<Surface> surfaces_;

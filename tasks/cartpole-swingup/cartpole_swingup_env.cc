@@ -6,7 +6,7 @@
 namespace lemca::cartpole {
 
 CartpoleSwingupEnv::CartpoleSwingupEnv(const std::filesystem::path& task_dir)
-    : RfDmcEnv("cartpole-swingup", task_dir, 1),
+    : RfDmcEnv("cartpole-swingup", task_dir, 1, mj::AfterStep::kKinematics),
       slider_q_(QposAdr("slider")),
       hinge_q_(QposAdr("hinge_1")),
       slider_v_(DofAdr("slider")),

@@ -27,8 +27,9 @@ double ToleranceQuadratic(double x, double lo, double hi, double margin, double 
   return d == 0.0 ? 1.0 : std::max(0.0, 1.0 - (1.0 - value_at_margin) * d * d);
 }
 
-RfDmcEnv::RfDmcEnv(std::string name, const std::filesystem::path& task_dir, int frame_skip)
-    : MujocoTaskEnv(std::move(name), task_dir / "model.xml", frame_skip),
+RfDmcEnv::RfDmcEnv(std::string name, const std::filesystem::path& task_dir, int frame_skip,
+                   mj::AfterStep after)
+    : MujocoTaskEnv(std::move(name), task_dir / "model.xml", frame_skip, after),
       site_(compiled().Id(mjOBJ_SITE, "rangefinder")),
       caster_(model(), kEnclosureGroup) {}
 

@@ -38,7 +38,8 @@ class RfDmcEnv : public mj::MujocoTaskEnv {
   int rangefinder_site() const { return site_; }
 
  protected:
-  RfDmcEnv(std::string name, const std::filesystem::path& task_dir, int frame_skip);
+  RfDmcEnv(std::string name, const std::filesystem::path& task_dir, int frame_skip,
+           mj::AfterStep after = mj::AfterStep::kStep1);
 
   // a joint's qpos / qvel address by name (checked at construction).
   int QposAdr(const char* joint) const;

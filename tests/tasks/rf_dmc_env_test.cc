@@ -13,6 +13,7 @@
 
 #include "engine/core/check.h"
 #include "engine/rl/synthesize.h"
+#include "jobs/run_config.h"
 #include "tasks/cartpole-swingup/cartpole_swingup_env.h"
 #include "tasks/cup-catch/cup_catch_env.h"
 #include "tasks/finger-spin/finger_spin_env.h"
@@ -304,6 +305,20 @@ initial:
   const double expect = r.mode_occupancy[0] * 15.89 * 12 + r.mode_occupancy[1] * 2.44 * 4;
   CHECK(r.R_per_step == Approx(expect).epsilon(1e-4));
   fs::remove_all(dir);
+}
+
+TEST_CASE("rf-dmc: run configs carry the paper's targets and load", "[rfdmc]") {
+  const double targets[] = {650, 700, 750};
+  for (int k = 0; k < 3; ++k) {
+    INFO(kTasks[k]);
+    const jobs::RunConfig config =
+        jobs::LoadRunConfig(std::filesystem::path(TaskDir(kTasks[k])) / "runs" / "default.yaml");
+    CHECK(config.task == kTasks[k]);
+    CHECK(config.target == targets[k]);
+    CHECK(config.cost_structure == "RayScan");
+    CHECK(config.budget == "cpu");
+    CHECK(config.generations == 10);
+  }
 }
 
 }  // namespace

@@ -41,14 +41,21 @@ MujocoInstance::MujocoInstance(const mjModel* model) : data(mj_makeData(model)) 
 
 MujocoInstance::~MujocoInstance() { mj_deleteData(data); }
 
-MujocoTaskEnv::MujocoTaskEnv(std::string name, const std::filesystem::path& xml, int frame_skip)
-    : name_(std::move(name)), model_(std::make_unique<Model>(xml)), frame_skip_(frame_skip) {
+MujocoTaskEnv::MujocoTaskEnv(std::string name, const std::filesystem::path& xml, int frame_skip,
+                             AfterStep after)
+    : name_(std::move(name)),
+      model_(std::make_unique<Model>(xml)),
+      frame_skip_(frame_skip),
+      after_(after) {
   if (frame_skip_ < 1) {
     throw Error(model_->path() + ": frame_skip must be >= 1, got " + std::to_string(frame_skip));
   }
   const mjtIntegrator integrator = static_cast<mjtIntegrator>(model()->opt.integrator);
   if (integrator != mjINT_EULER && integrator != mjINT_RK4) {
     throw Error(model_->path() + ": the task base steps Euler or RK4 models only");
+  }
+  if (integrator == mjINT_EULER && after_ == AfterStep::kKinematics) {
+    throw Error(model_->path() + ": an Euler model needs mj_step1 after the step");
   }
 }
 
@@ -82,7 +89,11 @@ void MujocoTaskEnv::PhysicsStep(MujocoInstance* env, const float* action) const 
     } else {
       for (int k = 0; k < frame_skip_; ++k) mj_step(m, d);
     }
-    mj_step1(m, d);
+    if (after_ == AfterStep::kStep1) {
+      mj_step1(m, d);
+    } else {
+      mj_kinematics(m, d);
+    }
   } catch (const MujocoError& e) {
     Unstable(env, e.what());
   }

@@ -7,7 +7,11 @@
 //   mj_step2, (frame_skip - 1) x mj_step, mj_step1
 // (the previous step or the reset left mj_step1's position/velocity stage done), with RK4,
 //   frame_skip x mj_step, mj_step1.
-// Either way site_xpos, geom_xpos, qpos and qvel describe the state after the step.
+// Either way site_xpos, geom_xpos, qpos and qvel describe the state after the step. An RK4
+// model whose task reads only poses may ask for AfterStep::kKinematics: mj_kinematics instead
+// of mj_step1 (body, geom and site poses only; no com, velocity-stage or sensor quantities),
+// 4 % of cartpole's step instead of 19 % (engine/sim/mujoco/README.md). Euler needs mj_step1
+// (the next mj_step2 continues from it), so there it is refused.
 //
 // Instability: a MuJoCo warning or error during the step, or a non-finite qpos/qvel/qacc
 // after it, makes PhysicsStep reset the mjData (so the instance stays usable) and throw a
@@ -59,6 +63,9 @@ class MujocoInstance : public EnvInstance {
   bool training = true;  // the regime of the current episode (TaskEnv::Reset)
 };
 
+// what runs after the physics steps of a control step.
+enum class AfterStep { kStep1, kKinematics };
+
 class MujocoTaskEnv : public TaskEnv {
  public:
   std::string_view name() const override { return name_; }
@@ -82,7 +89,8 @@ class MujocoTaskEnv : public TaskEnv {
 
  protected:
   // `xml` is the task's model file; frame_skip >= 1 physics steps per control step.
-  MujocoTaskEnv(std::string name, const std::filesystem::path& xml, int frame_skip);
+  MujocoTaskEnv(std::string name, const std::filesystem::path& xml, int frame_skip,
+                AfterStep after = AfterStep::kStep1);
 
   // sets everything to the model's defaults (qpos0, zero velocity, time 0).
   void ResetData(MujocoInstance* env) const;
@@ -94,6 +102,7 @@ class MujocoTaskEnv : public TaskEnv {
   std::string name_;
   std::unique_ptr<Model> model_;
   int frame_skip_;
+  AfterStep after_;
 };
 
 }  // namespace lemca::mj

@@ -1,0 +1,21 @@
+# the paper's finger-spin search (appendix RF-DMC): the RayScan cost model, J_target 750, on the
+# cpu training budget, seeded with the 11 monoliths. Start it with
+#   lemca generation --run artifacts/finger-spin --gen 0 --config tasks/finger-spin/runs/default.yaml
+# (generation 0 is 11 trainings; --executor slurm spreads them over a cluster).
+task: finger-spin
+cost_structure: RayScan
+target: 750                 # J_target: steps spinning at 15 rad/s or faster out of 1000
+designer: auto              # auto | offline | llm
+variant: ga+log
+budget: cpu                 # tasks/finger-spin/budgets/cpu.yaml
+synthesis: {seeds: 0}       # 0 = the budget's (two, as the paper)
+generations: 10             # the paper's run length
+seed: 1
+ga: {population: 20, offspring: 3, tournament: 5, inspirations: 3, explore: 0.2,
+     validation_retries: 1}
+evaluation: {episodes: 1000, seed: 12345}
+seeds: []                   # [] = every tasks/finger-spin/seeds/*.yaml
+executor:
+  kind: local
+  max_parallel: 1           # one training at a time uses both cores (TBB inside)
+  slurm: {partition: "", cpus_per_task: 2, mem: 4G, time: "04:00:00", extra: []}

@@ -137,6 +137,32 @@ TEST_CASE_METHOD(NoMujocoWarnings, "cup-catch: the ball starts free and is caugh
   CHECK(vars[2] == Approx(0.03));
 }
 
+TEST_CASE_METHOD(NoMujocoWarnings, "cup-catch: the 0.3 m string holds the falling ball",
+                 "[rfdmc]") {
+  const cup::CupCatchEnv task(TaskDir("cup-catch"));
+  auto env = task.NewInstance();
+  mjData* d = Data(env.get());
+  const mjModel* m = task.model();
+  const int cup_site = mj_name2id(m, mjOBJ_SITE, "cup");
+  const int ball_site = mj_name2id(m, mjOBJ_SITE, "ball");
+  Rng rng(8, 0);
+  const float still[2] = {0.0f, 0.0f};
+  for (int episode = 0; episode < 4; ++episode) {
+    task.Reset(env.get(), &rng, false);
+    double longest = 0.0;
+    for (int t = 0; t < 150; ++t) {
+      task.Step(env.get(), still, &rng);
+      double gap[3];
+      mju_sub3(gap, d->site_xpos + 3 * ball_site, d->site_xpos + 3 * cup_site);
+      longest = std::max(longest, mju_norm3(gap));
+    }
+    // the ball dropped until the string went taut; the limit is soft (MuJoCo's default solref,
+    // as in dm_control) and stretches by up to ~2 cm at the jerk, never more.
+    CHECK(longest > 0.29);
+    CHECK(longest < 0.325);
+  }
+}
+
 TEST_CASE_METHOD(NoMujocoWarnings, "finger-spin: binary reward at evaluation, dense in training",
                  "[rfdmc]") {
   const finger::FingerSpinEnv task(TaskDir("finger-spin"));

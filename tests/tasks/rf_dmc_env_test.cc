@@ -3,6 +3,7 @@
 // beam mixture, rigid attachment to the site).
 #include "tasks/rf-dmc/rf_dmc_env.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -12,7 +13,10 @@
 #include <vector>
 
 #include "engine/core/check.h"
+#include "engine/design/design_yaml.h"
+#include "engine/design/validate.h"
 #include "engine/rl/synthesize.h"
+#include "engine/sim/batch_env.h"
 #include "jobs/run_config.h"
 #include "tasks/cartpole-swingup/cartpole_swingup_env.h"
 #include "tasks/cup-catch/cup_catch_env.h"
@@ -331,6 +335,35 @@ initial:
   const double expect = r.mode_occupancy[0] * 15.89 * 12 + r.mode_occupancy[1] * 2.44 * 4;
   CHECK(r.R_per_step == Approx(expect).epsilon(1e-4));
   fs::remove_all(dir);
+}
+
+TEST_CASE_METHOD(NoMujocoWarnings, "rf-dmc: every seed monolith runs in the batch engine",
+                 "[rfdmc]") {
+  namespace fs = std::filesystem;
+  for (const char* name : kTasks) {
+    const auto task = MakeTaskEnv(name);
+    const TaskInfo& info = GetTaskInfo(name);
+    int seeds = 0;
+    for (const auto& entry : fs::directory_iterator(fs::path(TaskDir(name)) / "seeds")) {
+      INFO(entry.path().string());
+      Design design = LoadDesignFile(entry.path());
+      ApplyDefaults(&design, info);
+      BatchConfig config;
+      config.num_envs = 2;
+      BatchEnv env(*task, info, design, config);
+      env.Reset();
+      const std::vector<float> actions(2 * env.act_dim(), 0.5f);
+      for (int t = 0; t < 3; ++t) env.Step(actions.data());
+      // n rays x h readings, each a range normalised into [0, 1].
+      CHECK(env.obs_dim() == static_cast<int>(design.modes[0].sensors[0].numbers.at("nrays") *
+                                              design.modes[0].sensors[0].numbers.at("history")));
+      const auto [lo, hi] = std::minmax_element(env.obs().begin(), env.obs().end());
+      CHECK(*lo >= 0.0f);
+      CHECK(*hi <= 1.0f);
+      ++seeds;
+    }
+    CHECK(seeds == 11);
+  }
 }
 
 TEST_CASE("rf-dmc: run configs carry the paper's targets and load", "[rfdmc]") {

@@ -130,6 +130,49 @@ TEST_CASE("mujoco base: a warning fails the test through the fixture", "[mujoco]
 }
 
 TEST_CASE_METHOD(NoMujocoWarnings,
+                 "enclosure rays: the analytic cast equals mj_ray on tilted boxes and planes",
+                 "[mujoco]") {
+  // a tilted box, an aligned box, a finite and an infinite plane in group 3, a body geom in
+  // group 0 the rays must ignore; rays from random points in random 3-d directions.
+  const fs::path xml = WriteFile("enclosure.xml", R"(<mujoco><worldbody>
+    <geom type="box" group="3" pos="1 0 0" size="0.1 1 1" euler="0 20 10"/>
+    <geom type="box" group="3" pos="-1 0.2 0" size="0.1 1 1"/>
+    <geom type="plane" group="3" pos="0 0 -0.5" size="2 2 0.1" euler="5 0 0"/>
+    <geom type="plane" group="3" pos="0 0 1.5" size="0 0 0.1" euler="180 0 0"/>
+    <geom type="box" group="3" pos="0 3 0" size="1 1 1" rgba="1 1 1 0"/>
+    <body><geom type="sphere" size="0.2"/></body>
+  </worldbody></mujoco>)");
+  const mj::Model model(xml);
+  const mjModel* m = model.get();
+  mjData* d = mj_makeData(m);
+  mj_forward(m, d);
+  const mj::EnclosureCaster caster(m, 3);
+  REQUIRE(caster.analytic());
+  CHECK(caster.num_geoms() == 4);  // the invisible box does not count, as mj_ray skips it
+  Rng rng(13, 0);
+  int hits = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double pnt[3] = {rng.Uniform(-1.5, 1.5), rng.Uniform(-1.5, 1.5), rng.Uniform(-1, 2)};
+    double vec[3] = {rng.Normal(), rng.Normal(), rng.Normal()};
+    mju_normalize3(vec);
+    const double a = caster.CastAnalytic(pnt, vec), b = caster.CastMujoco(m, d, pnt, vec);
+    REQUIRE(a == Approx(b).margin(1e-9));
+    hits += a >= 0.0;
+  }
+  CHECK(hits > 10000);
+  mj_deleteData(d);
+
+  // anything but boxes and planes on the world body: no analytic cast.
+  const fs::path moving = WriteFile("moving-enclosure.xml", R"(<mujoco><worldbody>
+    <geom type="box" group="3" size="0.1 1 1"/>
+    <body><joint type="slide"/><geom type="box" group="3" size="1 1 1"/></body>
+  </worldbody></mujoco>)");
+  const mj::Model moving_model(moving);
+  CHECK(!mj::EnclosureCaster(moving_model.get(), 3).analytic());
+  CHECK_THROWS_WITH(mj::EnclosureCaster(moving_model.get(), 4), Catch::Contains("group 4"));
+}
+
+TEST_CASE_METHOD(NoMujocoWarnings,
                  "mujoco tasks: <size> holds the stack, contacts and constraints of random "
                  "episodes, and 4096 envs fit in well under 1 GB",
                  "[mujoco]") {

@@ -196,6 +196,33 @@ TEST_CASE_METHOD(NoMujocoWarnings, "finger-spin: binary reward at evaluation, de
   CHECK(vars[2] < 0.8);
 }
 
+TEST_CASE_METHOD(NoMujocoWarnings, "finger-spin: strikes of the finger turn the spinner",
+                 "[rfdmc]") {
+  // the spinner starts at rest and only contact can turn it (no gravity, no actuator).
+  const finger::FingerSpinEnv task(TaskDir("finger-spin"));
+  auto env = task.NewInstance();
+  auto* inst = static_cast<mj::MujocoInstance*>(env.get());
+  const int hinge = task.model()->jnt_dofadr[mj_name2id(task.model(), mjOBJ_JOINT, "hinge")];
+  Rng rng(17, 0);
+  float action[2] = {0.0f, 0.0f};
+  double fastest = 0.0;
+  int touching = 0;
+  for (int episode = 0; episode < 3; ++episode) {
+    task.Reset(env.get(), &rng, false);
+    for (int t = 0; t < 300; ++t) {
+      if (t % 15 == 0) {
+        for (float& a : action) a = rng.Uniform() < 0.5 ? -1.0f : 1.0f;
+      }
+      task.Step(env.get(), action, &rng);
+      fastest = std::max(fastest, std::abs(inst->data->qvel[hinge]));
+      touching += inst->data->ncon > 0;
+    }
+  }
+  INFO("fastest " << fastest << " rad/s, " << touching << " steps in contact");
+  CHECK(touching > 0);
+  CHECK(fastest > 1.0);
+}
+
 TEST_CASE_METHOD(NoMujocoWarnings, "RayScan: the analytic cast equals mj_ray on random states",
                  "[rfdmc]") {
   for (const char* name : kTasks) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "engine/core/check.h"
@@ -28,14 +29,17 @@ double SampleBeam(const RayScanGrade& grade, double z_true, Rng* rng) {
   } else {
     z = rng->Uniform(kZMin, kZMax);
   }
-  return std::round(z / kZRes) * kZRes / kZMax;
+  // z >= 0: rounding half up by truncation, cheaper than std::round's libm call; the min
+  // keeps z_max's own level at exactly 1 (1e6 * 1e-6 rounds above it).
+  const double level = static_cast<double>(static_cast<int64_t>(z * (1.0 / kZRes) + 0.5));
+  return std::min(1.0, level * (kZRes / kZMax));
 }
 
 RayScanReader::RayScanReader(const mj::MujocoTaskEnv& env, const mj::EnclosureCaster& caster,
                              int site, const RayScanGrade& grade, int nrays, double offset,
                              RayMethod method)
     : env_(env), caster_(caster), site_(site), grade_(grade) {
-  LEMCA_CHECK(nrays >= 1, "RayScan needs at least one ray");
+  LEMCA_CHECK(nrays >= 1 && nrays <= kMaxRays, "RayScan takes 1 to 360 rays");
   if (method == RayMethod::kAnalytic && !caster.analytic()) {
     throw Error(env.compiled().path() +
                 ": the enclosure has geoms the analytic cast cannot handle; use mj_ray");
@@ -47,26 +51,36 @@ RayScanReader::RayScanReader(const mj::MujocoTaskEnv& env, const mj::EnclosureCa
   }
 }
 
-double RayScanReader::Cast(const mjData* d, int k) const {
+void RayScanReader::Ranges(const mjData* d, double* ranges) const {
   const double* pnt = d->site_xpos + 3 * site_;
   const double* r = d->site_xmat + 9 * site_;  // row-major: world = R * local
-  const double c = local_[k][0], s = local_[k][1];
-  // the local direction (c, 0, s) in world coordinates: the site's x and z columns.
-  const double vec[3] = {r[0] * c + r[2] * s, r[3] * c + r[5] * s, r[6] * c + r[8] * s};
-  const double z =
-      analytic_ ? caster_.CastAnalytic(pnt, vec) : caster_.CastMujoco(env_.model(), d, pnt, vec);
-  return (z < 0.0 || z > kZMax) ? kZMax : z;
+  const int n = width();
+  double vecs[3 * kMaxRays];
+  for (int k = 0; k < n; ++k) {
+    // the local direction (c, 0, s) in world coordinates: the site's x and z columns.
+    const double c = local_[k][0], s = local_[k][1];
+    vecs[3 * k] = r[0] * c + r[2] * s;
+    vecs[3 * k + 1] = r[3] * c + r[5] * s;
+    vecs[3 * k + 2] = r[6] * c + r[8] * s;
+  }
+  if (analytic_) {
+    caster_.CastAnalyticFan(pnt, vecs, n, ranges);
+  } else {
+    for (int k = 0; k < n; ++k) ranges[k] = caster_.CastMujoco(env_.model(), d, pnt, vecs + 3 * k);
+  }
+  for (int k = 0; k < n; ++k) {
+    if (ranges[k] < 0.0 || ranges[k] > kZMax) ranges[k] = kZMax;  // nothing hit: max range
+  }
 }
 
 void RayScanReader::TrueRanges(const mj::MujocoInstance& env, double* ranges) const {
-  for (int k = 0; k < width(); ++k) ranges[k] = Cast(env.data, k);
+  Ranges(env.data, ranges);
 }
 
 void RayScanReader::Read(const EnvInstance& env, Rng* rng, float* out) const {
-  const mjData* d = static_cast<const mj::MujocoInstance&>(env).data;
-  for (int k = 0; k < width(); ++k) {
-    out[k] = static_cast<float>(SampleBeam(grade_, Cast(d, k), rng));
-  }
+  double ranges[kMaxRays];
+  Ranges(static_cast<const mj::MujocoInstance&>(env).data, ranges);
+  for (int k = 0; k < width(); ++k) out[k] = static_cast<float>(SampleBeam(grade_, ranges[k], rng));
 }
 
 }  // namespace lemca::rfdmc

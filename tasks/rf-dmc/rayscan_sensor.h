@@ -24,6 +24,8 @@
 
 namespace lemca::rfdmc {
 
+inline constexpr int kMaxRays = 360;
+
 // how true ranges are cast: analytically where the enclosure allows it, else mj_ray.
 enum class RayMethod { kAuto, kAnalytic, kMujoco };
 
@@ -43,7 +45,7 @@ class RayScanReader : public SensorReader {
   void TrueRanges(const mj::MujocoInstance& env, double* ranges) const;  // (nrays)
 
  private:
-  double Cast(const mjData* d, int k) const;  // true range of ray k (m), z_max on a miss
+  void Ranges(const mjData* d, double* ranges) const;  // (nrays) m, z_max on a miss
 
   const mj::MujocoTaskEnv& env_;
   const mj::EnclosureCaster& caster_;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <utility>
 
 #include "engine/core/check.h"
 
@@ -100,28 +99,70 @@ double EnclosureCaster::CastMujoco(const mjModel* model, const mjData* data, con
 }
 
 double EnclosureCaster::CastAnalytic(const double pnt[3], const double vec[3]) const {
-  double best = -1.0;
-  // slab test: the entry distance from outside a box, the exit distance from inside it (what
-  // the face tests give); an axis the ray runs parallel to either misses or does not bound t.
-  double inv[3];
-  for (int i = 0; i < 3; ++i) inv[i] = std::abs(vec[i]) > mjMINVAL ? 1.0 / vec[i] : 0.0;
-  for (const Aabb& box : aabbs_) {
-    double enter = -mjMAXVAL, leave = mjMAXVAL;
-    bool miss = false;
-    for (int i = 0; i < 3 && !miss; ++i) {
-      if (inv[i] == 0.0) {
-        miss = pnt[i] < box.lo[i] || pnt[i] > box.hi[i];
-        continue;
-      }
-      double t0 = (box.lo[i] - pnt[i]) * inv[i], t1 = (box.hi[i] - pnt[i]) * inv[i];
-      if (t0 > t1) std::swap(t0, t1);
-      enter = std::max(enter, t0);
-      leave = std::min(leave, t1);
+  double out;
+  CastAnalyticFan(pnt, vec, 1, &out);
+  return out;
+}
+
+void EnclosureCaster::CastAnalyticFan(const double pnt[3], const double* vecs, int n,
+                                      double* out) const {
+  // the slabs relative to the common origin, once for the fan: (boxes, 3) lo and hi.
+  constexpr int kMaxBoxes = 32;
+  const int boxes = std::min<int>(aabbs_.size(), kMaxBoxes);
+  double lo[kMaxBoxes][3], hi[kMaxBoxes][3];
+  for (int b = 0; b < boxes; ++b) {
+    for (int i = 0; i < 3; ++i) {
+      lo[b][i] = aabbs_[b].lo[i] - pnt[i];
+      hi[b][i] = aabbs_[b].hi[i] - pnt[i];
     }
-    if (miss || enter > leave || leave < 0.0) continue;
-    const double x = enter >= 0.0 ? enter : leave;
-    if (best < 0.0 || x < best) best = x;
   }
+  for (int k = 0; k < n; ++k) {
+    const double* vec = vecs + 3 * k;
+    double best = -1.0;
+    // slab test: the entry distance from outside a box, the exit distance from inside it (what
+    // the face tests give); an axis the ray runs parallel to either misses or does not bound t.
+    double inv[3];
+    for (int i = 0; i < 3; ++i) inv[i] = std::abs(vec[i]) > mjMINVAL ? 1.0 / vec[i] : 0.0;
+    for (int b = 0; b < boxes; ++b) {
+      double enter = -mjMAXVAL, leave = mjMAXVAL;
+      bool miss = false;
+      for (int i = 0; i < 3; ++i) {
+        if (inv[i] == 0.0) {
+          miss |= lo[b][i] > 0.0 || hi[b][i] < 0.0;
+          continue;
+        }
+        const double t0 = lo[b][i] * inv[i], t1 = hi[b][i] * inv[i];
+        enter = std::max(enter, std::min(t0, t1));
+        leave = std::min(leave, std::max(t0, t1));
+      }
+      if (miss || enter > leave || leave < 0.0) continue;
+      const double x = enter >= 0.0 ? enter : leave;
+      if (best < 0.0 || x < best) best = x;
+    }
+    for (size_t b = boxes; b < aabbs_.size(); ++b) {
+      const double x = CastBox(aabbs_[b], pnt, vec);
+      if (x >= 0.0 && (best < 0.0 || x < best)) best = x;
+    }
+    out[k] = CastSurfaces(pnt, vec, best);
+  }
+}
+
+double EnclosureCaster::CastBox(const Aabb& box, const double pnt[3], const double vec[3]) {
+  double enter = -mjMAXVAL, leave = mjMAXVAL;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(vec[i]) <= mjMINVAL) {
+      if (pnt[i] < box.lo[i] || pnt[i] > box.hi[i]) return -1.0;
+      continue;
+    }
+    const double t0 = (box.lo[i] - pnt[i]) / vec[i], t1 = (box.hi[i] - pnt[i]) / vec[i];
+    enter = std::max(enter, std::min(t0, t1));
+    leave = std::min(leave, std::max(t0, t1));
+  }
+  if (enter > leave || leave < 0.0) return -1.0;
+  return enter >= 0.0 ? enter : leave;
+}
+
+double EnclosureCaster::CastSurfaces(const double pnt[3], const double vec[3], double best) const {
   for (const Surface& s : surfaces_) {
     double lpnt[3], lvec[3];
     ToLocal(s.pos, s.mat, pnt, vec, lpnt, lvec);

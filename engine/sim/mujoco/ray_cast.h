@@ -29,6 +29,9 @@ class EnclosureCaster {
   double CastMujoco(const mjModel* model, const mjData* data, const double pnt[3],
                     const double vec[3]) const;
   double CastAnalytic(const double pnt[3], const double vec[3]) const;  // requires analytic()
+  // n rays from one origin: vecs (n, 3) unit directions, out (n) distances or -1. The slabs are
+  // shifted to the origin once for the fan (a scan's rays share their origin).
+  void CastAnalyticFan(const double pnt[3], const double* vecs, int n, double* out) const;
 
  private:
   struct Surface {
@@ -42,6 +45,10 @@ class EnclosureCaster {
   struct Aabb {
     std::array<double, 3> lo, hi;
   };
+
+  static double CastBox(const Aabb& box, const double pnt[3], const double vec[3]);
+  // the nearest hit of the tilted boxes and planes, or `best` when none is nearer.
+  double CastSurfaces(const double pnt[3], const double vec[3], double best) const;
 
   int group_;
   bool analytic_ = true;

@@ -1,0 +1,42 @@
+// The "mppi" synthesizer (engine/sim/synthesizer.h): nothing is trained. Synthesize checks
+// the design against the task (planner parameters in their domains, each error naming
+// file:line:col and the field), reads each mode's planner settings and writes
+// controller.yaml; Load reads it back, checks it against design.yaml and builds the
+// MppiController. The task's runtime must implement planners::MppiTask.
+//
+// controller.yaml:
+//   format: lemca-mppi-controller
+//   version: 1
+//   task: clutter-nav
+//   seed: 1                      the planner streams' seed (SynthesisOptions::seed)
+//   modes:                       in design order
+//     - {name: cruise, n_samples: 256, n_iters: 1, horizon: 3, period: 8}
+//   constants: {knots: 6, sigma_start: 0.8, sigma_end: 0.1, lambda: 10, ...}   (recorded)
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/planners/mppi.h"
+#include "engine/sim/synthesizer.h"
+
+namespace lemca::planners {
+
+inline constexpr const char* kControllerFile = "controller.yaml";
+
+// Each mode's planner settings; throws the first validation diagnostic of the design.
+std::vector<MppiSettings> DesignSettings(const TaskInfo& info, const Design& design);
+
+class MppiSynthesizer : public Synthesizer {
+ public:
+  std::string_view kind() const override { return "mppi"; }
+  std::vector<std::string> outputs() const override { return {kControllerFile}; }
+  SynthesisResult Synthesize(const TaskHandle& task, const Design& design,
+                             const SynthesisOptions& options,
+                             const std::filesystem::path& out_dir) const override;
+  LoadedController Load(const TaskHandle& task, const Design& design,
+                        const std::filesystem::path& dir) const override;
+};
+
+}  // namespace lemca::planners

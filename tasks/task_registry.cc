@@ -5,6 +5,7 @@
 #include "engine/core/check.h"
 #include "engine/core/spellcheck.h"
 #include "tasks/cartpole-swingup/cartpole_swingup_info.h"
+#include "tasks/clutter-nav/clutter_nav_env.h"
 #include "tasks/clutter-nav/clutter_nav_info.h"
 #include "tasks/cup-catch/cup_catch_info.h"
 #include "tasks/finger-spin/finger_spin_info.h"
@@ -30,14 +31,14 @@ std::unique_ptr<TaskEnv> Runtime(const fs::path&) {
 }
 
 // every task, in the order of TaskNames(). One entry per task: its static side, the kind of
-// controller its designs become, and its runtime factory (none yet for RF-DMC, clutter-nav).
+// controller its designs become, and its runtime factory (none yet for RF-DMC).
 const std::vector<TaskEntry>& Entries() {
   static const std::vector<TaskEntry> entries = {
       {Static<PointToDiskInfo>(), kMscPpo, Runtime<p2d::PointToDiskEnv>},
       {Static<CartpoleSwingupInfo>(), kMscPpo, nullptr},
       {Static<CupCatchInfo>(), kMscPpo, nullptr},
       {Static<FingerSpinInfo>(), kMscPpo, nullptr},
-      {Static<ClutterNavInfo>(), kMppi, nullptr},
+      {Static<ClutterNavInfo>(), kMppi, Runtime<nav::ClutterNavEnv>},
   };
   return entries;
 }

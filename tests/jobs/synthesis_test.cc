@@ -265,7 +265,7 @@ TEST_CASE("evaluate refuses a foreign design or a broken checkpoint", "[rl][eval
   const fs::path cartpole =
       fs::path(LEMCA_SOURCE_DIR) / "tasks/cartpole-swingup/seeds/A_h2_n360.yaml";
   CHECK(ErrorOf([&] { lemca::jobs::SynthesizeDesign(cartpole, Smoke(), dir / "cp"); }) ==
-        "task 'cartpole-swingup' has no simulation runtime yet (built: point-to-disk)");
+        "task 'cartpole-swingup' has no simulation runtime yet (built: point-to-disk, clutter-nav)");
   const fs::path invalid = WriteDesign(dir, "invalid.yaml", std::string(kGps) + "colour: red\n");
   CHECK_THAT(ErrorOf([&] { lemca::jobs::SynthesizeDesign(invalid, Smoke(), dir / "inv"); }),
              Catch::Contains("invalid.yaml:7:1"));

@@ -91,6 +91,7 @@ ReplanStats Replan(const UnicycleModel& model, const MppiSettings& settings,
   const int steps = std::max(1, static_cast<int>(std::lround(settings.horizon / model.dt)));
   plan->horizon = settings.horizon;
   ws->knots.resize(size_t(kPlanDim) * n);
+  ws->noise.resize(size_t(kPlanDim) * n);
   ws->costs.resize(n);
   ws->weights.resize(n);
   ReplanStats stats;
@@ -99,12 +100,14 @@ ReplanStats Replan(const UnicycleModel& model, const MppiSettings& settings,
         settings.n_iters == 1
             ? kSigmaStart
             : kSigmaStart * std::pow(kSigmaEnd / kSigmaStart, double(i) / (settings.n_iters - 1));
-    // sample 0 is the nominal; the others perturb every knot, clamped into [-1, 1].
+    // sample 0 is the nominal; the others perturb every knot. Rollouts see the knots clamped
+    // into [-1, 1]; the mean is taken over the unclamped ones (clamped samples would bias a
+    // nominal on a limit, e.g. stopped, away from it).
     for (int s = 0; s < n; ++s) {
       for (int j = 0; j < kPlanDim; ++j) {
-        const double noise = s == 0 ? 0.0 : sigma * rng->Normal();
-        ws->knots[size_t(j) * n + s] =
-            static_cast<float>(std::clamp(plan->knots[j] + noise, -1.0, 1.0));
+        const double value = plan->knots[j] + (s == 0 ? 0.0 : sigma * rng->Normal());
+        ws->noise[size_t(j) * n + s] = static_cast<float>(value);
+        ws->knots[size_t(j) * n + s] = static_cast<float>(std::clamp(value, -1.0, 1.0));
       }
     }
     RolloutCosts(model, settings.horizon, input, ws->knots.data(), n, ws, ws->costs.data());
@@ -122,7 +125,7 @@ ReplanStats Replan(const UnicycleModel& model, const MppiSettings& settings,
       total += ws->weights[s];
     }
     for (int j = 0; j < kPlanDim; ++j) {
-      const float* row = &ws->knots[size_t(j) * n];
+      const float* row = &ws->noise[size_t(j) * n];
       double mean = 0.0;
       for (int s = 0; s < n; ++s) mean += ws->weights[s] * row[s];
       plan->knots[j] = static_cast<float>(std::clamp(mean / total, -1.0, 1.0));

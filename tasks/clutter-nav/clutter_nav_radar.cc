@@ -12,7 +12,6 @@ namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
 constexpr int kMaxBins = 360;
-constexpr double kBlipSizeMin = 0.3, kBlipSizeMax = 2.0;  // m
 
 bool FullCircle(const RadarConfig& radar) { return radar.bins() == kMaxBins; }
 
@@ -136,8 +135,9 @@ void Scan(const NavInstance& env, const RadarConfig& radar, Rng* rng, float* out
   for (int k = 0; k < blips; ++k) {
     const double r = std::max(rng->Uniform() * radar.max_range, kMinRange);
     const double az = WrapAngle(start + rng->Uniform() * std::min(radar.fov, 2 * std::numbers::pi));
-    const double size = rng->Uniform(kBlipSizeMin, kBlipSizeMax);
-    const double v_m = kSigmaVelocity * (r * r / radar.r0) * rng->Normal();
+    const double scale = r * r / radar.r0;
+    const double size = std::max(kSigmaSize * scale * rng->Normal(), 0.0);
+    const double v_m = kSigmaVelocity * scale * rng->Normal();
     const int b = BinOf(radar, az);
     if (b >= 0) Place(out, b, r, az, size, v_m);
   }

@@ -12,10 +12,10 @@
 //   v_r          the radial component of the obstacle's own velocity (ego motion compensated,
 //                so a static obstacle reads 0); closing speed = -v_r
 //   blips        Poisson(1) spurious detections per scan, uniform in range and bearing
-//                within the fov, size uniform in [0.3, 2] m, v_r = noise only
+//                within the fov: point returns, size and v_r are noise only (clamped >= 0)
 // Each detection lands in the bin of its true bearing (a blip: its drawn one), and a bin keeps
 // the nearest. Draws per scan, in order: per candidate (index order) one uniform and, when
-// detected, four normals; then the blip count and four uniforms and one normal per blip.
+// detected, four normals; then the blip count and two uniforms and two normals per blip.
 #pragma once
 
 #include <memory>

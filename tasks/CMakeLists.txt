@@ -2,7 +2,7 @@
 file(GLOB LEMCA_TASKS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cc)
 set(LEMCA_TASK_DEPS lemca_core lemca_design)
-foreach(lib lemca_sim lemca_planners)
+foreach(lib lemca_io lemca_sim lemca_planners)
   if(TARGET ${lib})
     list(APPEND LEMCA_TASK_DEPS ${lib})
   endif()

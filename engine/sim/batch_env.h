@@ -90,6 +90,9 @@ class BatchEnv {
   std::span<const int32_t> episode_step() const { return episode_step_; }     // (E) steps so far
   std::span<const double> episode_return() const { return episode_return_; }  // (E) running
   std::span<const double> episode_cost() const { return episode_cost_; }      // (E) running
+  // the state of env i after the last Reset/Step, read-only (a task's own recorders, e.g.
+  // clutter-nav's obstacle tracks).
+  const EnvInstance& instance(int i) const { return *envs_[i]; }
   // totals of the episode that ended in the last Step (valid where terminated|truncated).
   std::span<const double> final_return() const { return final_return_; }    // (E)
   std::span<const double> final_cost() const { return final_cost_; }        // (E)

@@ -44,7 +44,7 @@ NavMetrics Summarize(const std::vector<NavEpisode>& episodes) {
 }
 
 std::vector<NavEpisode> RunNavEpisodes(BatchEnv* env, Controller* controller,
-                                       std::vector<NavTrace>* traces) {
+                                       std::vector<NavTrace>* traces, int track) {
   const int E = env->num_envs(), P = env->priv_dim(), V = env->num_vars();
   LEMCA_CHECK(P == kPrivDim && V == kNumVars && env->act_dim() == 2,
               "RunNavEpisodes runs clutter-nav environments");
@@ -69,6 +69,20 @@ std::vector<NavEpisode> RunNavEpisodes(BatchEnv* env, Controller* controller,
         tr.commands.insert(tr.commands.end(), {actions[2 * e], actions[2 * e + 1]});
         tr.modes.push_back(env->modes()[e]);
         tr.detections.push_back(static_cast<int32_t>(env->vars()[size_t(e) * V + 1]));
+        const auto& s = static_cast<const NavInstance&>(env->instance(e));
+        if (t == 0) {
+          tr.goal_x = static_cast<float>(s.goal_x);
+          tr.goal_y = static_cast<float>(s.goal_y);
+        }
+        if (e < track) {
+          if (t == 0) {
+            tr.num_obstacles = static_cast<int>(s.obstacles.size());
+            for (const Obstacle& o : s.obstacles) tr.dynamic.push_back(o.dynamic ? 1 : 0);
+          }
+          for (const Obstacle& o : s.obstacles) {
+            tr.obstacles.insert(tr.obstacles.end(), {float(o.x), float(o.y), float(o.radius)});
+          }
+        }
       }
     }
     env->Step(actions.data(), controller->switches_modes() ? next.data() : nullptr);

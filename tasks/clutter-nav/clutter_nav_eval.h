@@ -35,6 +35,11 @@ struct NavTrace {
   std::vector<float> costs;         // (T)
   std::vector<uint8_t> collided;    // (T) state t+1 in collision
   std::vector<int32_t> detections;  // (T) n_detections of the mode's reading at state t
+  float goal_x = 0, goal_y = 0;     // m
+  // obstacle tracks, recorded for the first `track` envs only (else empty).
+  int num_obstacles = 0;         // M
+  std::vector<float> obstacles;  // (T, M, 3) x y radius at state t
+  std::vector<uint8_t> dynamic;  // (M) 1 = moving
 };
 
 struct NavMetrics {
@@ -53,9 +58,10 @@ double Percentile90(std::vector<double> values);
 NavMetrics Summarize(const std::vector<NavEpisode>& episodes);
 
 // Resets env and controller and runs one episode per env. traces (if given) gets one trace
-// per env. An env whose episode ended is idled (MppiController::SetIdle) when the controller
-// is an MPPI controller, so no planning is spent on episodes that are not counted.
+// per env, with obstacle tracks for envs 0 .. track-1. An env whose episode ended is idled
+// (MppiController::SetIdle) when the controller is an MPPI controller, so no planning is
+// spent on episodes that are not counted.
 std::vector<NavEpisode> RunNavEpisodes(BatchEnv* env, Controller* controller,
-                                       std::vector<NavTrace>* traces = nullptr);
+                                       std::vector<NavTrace>* traces = nullptr, int track = 0);
 
 }  // namespace lemca::nav

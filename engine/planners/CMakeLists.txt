@@ -3,5 +3,5 @@ file(GLOB LEMCA_PLANNERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 add_library(lemca_planners STATIC ${LEMCA_PLANNERS_SOURCES})
 target_link_libraries(lemca_planners PUBLIC lemca_core lemca_design lemca_sim TBB::tbb
                       yaml-cpp)
-# the rollout kernel: full vectoriser and sqrt without errno (its clones pick the isa).
-set_source_files_properties(mppi_rollout.cc PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
+# the rollout kernel and the normal draws: full vectoriser and sqrt without errno (its clones pick the isa).
+set_source_files_properties(mppi_rollout.cc normal_batch.cc PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/core/check.h"
+#include "engine/planners/normal_batch.h"
 
 namespace lemca::planners {
 namespace {
@@ -103,11 +104,16 @@ ReplanStats Replan(const UnicycleModel& model, const MppiSettings& settings,
     // sample 0 is the nominal; the others perturb every knot. Rollouts see the knots clamped
     // into [-1, 1]; the mean is taken over the unclamped ones (clamped samples would bias a
     // nominal on a limit, e.g. stopped, away from it).
-    for (int s = 0; s < n; ++s) {
-      for (int j = 0; j < kPlanDim; ++j) {
-        const double value = plan->knots[j] + (s == 0 ? 0.0 : sigma * rng->Normal());
-        ws->noise[size_t(j) * n + s] = static_cast<float>(value);
-        ws->knots[size_t(j) * n + s] = static_cast<float>(std::clamp(value, -1.0, 1.0));
+    FillNormals(rng, kPlanDim * n, &ws->bits, ws->noise.data());
+    for (int j = 0; j < kPlanDim; ++j) {
+      float* raw = &ws->noise[size_t(j) * n];
+      float* clamped = &ws->knots[size_t(j) * n];
+      const float nominal = plan->knots[j], scale = static_cast<float>(sigma);
+      raw[0] = nominal;
+      clamped[0] = nominal;
+      for (int s = 1; s < n; ++s) {
+        raw[s] = nominal + scale * raw[s];
+        clamped[s] = std::clamp(raw[s], -1.0f, 1.0f);
       }
     }
     RolloutCosts(model, settings.horizon, input, ws->knots.data(), n, ws, ws->costs.data());

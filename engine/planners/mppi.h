@@ -5,8 +5,9 @@
 //
 // One re-plan (Replan), from a warm-started nominal:
 //   for i in 0 .. n_iters-1:  sigma_i = 0.8 (0.1 / 0.8)^(i / (n_iters - 1))   (0.8 when 1 iter)
-//     knots_s = nominal + sigma_i n_s, n_s ~ N(0, I), s = 1 .. n_samples - 1; sample 0 is the
-//     nominal itself; each is rolled out (and its effort priced) clamped into [-1, 1]
+//     knots_s = nominal + sigma_i n_s, n_s ~ N(0, I) (normal_batch.h), s = 1 .. n_samples - 1;
+//     sample 0 is the nominal itself; each is rolled out (and its effort priced) clamped into
+//     [-1, 1]
 //     w_s = exp(-(cost_s - min cost) / lambda), lambda = 10
 //     nominal = clamp(sum w_s knots_s / sum w_s, -1, 1)   (the mean of the unclamped knots:
 //     a nominal on a limit, e.g. stopped, is not biased off it by the clamp)
@@ -66,6 +67,7 @@ std::vector<float> SplineBasis(int steps, double dt, double horizon);
 // Scratch buffers of rollouts; reusable across plans of any size.
 struct MppiWorkspace {
   std::vector<float> basis, knots, noise, costs, lanes;  // noise: unclamped samples
+  std::vector<uint64_t> bits;                            // random words of the normals
   std::vector<float> obstacles;                          // (5, M) x y reach vx vy
   std::vector<double> weights;
 };

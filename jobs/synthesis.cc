@@ -2,6 +2,7 @@
 
 #include "engine/core/check.h"
 #include "engine/design/validate.h"
+#include "engine/planners/mppi_synthesizer.h"
 #include "engine/rl/msc_synthesizer.h"
 
 namespace lemca::jobs {
@@ -14,7 +15,8 @@ const TaskInfo& Lookup(std::string_view name) { return GetTaskInfo(name); }
 // every synthesizer kind built, in registry-kind order.
 const std::vector<const Synthesizer*>& Synthesizers() {
   static const rl::MscSynthesizer msc;
-  static const std::vector<const Synthesizer*> all = {&msc};
+  static const planners::MppiSynthesizer mppi;
+  static const std::vector<const Synthesizer*> all = {&msc, &mppi};
   return all;
 }
 

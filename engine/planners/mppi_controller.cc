@@ -16,17 +16,36 @@ constexpr uint64_t kPlannerStream = 3;  // after the engine's dynamics, sensor, 
 
 }  // namespace
 
-MppiController::MppiController(const MppiTask& task, const Design& design,
-                               std::vector<MppiSettings> settings, uint64_t seed)
-    : model_(task.model()), settings_(std::move(settings)), seed_(seed) {
+MppiController::MppiController(const Design& design, std::vector<MppiSettings> settings,
+                               uint64_t seed)
+    : design_(design), settings_(std::move(settings)), seed_(seed) {
   if (settings_.size() != design.modes.size()) {
     throw Error("mppi controller: " + std::to_string(settings_.size()) + " planner settings for " +
                 std::to_string(design.modes.size()) + " modes");
   }
-  for (const Mode& mode : design.modes) decoders_.push_back(task.MakeDecoder(mode));
+}
+
+MppiController::MppiController(const MppiTask& task, const Design& design,
+                               std::vector<MppiSettings> settings, uint64_t seed)
+    : MppiController(design, std::move(settings), seed) {
+  Bind(task);
+}
+
+void MppiController::Bind(const MppiTask& task) {
+  model_ = task.model();
+  decoders_.clear();
+  for (const Mode& mode : design_.modes) decoders_.push_back(task.MakeDecoder(mode));
 }
 
 void MppiController::Reset(const BatchEnv& env, const uint8_t* mask) {
+  if (decoders_.empty()) {
+    const auto* task = dynamic_cast<const MppiTask*>(&env.task());
+    if (task == nullptr) {
+      throw Error("task '" + std::string(env.task().name()) +
+                  "' has no MPPI planning model; an mppi controller cannot drive it");
+    }
+    Bind(*task);
+  }
   if (state_.size() != size_t(env.num_envs())) {
     state_.assign(env.num_envs(), EnvState{});
     idle_.assign(env.num_envs(), 0);

@@ -30,6 +30,8 @@ class MppiController : public Controller {
   // settings (num_modes) in the design's mode order; the decoders from task.MakeDecoder.
   MppiController(const MppiTask& task, const Design& design, std::vector<MppiSettings> settings,
                  uint64_t seed);
+  // binds to the BatchEnv's task at the first Reset (it must implement MppiTask).
+  MppiController(const Design& design, std::vector<MppiSettings> settings, uint64_t seed);
 
   void Reset(const BatchEnv& env, const uint8_t* mask) override;
   void Act(const BatchEnv& env, float* actions, int32_t* next_modes) override;
@@ -58,6 +60,9 @@ class MppiController : public Controller {
     PlanningInput input;
   };
   void ActOne(const BatchEnv& env, int i, Scratch* scratch, float* action);
+  void Bind(const MppiTask& task);
+
+  Design design_;
 
   UnicycleModel model_;
   std::vector<MppiSettings> settings_;

@@ -18,7 +18,7 @@ constexpr const char* kFormat = "lemca-mppi-controller";
 constexpr int kVersion = 1;
 
 const MppiTask& PlannerTask(const TaskHandle& task) {
-  LEMCA_CHECK(task.info != nullptr && task.env != nullptr, "mppi synthesizer without a task");
+  LEMCA_CHECK(task.info != nullptr && task.env != nullptr, "mppi synthesizer without a runtime");
   const auto* planner = dynamic_cast<const MppiTask*>(task.env);
   if (planner == nullptr) {
     throw Error("task '" + std::string(task.info->name()) +
@@ -59,6 +59,11 @@ SynthesisResult MppiSynthesizer::Synthesize(const TaskHandle& task, const Design
   out << YAML::Key << "format" << YAML::Value << kFormat;
   out << YAML::Key << "version" << YAML::Value << kVersion;
   out << YAML::Key << "task" << YAML::Value << std::string(task.info->name());
+  const std::vector<std::string> known = task.info->cost_structures();
+  const std::string cost_structure = !options.cost_structure.empty() ? options.cost_structure
+                                     : known.empty()                 ? std::string()
+                                                                     : known.front();
+  out << YAML::Key << "cost_structure" << YAML::Value << cost_structure;
   out << YAML::Key << "seed" << YAML::Value << options.seed;
   out << YAML::Key << "modes" << YAML::Value << YAML::BeginSeq;
   for (size_t m = 0; m < settings.size(); ++m) {
@@ -96,14 +101,17 @@ SynthesisResult MppiSynthesizer::Synthesize(const TaskHandle& task, const Design
 
 LoadedController MppiSynthesizer::Load(const TaskHandle& task, const Design& design,
                                        const std::filesystem::path& dir) const {
-  const MppiTask& planner = PlannerTask(task);
+  // the runtime may not be built yet (the artifact is checked first): the controller then
+  // binds to the BatchEnv's task at its first Reset.
+  if (task.env != nullptr) PlannerTask(task);
   const std::filesystem::path path = dir / kControllerFile;
   const std::string file = path.string();
   if (!std::filesystem::exists(path)) {
     throw Error(file + ": missing (synthesize the design first)");
   }
   const YAML::Node root = LoadYamlFile(path);
-  CheckKeys(root, file, {"format", "version", "task", "seed", "modes"}, {"constants"});
+  CheckKeys(root, file, {"format", "version", "task", "cost_structure", "seed", "modes"},
+            {"constants"});
   if (ReadString(root["format"], file, "format") != kFormat) {
     FailAt(file, root["format"], std::string("format: not a ") + kFormat + " file");
   }
@@ -112,6 +120,7 @@ LoadedController MppiSynthesizer::Load(const TaskHandle& task, const Design& des
     FailAt(file, root["task"],
            "task: written for another task than '" + std::string(task.info->name()) + "'");
   }
+  const std::string cost_structure = ReadString(root["cost_structure"], file, "cost_structure");
   const uint64_t seed = static_cast<uint64_t>(ReadInt(root["seed"], file, "seed", 0));
   const YAML::Node modes = root["modes"];
   RequireSequence(modes, file, "modes");
@@ -145,7 +154,8 @@ LoadedController MppiSynthesizer::Load(const TaskHandle& task, const Design& des
   }
   LoadedController loaded;
   loaded.design = design;
-  loaded.controller = std::make_unique<MppiController>(planner, design, settings, seed);
+  loaded.cost_structure = cost_structure;
+  loaded.controller = std::make_unique<MppiController>(design, settings, seed);
   return loaded;
 }
 

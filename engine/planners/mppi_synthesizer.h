@@ -8,6 +8,7 @@
 //   format: lemca-mppi-controller
 //   version: 1
 //   task: clutter-nav
+//   cost_structure: Default      the one evaluation prices with
 //   seed: 1                      the planner streams' seed (SynthesisOptions::seed)
 //   modes:                       in design order
 //     - {name: cruise, n_samples: 256, n_iters: 1, horizon: 3, period: 8}

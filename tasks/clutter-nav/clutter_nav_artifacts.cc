@@ -61,8 +61,8 @@ void WriteNavArtifacts(const std::filesystem::path& dir, const Design& design,
   summary.episodes = m.episodes;
   summary.mode_names = evaluation.mode_names;
   summary.mode_occupancy = evaluation.occupancy;
-  summary.success_rate = m.success_rate;
-  summary.inv_cpt90 = m.inv_cpt90;
+  summary.task_metrics = {
+      {"success_rate", m.success_rate}, {"inv_cpt90", m.inv_cpt90}, {"cpt90", m.cpt90}};
   io::WriteMetrics(dir / "metrics.h5", summary);
 
   h5::File::Publish(dir / "rollouts.h5", kNavRolloutsFormat, [&](h5::Group& root) {

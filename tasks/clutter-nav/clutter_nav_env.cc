@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/core/check.h"
+#include "tasks/clutter-nav/clutter_nav_eval.h"
 #include "tasks/clutter-nav/clutter_nav_radar.h"
 
 namespace lemca::nav {
@@ -102,7 +103,6 @@ void ClutterNavEnv::Reset(EnvInstance* env, Rng* rng, bool training) const {
     s->success = false;
     s->v = 0;
     s->w = 0;
-    s->scan = ScanSummary{};
     return;
   }
   throw Error(fmt::format(
@@ -186,15 +186,35 @@ void ClutterNavEnv::Privileged(const EnvInstance& env, float* priv) const {
   priv[7] = static_cast<float>(s.collision_steps);
 }
 
-void ClutterNavEnv::Variables(const EnvInstance& env, double* vars) const {
-  // the detection variables of the current mode's latest scan, then the exact compass.
+void ClutterNavEnv::ReadingVariables(const EnvInstance& env, const Mode& mode, const float* row,
+                                     double* vars) const {
   const auto& s = static_cast<const NavInstance&>(env);
-  vars[0] = s.scan.min_range;
-  vars[1] = s.scan.n_detections;
-  vars[2] = s.scan.nearest_bearing;
-  vars[3] = s.scan.max_closing_speed;
-  vars[4] = s.GoalDist();
-  vars[5] = s.GoalBearing();
+  if (mode.sensors.size() != 1) {
+    throw Error("mode '" + mode.name + "': a clutter-nav mode carries exactly one Radar");
+  }
+  DetectionVariables(row, RadarOf(mode.sensors.front()), s.GoalDist(), s.GoalBearing(), vars);
+}
+
+std::vector<std::string> ClutterNavEnv::episode_metric_names() const {
+  return {"success", "collision_steps"};
+}
+
+void ClutterNavEnv::EpisodeMetrics(const EnvInstance& env, double* out) const {
+  const auto& s = static_cast<const NavInstance&>(env);
+  out[0] = s.success ? 1.0 : 0.0;
+  out[1] = s.collision_steps;
+}
+
+std::vector<std::pair<std::string, double>> ClutterNavEnv::SummarizeEpisodes(
+    const std::vector<double>& per_episode, const std::vector<double>& lengths) const {
+  std::vector<NavEpisode> episodes(lengths.size());
+  for (size_t e = 0; e < lengths.size(); ++e) {
+    episodes[e].success = per_episode[2 * e] != 0.0;
+    episodes[e].collision_steps = static_cast<int>(per_episode[2 * e + 1]);
+    episodes[e].steps = static_cast<int>(lengths[e]);
+  }
+  const NavMetrics m = Summarize(episodes);
+  return {{"success_rate", m.success_rate}, {"inv_cpt90", m.inv_cpt90}, {"cpt90", m.cpt90}};
 }
 
 std::unique_ptr<SensorReader> ClutterNavEnv::MakeSensor(const SensorSpec& spec) const {

@@ -18,7 +18,9 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "engine/planners/mppi_task.h"
@@ -61,9 +63,9 @@ struct Obstacle {
   double turn = 0;                // rad, heading error towards the desired direction (step scratch)
 };
 
-// What the latest scan of the reading mode showed (its predicate variables 0..3).
+// What a Radar reading shows (the predicate variables 0..3).
 struct ScanSummary {
-  double min_range = kHalfWidth;  // before any scan: the largest max_range
+  double min_range = 0;  // m; the mode's max_range when nothing is detected
   double n_detections = 0;
   double nearest_bearing = 0;
   double max_closing_speed = 0;
@@ -77,8 +79,6 @@ class NavInstance : public EnvInstance {
   int steps = 0, collision_steps = 0;
   bool in_collision = false, success = false;
   double v = 0, w = 0;  // realized command of the last step (m/s, rad/s)
-  // written by the radar reader of the current mode (Read is const on the instance).
-  mutable ScanSummary scan;
 
   double GoalDist() const;
   double GoalBearing() const;  // rad, ego frame, 0 ahead, + left
@@ -94,8 +94,6 @@ class ClutterNavEnv : public TaskEnv, public planners::MppiTask {
   std::string_view name() const override { return "clutter-nav"; }
   int act_dim() const override { return 2; }
   int priv_dim() const override { return kPrivDim; }
-  int horizon() const override { return kHorizon; }
-  int num_vars() const override { return kNumVars; }
   const WorldConfig& world() const { return world_; }
 
   std::unique_ptr<EnvInstance> NewInstance() const override;
@@ -103,8 +101,18 @@ class ClutterNavEnv : public TaskEnv, public planners::MppiTask {
   void Reset(EnvInstance* env, Rng* rng, bool training) const override;
   StepOut Step(EnvInstance* env, const float* action, Rng* rng) const override;
   void Privileged(const EnvInstance& env, float* priv) const override;
-  void Variables(const EnvInstance& env, double* vars) const override;
+  // the variables read the current mode's newest Radar reading (row) and the exact compass.
+  VariableSource variable_source() const override { return VariableSource::kReadings; }
+  void ReadingVariables(const EnvInstance& env, const Mode& mode, const float* row,
+                        double* vars) const override;
   std::unique_ptr<SensorReader> MakeSensor(const SensorSpec& spec) const override;
+
+  // per episode: success (0/1) and collision_steps; summarized as success_rate, cpt90 and
+  // inv_cpt90 (clutter_nav_eval.h).
+  std::vector<std::string> episode_metric_names() const override;
+  void EpisodeMetrics(const EnvInstance& env, double* out) const override;
+  std::vector<std::pair<std::string, double>> SummarizeEpisodes(
+      const std::vector<double>& per_episode, const std::vector<double>& lengths) const override;
 
   planners::UnicycleModel model() const override;
   std::unique_ptr<planners::PlanningDecoder> MakeDecoder(const Mode& mode) const override;

@@ -173,9 +173,7 @@ void DetectionVariables(const float* reading, const RadarConfig& radar, double g
 }
 
 void RadarReader::Read(const EnvInstance& env, Rng* rng, float* out) const {
-  const auto& s = static_cast<const NavInstance&>(env);
-  Scan(s, radar_, rng, out);
-  s.scan = SummarizeReading(out, radar_.bins(), radar_.max_range);
+  Scan(static_cast<const NavInstance&>(env), radar_, rng, out);
 }
 
 void RadarDecoder::Decode(const float* row, const double* vars,

@@ -59,7 +59,7 @@ ScanSummary SummarizeReading(const float* reading, int bins, double max_range);
 void DetectionVariables(const float* reading, const RadarConfig& radar, double goal_dist,
                         double goal_bearing, double* vars);
 
-// The Radar of a mode; Read also leaves the scan's summary in the instance (its variables).
+// The Radar of a mode.
 class RadarReader : public SensorReader {
  public:
   explicit RadarReader(RadarConfig radar) : radar_(radar) {}

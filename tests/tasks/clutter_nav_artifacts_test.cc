@@ -41,10 +41,10 @@ TEST_CASE("nav evaluation writes metrics.h5 and a plottable rollouts.h5", "[task
   const io::MetricsSummary m = io::ReadMetrics(dir / "metrics.h5");
   CHECK(m.task == "clutter-nav");
   CHECK(m.episodes == 6);
-  REQUIRE(m.success_rate.has_value());
-  REQUIRE(m.inv_cpt90.has_value());
-  CHECK(*m.success_rate == eval.metrics.success_rate);
-  CHECK(*m.inv_cpt90 == eval.metrics.inv_cpt90);
+  REQUIRE(m.task_metrics.count("success_rate"));
+  REQUIRE(m.task_metrics.count("inv_cpt90"));
+  CHECK(m.task_metrics.at("success_rate") == eval.metrics.success_rate);
+  CHECK(m.task_metrics.at("inv_cpt90") == eval.metrics.inv_cpt90);
   CHECK(m.R_per_step_mean == Approx(info.ModeCost(design.modes[0], "Default")));
 
   const h5::File file = h5::File::Open(dir / "rollouts.h5", nav::kNavRolloutsFormat);

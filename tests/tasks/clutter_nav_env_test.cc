@@ -2,10 +2,12 @@
 // unicycle step, counted collisions and success, and the world-sampling failure message.
 #include "tasks/clutter-nav/clutter_nav_env.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
 #include "engine/core/check.h"
+#include "tests/tasks/spec_builders.h"
 
 using Catch::Matchers::Contains;
 using namespace lemca::nav;
@@ -120,8 +122,10 @@ TEST_CASE("the nav robot is a noisy unicycle with counted collisions", "[tasks][
   CHECK(out.reward == 1.0);
 }
 
-TEST_CASE("nav variables are the scan's summary and the exact compass", "[tasks][nav][world]") {
+TEST_CASE("nav variables read the mode's own reading and the exact compass",
+          "[tasks][nav][world]") {
   const ClutterNavEnv task;
+  CHECK(task.variable_source() == lemca::VariableSource::kReadings);
   auto env = task.NewInstance();
   lemca::Rng rng(4);
   task.Reset(env.get(), &rng, false);
@@ -131,19 +135,43 @@ TEST_CASE("nav variables are the scan's summary and the exact compass", "[tasks]
   s.theta = std::numbers::pi / 2;  // facing +y
   s.goal_x = 1;
   s.goal_y = 6;
-  s.scan = {3.5, 2, 0.25, 1.5};
+  lemca::Mode mode;
+  mode.name = "m";
+  mode.sensors = {lemca::testing::Sensor("Radar", {{"R0", 8}, {"max_range", 12}, {"fov", 1.2}})};
+  std::vector<float> row(4 * 69, 0.0f);  // 69 one-degree bins; one detection in bin 30
+  const float hit[4] = {3.5f, 0.25f, 1.0f, -1.5f};
+  std::copy(hit, hit + 4, &row[4 * 30]);
   double vars[kNumVars];
-  task.Variables(*env, vars);
+  task.ReadingVariables(*env, mode, row.data(), vars);
   CHECK(vars[0] == 3.5);
-  CHECK(vars[1] == 2);
-  CHECK(vars[2] == 0.25);
-  CHECK(vars[3] == 1.5);
+  CHECK(vars[1] == 1);
+  CHECK(vars[2] == 0.25f);
+  CHECK(vars[3] == 1.5);  // closing speed
   CHECK(vars[4] == Approx(5.0));
   CHECK(vars[5] == Approx(0.0).margin(1e-12));  // straight ahead
   s.goal_x = -4;
   s.goal_y = 1;
-  task.Variables(*env, vars);
+  std::fill(row.begin(), row.end(), 0.0f);
+  task.ReadingVariables(*env, mode, row.data(), vars);
+  CHECK(vars[0] == 12);  // nothing detected: this mode's max_range
+  CHECK(vars[1] == 0);
   CHECK(vars[5] == Approx(std::numbers::pi / 2));  // to the left
+
+  // per-episode metrics and their summary.
+  CHECK(task.episode_metric_names() == std::vector<std::string>{"success", "collision_steps"});
+  s.success = true;
+  s.collision_steps = 4;
+  double metrics[2];
+  task.EpisodeMetrics(*env, metrics);
+  CHECK(metrics[0] == 1);
+  CHECK(metrics[1] == 4);
+  const auto summary = task.SummarizeEpisodes({1, 0, 0, 10, 1, 5}, {100, 500, 50});
+  REQUIRE(summary.size() == 3);
+  CHECK(summary[0].first == "success_rate");
+  CHECK(summary[0].second == Approx(2.0 / 3));
+  CHECK(summary[2].first == "cpt90");
+  CHECK(summary[2].second == Approx(0.02 + 0.8 * (0.1 - 0.02)));  // rates 0, 0.02, 0.1
+  CHECK(summary[1].second == Approx(1 / summary[2].second));
 }
 
 TEST_CASE("a world that cannot be sampled collision-free is a clear error", "[tasks][nav][world]") {

@@ -102,7 +102,7 @@ TEST_CASE("every registered runtime steps its first seed design through episode 
     }
     CHECK(ended >= batch.num_envs());  // every env reached an episode end and went on
   }
-  // the tasks whose runtime is still to be built (RF-DMC and clutter-nav issues).
+  // the tasks whose runtime is still to be built (RF-DMC issue).
   CHECK(without_runtime ==
-        std::vector<std::string>{"cartpole-swingup", "cup-catch", "finger-spin", "clutter-nav"});
+        std::vector<std::string>{"cartpole-swingup", "cup-catch", "finger-spin"});
 }

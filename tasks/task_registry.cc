@@ -6,6 +6,7 @@
 #include "engine/core/spellcheck.h"
 #include "tasks/cartpole-swingup/cartpole_swingup_env.h"
 #include "tasks/cartpole-swingup/cartpole_swingup_info.h"
+#include "tasks/clutter-nav/clutter_nav_env.h"
 #include "tasks/clutter-nav/clutter_nav_info.h"
 #include "tasks/cup-catch/cup_catch_env.h"
 #include "tasks/cup-catch/cup_catch_info.h"
@@ -39,14 +40,14 @@ std::unique_ptr<TaskEnv> MujocoRuntime(const fs::path& dir) {
 }
 
 // every task, in the order of TaskNames(). One entry per task: its static side, the kind of
-// controller its designs become, and its runtime factory (none yet for clutter-nav).
+// controller its designs become, and its runtime factory.
 const std::vector<TaskEntry>& Entries() {
   static const std::vector<TaskEntry> entries = {
       {Static<PointToDiskInfo>(), kMscPpo, Runtime<p2d::PointToDiskEnv>},
       {Static<CartpoleSwingupInfo>(), kMscPpo, MujocoRuntime<cartpole::CartpoleSwingupEnv>},
       {Static<CupCatchInfo>(), kMscPpo, MujocoRuntime<cup::CupCatchEnv>},
       {Static<FingerSpinInfo>(), kMscPpo, MujocoRuntime<finger::FingerSpinEnv>},
-      {Static<ClutterNavInfo>(), kMppi, nullptr},
+      {Static<ClutterNavInfo>(), kMppi, Runtime<nav::ClutterNavEnv>},
   };
   return entries;
 }

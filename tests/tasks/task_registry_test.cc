@@ -102,7 +102,10 @@ TEST_CASE("every registered runtime steps its first seed design through episode 
     }
     CHECK(ended >= batch.num_envs());  // every env reached an episode end and went on
   }
-  // the tasks whose runtime is still to be built (RF-DMC and clutter-nav issues).
-  CHECK(without_runtime ==
-        std::vector<std::string>{"cartpole-swingup", "cup-catch", "finger-spin", "clutter-nav"});
+  // every task has its runtime; an entry without one names the ones that are built.
+  CHECK(without_runtime.empty());
+  const lemca::TaskEntry bare{lemca::GetTask("point-to-disk").info, lemca::kMscPpo, nullptr};
+  CHECK_THROWS_WITH(bare.MakeEnv(),
+                    "task 'point-to-disk' has no simulation runtime yet (built: point-to-disk, "
+                    "cartpole-swingup, cup-catch, finger-spin, clutter-nav)");
 }

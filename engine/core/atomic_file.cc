@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "engine/core/check.h"
+#include "engine/core/environment_error.h"
 
 namespace lemca {
 namespace {
@@ -33,14 +34,15 @@ void FsyncPath(const std::filesystem::path& path, bool directory) {
 void PublishAtomic(const std::filesystem::path& path,
                    const std::function<void(const std::filesystem::path& tmp)>& write) {
   const auto parent = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
-  std::filesystem::create_directories(parent);
+  std::error_code ec;
+  std::filesystem::create_directories(parent, ec);
+  if (ec) throw EnvironmentError(path.string(), ec.value(), "cannot create its folder");
   const auto tmp = TempPathFor(path);
   try {
     write(tmp);
     FsyncPath(tmp, false);
-    std::error_code ec;
     std::filesystem::rename(tmp, path, ec);
-    if (ec) throw Error(path.string() + ": cannot publish: " + ec.message());
+    if (ec) throw EnvironmentError(path.string(), ec.value(), "cannot publish");
     FsyncPath(parent, true);
   } catch (...) {
     std::error_code ignored;
@@ -49,14 +51,32 @@ void PublishAtomic(const std::filesystem::path& path,
   }
 }
 
+void WriteBytes(const std::filesystem::path& tmp, std::string_view bytes,
+                const std::filesystem::path& name) {
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw EnvironmentError(name.string(), errno, "cannot create " + tmp.string());
+  // write everything, retrying short writes; then fsync and close, each of which can fail.
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : ENOSPC;
+      ::close(fd);
+      throw EnvironmentError(name.string(), err, "cannot write");
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw EnvironmentError(name.string(), err, "cannot write (fsync)");
+  }
+  if (::close(fd) != 0) throw EnvironmentError(name.string(), errno, "cannot write (close)");
+}
+
 void WriteFileAtomic(const std::filesystem::path& path, std::string_view contents) {
-  PublishAtomic(path, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(tmp.string() + ": cannot open for writing: " + std::strerror(errno));
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    out.flush();
-    if (!out) throw Error(path.string() + ": write failed (disk full?)");
-  });
+  PublishAtomic(path, [&](const std::filesystem::path& tmp) { WriteBytes(tmp, contents, path); });
 }
 
 std::string ReadFile(const std::filesystem::path& path) {

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
@@ -460,15 +462,86 @@ LEMCA_H5_INSTANTIATE(uint8_t)
 // ---------------------------------------------------------------------------------------------
 // files
 
+namespace {
+
+// The core driver's memory, allocated through these callbacks so that the image H5Fclose
+// leaves behind (every object flushed, the superblock's open-for-write flags cleared and its
+// checksum recomputed) is handed to us instead of freed.
+struct Image {
+  void* data = nullptr;
+  size_t size = 0;  // byte, allocated (whole increments)
+  std::string bytes;
+  bool closed = false;
+};
+
+void* ImageMalloc(size_t size, H5FD_file_image_op_t, void* udata) {
+  auto* image = static_cast<Image*>(udata);
+  void* data = std::malloc(size);
+  if (data != nullptr) {
+    image->data = data;
+    image->size = size;
+  }
+  return data;
+}
+
+void* ImageMemcpy(void* dest, const void* src, size_t size, H5FD_file_image_op_t, void*) {
+  return std::memcpy(dest, src, size);
+}
+
+void* ImageRealloc(void* ptr, size_t size, H5FD_file_image_op_t, void* udata) {
+  auto* image = static_cast<Image*>(udata);
+  void* data = std::realloc(ptr, size);
+  if (data != nullptr) {
+    image->data = data;
+    image->size = size;
+  }
+  return data;
+}
+
+herr_t ImageFree(void* ptr, H5FD_file_image_op_t op, void* udata) {
+  auto* image = static_cast<Image*>(udata);
+  if (op == H5FD_FILE_IMAGE_OP_FILE_CLOSE && ptr != nullptr && ptr == image->data) {
+    image->bytes.assign(static_cast<const char*>(ptr), image->size);
+    image->closed = true;
+  }
+  std::free(ptr);
+  return 0;
+}
+
+void* UdataCopy(void* udata) { return udata; }
+herr_t UdataFree(void*) { return 0; }
+
+// the image cut to the end-of-file address its version-2 superblock records (8-byte
+// offsets: base, extension, end of file at byte 28); the image as is otherwise.
+void TrimToEndOfFile(std::string* bytes) {
+  static constexpr char kSignature[] = "\x89HDF\r\n\x1a\n";
+  if (bytes->size() < 48 || bytes->compare(0, 8, kSignature, 8) != 0) return;
+  const int version = static_cast<unsigned char>((*bytes)[8]);
+  if ((version != 2 && version != 3) || (*bytes)[9] != 8) return;
+  uint64_t eof = 0;
+  for (int i = 7; i >= 0; --i) eof = (eof << 8) | static_cast<unsigned char>((*bytes)[28 + i]);
+  if (eof >= 48 && eof <= bytes->size()) bytes->resize(static_cast<size_t>(eof));
+}
+
+}  // namespace
+
 void File::Publish(const std::filesystem::path& path, const Format& format,
                    const std::function<void(Group& root)>& write) {
   internal::Quiet();
   const std::string name = path.string();
   PublishAtomic(path, [&](const std::filesystem::path& tmp) {
+    // the file is built in memory (core driver, no backing store) and written out by us:
+    // hdf5 never touches the disk, so a full disk fails our write with its errno and never
+    // H5Fclose, whose failure leaves a dangling file id that crashes the library at exit.
     // strong close: closing the file closes every object still open in it.
+    Image image;
+    H5FD_file_image_callbacks_t callbacks = {ImageMalloc, ImageMemcpy, ImageRealloc, ImageFree,
+                                             UdataCopy,   UdataFree,   &image};
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
     H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
     H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);
+    H5Pset_fapl_core(fapl.get(), size_t{1} << 16, /*backing_store=*/0);
+    Check(H5Pset_file_image_callbacks(fapl.get(), &callbacks), name, "cannot set up the image");
     const hid_t fid = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
     if (fid < 0) Fail(name, "cannot create " + tmp.string());
     File file(Handle(fid), name, "/");
@@ -477,8 +550,12 @@ void File::Publish(const std::filesystem::path& path, const Format& format,
     file.SetString("code_version", CodeVersion());
     file.SetString("created_utc", UtcNow());
     write(file);
-    // close explicitly: buffered metadata is written here and may fail (disk full).
-    if (H5Fclose(file.handle_.Release()) < 0) Fail(name, "cannot write (disk full?)");
+    fapl.Reset();
+    if (H5Fclose(file.handle_.Release()) < 0 || !image.closed) {
+      Fail(name, "cannot close the file image");
+    }
+    TrimToEndOfFile(&image.bytes);
+    WriteBytes(tmp, image.bytes, path);
   });
 }
 

@@ -151,9 +151,10 @@ struct Format {
 
 class File : public Group {
  public:
-  // writes `path` through a temp file beside it: creates the file, stamps the format
-  // attributes on the root, runs write(root), closes and publishes by fsync + rename. If write
-  // throws, nothing appears under `path` (an existing file there is left as it was).
+  // writes `path` through a temp file beside it: builds the file in memory, stamps the format
+  // attributes on the root, runs write(root), writes the image and publishes by fsync +
+  // rename. If write throws, nothing appears under `path` (an existing file there is left as
+  // it was); a failed write of the image (disk full) is an EnvironmentError with its errno.
   static void Publish(const std::filesystem::path& path, const Format& format,
                       const std::function<void(Group& root)>& write);
 

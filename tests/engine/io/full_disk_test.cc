@@ -1,0 +1,76 @@
+// A full disk while publishing an HDF5 file: a clear error naming the file and errno, no
+// temp file left, and a process that still exits cleanly afterwards (issue 13, item 3).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "engine/core/check.h"
+#include "engine/core/environment_error.h"
+#include "engine/io/h5.h"
+#include "tests/engine/io/io_test_util.h"
+#include "tests/small_fs.h"
+
+namespace lemca::h5 {
+namespace {
+
+using lemca::testing::CountFiles;
+using lemca::testing::SmallFs;
+
+const Format kTest{"lemca-test", 1};
+
+// publishes 800 KB as 200 small (compact) datasets into `path`: they live in object headers,
+// which hdf5 writes when the file is closed, so before the fix the full disk hit H5Fclose.
+void PublishBig(const std::filesystem::path& path) {
+  std::vector<float> values(1000);
+  for (size_t i = 0; i < values.size(); ++i) values[i] = static_cast<float>(i) * 1.37f;
+  File::Publish(path, kTest, [&](Group& root) {
+    for (int i = 0; i < 200; ++i) root.Write("g/d" + std::to_string(i), values);
+  });
+}
+
+TEST_CASE("a full disk while publishing is an environment error naming the file and errno",
+          "[io][h5][faults]") {
+  SmallFs fs("h5full", 512);
+  const auto path = fs / "big.h5";
+  try {
+    PublishBig(path);
+    FAIL("publishing 800 KB into a 512 KiB filesystem succeeded");
+  } catch (const EnvironmentError& e) {
+    CHECK(e.error_number() == ENOSPC);
+    CHECK(e.file() == path.string());
+    CHECK_THAT(e.what(), Catch::Contains(path.string()) && Catch::Contains(std::strerror(ENOSPC)));
+  }
+  CHECK(!std::filesystem::exists(path));
+  CHECK(CountFiles(fs.path()) == 0);  // no temp file left
+}
+
+TEST_CASE("a process that hit a full disk while publishing exits with its own status",
+          "[io][h5][faults]") {
+  SmallFs fs("h5exit", 512);
+  const auto path = fs / "big.h5";
+  // the child fails a publish, then exits through atexit (where hdf5 closes what is left).
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    int code = 3;
+    try {
+      PublishBig(path);
+    } catch (const Error&) {
+      code = 2;
+    }
+    std::exit(code);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  INFO("child status " << status << (WIFSIGNALED(status) ? " (killed by a signal)" : ""));
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 2);
+}
+
+}  // namespace
+}  // namespace lemca::h5

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 namespace lemca {
 namespace {
@@ -39,10 +40,26 @@ std::optional<double> WholeNumber(const std::string& text) {
   return v;
 }
 
-int UsageField(const Json& usage, const char* name) {
+// a token count of the reply's usage, trusted only inside [0, kMaxReportedTokens]: a
+// negative, fractional or absurd count (or one that is not a number) is clamped to that
+// range, rounded, and explained in `warnings`, so no saved file ever holds it.
+int UsageField(const Json& usage, const char* name, std::vector<std::string>* warnings) {
   auto it = usage.find(name);
-  if (it == usage.end() || !it->is_number()) return 0;
-  return static_cast<int>(it->get<double>());
+  if (it == usage.end() || it->is_null()) return 0;
+  const std::string field = std::string("usage.") + name;
+  if (!it->is_number()) {
+    warnings->push_back(field + " is not a number (" + Excerpt(it->dump(), 40) + "); counted 0");
+    return 0;
+  }
+  const double v = it->get<double>();
+  const double cap = static_cast<double>(kMaxReportedTokens);
+  double kept = std::isnan(v) ? 0.0 : std::clamp(std::round(v), 0.0, cap);
+  if (kept != v) {
+    warnings->push_back(field + " = " + it->dump() + " is outside [0, " +
+                        std::to_string(kMaxReportedTokens) + "] or not whole; counted " +
+                        std::to_string(static_cast<long long>(kept)));
+  }
+  return static_cast<int>(kept);
 }
 
 // the assistant text of a choice: a string, or the text parts of a content array.
@@ -122,10 +139,12 @@ ChatReply ParseChatBody(const std::string& body, const std::string& url) {
   if (j.contains("model")) reply.model = AsText(j["model"]);
   if (j.contains("usage") && j["usage"].is_object()) {
     const Json& usage = j["usage"];
-    reply.prompt_tokens = UsageField(usage, "prompt_tokens");
-    reply.completion_tokens = UsageField(usage, "completion_tokens");
-    reply.total_tokens = UsageField(usage, "total_tokens");
-    if (reply.total_tokens == 0) reply.total_tokens = reply.prompt_tokens + reply.completion_tokens;
+    reply.prompt_tokens = UsageField(usage, "prompt_tokens", &reply.warnings);
+    reply.completion_tokens = UsageField(usage, "completion_tokens", &reply.warnings);
+    reply.total_tokens = UsageField(usage, "total_tokens", &reply.warnings);
+    // the total is at least its parts, whatever the server said.
+    reply.total_tokens =
+        std::max(reply.total_tokens, reply.prompt_tokens + reply.completion_tokens);
   }
   reply.raw_json = body;
   return reply;

@@ -17,6 +17,8 @@ std::string BuildChatBody(const LlmConfig& config, const ChatRequest& request);
 
 // Parses a 2xx body into a reply (content, finish_reason, usage, model). Throws LlmError
 // naming `url` for invalid or truncated JSON, an error object, no choices, or null content.
+// A usage count outside [0, kMaxReportedTokens] (or not a number) is clamped into it, with a
+// line in reply.warnings: the endpoint's numbers never reach a saved file unchecked.
 ChatReply ParseChatBody(const std::string& body, const std::string& url);
 
 // The error an endpoint described, from {"error": {...}} or Gemini's [{"error": {...}}];

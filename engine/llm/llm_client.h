@@ -40,7 +40,12 @@ struct ChatReply {
   std::string model;       // the model the server says answered
   std::string request_id;  // the x-request-id header, when sent
   std::string raw_json;    // the response body, with the api key scrubbed
+  // what the reply said that could not be trusted (e.g. a negative token count, clamped).
+  std::vector<std::string> warnings;
 };
+
+// The most tokens one call may report in a usage field; larger counts are clamped to it.
+inline constexpr int kMaxReportedTokens = 100'000'000;
 
 // An error talking to the LLM endpoint. The message is complete (url, status, cause, attempt
 // count) and never contains the api key.

@@ -90,8 +90,12 @@ void SaveCall(const std::filesystem::path& dir, int n, const RefineAttempt& a,
                      {"http_attempts", a.reply.attempts},
                      {"request_id", a.reply.request_id},
                      {"accepted", a.error.empty()},
-                     {"error", a.error}};
+                     {"error", a.error},
+                     {"warnings", a.reply.warnings}};
   WriteFileAtomic(dir / (stem + ".json"), Scrub(meta.dump(2) + "\n", key));
+  for (const std::string& w : a.reply.warnings) {
+    std::fprintf(stderr, "warning: %s: %s\n", (dir / stem).c_str(), Scrub(w, key).c_str());
+  }
 }
 
 void SaveUsage(const std::filesystem::path& dir, const std::vector<RefineAttempt>& attempts,

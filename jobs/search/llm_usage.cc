@@ -1,6 +1,7 @@
 #include "jobs/search/llm_usage.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <system_error>
@@ -13,6 +14,9 @@ namespace lemca::jobs {
 namespace {
 
 using json = nlohmann::json;
+
+// the largest count a usage.json may hold (far beyond any real run; 1e308 is not one).
+constexpr long long kMaxSavedCount = 1'000'000'000'000LL;
 
 void AddTo(UsageTotals* sum, const UsageTotals& u) {
   sum->calls += u.calls;
@@ -79,12 +83,20 @@ UsageTotals ReadUsage(const fs::path& usage_json) {
     throw Error(usage_json.string() + ": not a usage.json (" + e.what() + ")");
   }
   if (!j.is_object()) throw Error(usage_json.string() + ": not a usage.json (not an object)");
+  // a count outside [0, kMaxSavedCount] (written by older code from an endpoint's numbers)
+  // is clamped with a warning instead of stopping every later run on this file.
   auto count = [&](const char* key) -> long long {
     if (!j.contains(key)) return 0;
-    if (!j[key].is_number_integer() || j[key].get<long long>() < 0) {
-      throw Error(usage_json.string() + ": '" + key + "' is not a non-negative integer");
+    const json& v = j[key];
+    if (v.is_number_integer() && v.get<long long>() >= 0 && v.get<long long>() <= kMaxSavedCount) {
+      return v.get<long long>();
     }
-    return j[key].get<long long>();
+    const double d = v.is_number() ? v.get<double>() : 0.0;
+    const long long kept =
+        std::isnan(d) ? 0 : static_cast<long long>(std::clamp(d, 0.0, double(kMaxSavedCount)));
+    std::fprintf(stderr, "warning: %s: '%s' = %s is not a count in [0, %lld]; counted %lld\n",
+                 usage_json.c_str(), key, v.dump().substr(0, 40).c_str(), kMaxSavedCount, kept);
+    return kept;
   };
   UsageTotals u;
   u.calls = count("calls");
@@ -92,10 +104,13 @@ UsageTotals ReadUsage(const fs::path& usage_json) {
   u.completion_tokens = count("completion_tokens");
   u.total_tokens = count("total_tokens");
   if (j.contains("usd")) {
-    if (!j["usd"].is_number() || j["usd"].get<double>() < 0.0) {
-      throw Error(usage_json.string() + ": 'usd' is not a non-negative number");
+    const double usd = j["usd"].is_number() ? j["usd"].get<double>() : -1.0;
+    if (std::isfinite(usd) && usd >= 0.0) {
+      u.usd = usd;
+    } else {
+      std::fprintf(stderr, "warning: %s: 'usd' = %s is not a non-negative number; counted 0\n",
+                   usage_json.c_str(), j["usd"].dump().substr(0, 40).c_str());
     }
-    u.usd = j["usd"].get<double>();
   }
   return u;
 }

@@ -148,10 +148,20 @@ TEST_CASE("llm usage: totals are rewritten only when they change", "[fast]") {
   WriteUsageTotals(tree, 3, /*always=*/true);
   CHECK(ReadUsage(tree.gen(3) / "usage.json").calls == 0);
 
-  // a damaged file is named.
-  WriteFileAtomic(tree.design(2, "g002_o0") / "proposal" / "usage.json", "{\"calls\": -1}");
-  CHECK_THROWS_WITH(RunUsage(tree), Catch::Contains("proposal/usage.json: 'calls' is not a "
-                                                    "non-negative integer"));
+  // absurd counts saved by older code (an endpoint's -5 or 1e308) are clamped, not fatal:
+  // such a file must not stop every later run.
+  WriteFileAtomic(tree.design(2, "g002_o0") / "proposal" / "usage.json",
+                  R"({"calls": -1, "prompt_tokens": 1e308, "completion_tokens": -5,)"
+                  R"( "total_tokens": 7, "usd": -3})");
+  const UsageTotals clamped = RunUsage(tree);
+  CHECK(clamped.calls == 0);
+  CHECK(clamped.prompt_tokens == 1'000'000'000'000LL);
+  CHECK(clamped.completion_tokens == 0);
+  CHECK(clamped.total_tokens == 7);
+  CHECK(clamped.usd == 0.0);
+  // a file that is not a usage object at all is named.
+  WriteFileAtomic(tree.design(2, "g002_o0") / "proposal" / "usage.json", "[1, 2]");
+  CHECK_THROWS_WITH(RunUsage(tree), Catch::Contains("proposal/usage.json: not a usage.json"));
   fs::remove_all(run);
 }
 

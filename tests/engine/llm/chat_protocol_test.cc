@@ -105,6 +105,32 @@ TEST_CASE("response parsing", "[llm][wire]") {
                     Catch::Contains("invalid or truncated JSON"));
 }
 
+TEST_CASE("usage counts an endpoint sends are clamped to a sane range with a warning",
+          "[llm][wire]") {
+  const auto parse = [](const std::string& usage) {
+    return ParseChatBody(R"({"choices":[{"message":{"content":"x"}}],"usage":)" + usage + "}", "U");
+  };
+  const ChatReply fine = parse(R"({"prompt_tokens":3,"completion_tokens":4,"total_tokens":7})");
+  CHECK(fine.warnings.empty());
+  CHECK(fine.total_tokens == 7);
+
+  const ChatReply negative = parse(R"({"prompt_tokens":-5,"completion_tokens":4})");
+  CHECK(negative.prompt_tokens == 0);
+  CHECK(negative.total_tokens == 4);
+  REQUIRE(negative.warnings.size() == 1);
+  CHECK_THAT(negative.warnings[0], Catch::Contains("usage.prompt_tokens = -5"));
+
+  const ChatReply huge = parse(R"({"prompt_tokens":1e308,"completion_tokens":"many"})");
+  CHECK(huge.prompt_tokens == kMaxReportedTokens);
+  CHECK(huge.completion_tokens == 0);
+  CHECK(huge.total_tokens == kMaxReportedTokens);
+  CHECK(huge.warnings.size() == 2);
+
+  // a total below its parts is raised to them.
+  CHECK(parse(R"({"prompt_tokens":10,"completion_tokens":5,"total_tokens":-1})").total_tokens ==
+        15);
+}
+
 TEST_CASE("error bodies as objects and as Gemini's arrays", "[llm][wire]") {
   const ApiError a =
       ParseApiError(R"({"error":{"message":"m","type":"t","code":"insufficient_quota"}})");

@@ -1,6 +1,20 @@
 #include "engine/llm/refine.h"
 
+#include <string>
+
 namespace lemca {
+namespace {
+
+// keeps the first kMaxReplyBytes of an oversized reply (cut at a utf-8 boundary) and says so.
+std::string TruncatedReply(const std::string& content) {
+  size_t end = kMaxReplyBytes;
+  while (end > 0 && (static_cast<unsigned char>(content[end]) & 0xC0) == 0x80) --end;
+  return content.substr(0, end) + "\n\n[lemca: reply truncated here: it was " +
+         std::to_string(content.size()) + " bytes; only the first " + std::to_string(end) +
+         " are kept]\n";
+}
+
+}  // namespace
 
 RefineOutcome RefineDesign(LlmClient* llm, const PromptSet& prompts, const ProposalInputs& inputs,
                            const DesignValidator& validate, int max_retries) {
@@ -24,6 +38,22 @@ RefineOutcome RefineConversation(LlmClient* llm, const PromptSet& prompts,
     } catch (const LlmError& e) {
       out.llm_error = e.what();
       return out;
+    }
+
+    // an oversized reply is stored once, truncated, and never sent back: the retry gets the
+    // error and a one-line stand-in for the reply.
+    if (a.reply.content.size() > kMaxReplyBytes) {
+      const size_t bytes = a.reply.content.size();
+      a.error = "the reply is " + std::to_string(bytes) + " bytes, more than the " +
+                std::to_string(kMaxReplyBytes) +
+                "-byte limit; answer with short SEARCH/REPLACE blocks only";
+      a.reply.content = TruncatedReply(a.reply.content);
+      a.reply.raw_json.clear();
+      AppendRetry(prompts,
+                  "[a reply of " + std::to_string(bytes) + " bytes, not repeated: over the limit]",
+                  a.error, &messages);
+      out.attempts.push_back(std::move(a));
+      continue;
     }
 
     // apply, then validate; either failure becomes the next prompt's error text.

@@ -109,5 +109,31 @@ TEST_CASE("an endpoint failure or the budget ends the refinement, reported", "[l
   CHECK_THAT(out.llm_error, Catch::StartsWith("LLM token budget exhausted"));
 }
 
+TEST_CASE("an oversized reply is kept once, truncated, and never sent back", "[llm][refine]") {
+  ScriptedLlmClient llm;
+  const std::string huge(4 << 20, 'x');  // 4 MiB, 16 times the reply limit
+  llm.PushContent(huge);
+  llm.PushContent(Block("sigma_xy: 0.0", "sigma_xy: 0.05"));
+  const PromptSet prompts = LoadPromptDir(DefaultPromptDir());
+  const RefineOutcome out = RefineDesign(&llm, prompts, Inputs(), ParsesWithModes);
+  REQUIRE(out.result.has_value());
+  REQUIRE(out.attempts.size() == 2);
+  const RefineAttempt& first = out.attempts[0];
+  CHECK_THAT(first.error, Catch::Contains("4194304 bytes") && Catch::Contains("limit"));
+  CHECK(first.reply.content.size() < kMaxReplyBytes + 200);
+  CHECK_THAT(first.reply.content, Catch::Contains("reply truncated here"));
+  CHECK(first.reply.raw_json.empty());
+  // the retry carries the error and a stand-in, not the 4 MiB.
+  size_t sent = 0;
+  for (const ChatMessage& m : out.attempts[1].messages) sent += m.content.size();
+  CHECK(sent < 64 * 1024);
+  CHECK_THAT(out.attempts[1].messages.back().content, Catch::Contains("4194304 bytes"));
+  const std::vector<ChatRequest> requests = llm.requests();
+  REQUIRE(requests.size() == 2);
+  size_t posted = 0;
+  for (const ChatMessage& m : requests[1].messages) posted += m.content.size();
+  CHECK(posted == sent);
+}
+
 }  // namespace
 }  // namespace lemca

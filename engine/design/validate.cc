@@ -10,6 +10,7 @@
 #include "engine/core/spellcheck.h"
 #include "engine/core/yaml_io.h"
 #include "engine/design/design_yaml.h"
+#include "engine/design/limits.h"
 #include "engine/design/predicate.h"
 #include "engine/design/probes.h"
 #include "engine/design/task_info.h"
@@ -89,16 +90,29 @@ class Checker {
     CheckTransitions();
     CheckInitial();
     CheckPredicates();
-    return unique_names_ && out_->size() == before;
+    // a design over a limit is not probed: its cost is the problem, not its predicates.
+    return unique_names_ && !over_limits_ && out_->size() == before;
   }
 
  private:
   void CheckModes() {
     if (d_.modes.empty()) Add(MarkOf("modes"), "modes: at least one mode is required");
+    if (d_.modes.size() > static_cast<size_t>(kMaxModes)) {
+      Add(MarkOf("modes"), "modes: " + std::to_string(d_.modes.size()) +
+                               " modes, more than the limit of " + std::to_string(kMaxModes) +
+                               " (monitor heads grow with the square of the mode count)");
+      over_limits_ = true;
+    }
     std::set<std::string> seen;
     for (const Mode& mode : d_.modes) {
       const std::string what = "modes." + mode.name;
       mode_names_.push_back(mode.name);
+      if (mode.sensors.size() > static_cast<size_t>(kMaxSensorsPerMode)) {
+        Add(mode.mark, what + ": " + std::to_string(mode.sensors.size()) +
+                           " sensors, more than the limit of " +
+                           std::to_string(kMaxSensorsPerMode) + " per mode");
+        over_limits_ = true;
+      }
       if (!IsValidModeName(mode.name)) {
         Add(mode.mark, "modes: mode name '" + mode.name +
                            "' must start with a letter or '_' and contain only letters, "
@@ -326,6 +340,7 @@ class Checker {
   std::vector<Diagnostic>* out_;
   std::vector<std::string> mode_names_;
   bool unique_names_ = true;
+  bool over_limits_ = false;
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "engine/core/check.h"
 #include "engine/core/yaml_io.h"
+#include "engine/design/limits.h"
 #include "engine/eval/episodes.h"
 #include "engine/io/artifacts.h"
 #include "engine/sim/batch_env.h"
@@ -49,6 +50,7 @@ EvaluationResult Evaluate(const TaskHandle& task, LoadedController* loaded, cons
                           const std::optional<OracleReference>& oracle) {
   CheckEpisodes(options.episodes);
   const TaskInfo& info = *task.info;
+  CheckEvaluationSize(options.episodes, info.horizon());  // engine/design/limits.h
   const std::string cost = ResolveCostStructure(
       info, options.cost_structure.empty() ? loaded->cost_structure : options.cost_structure);
 

@@ -10,12 +10,14 @@
 #include <utility>
 #include <vector>
 
+#include "engine/design/limits.h"
 #include "engine/sim/synthesizer.h"
 
 namespace lemca::eval {
 
-// The cap on evaluation episodes (a rollouts.h5 of ~20 MB per 1000 point-to-disk episodes).
-inline constexpr int kMaxEpisodes = 1 << 22;
+// The cap on evaluation episodes (a rollouts.h5 of ~20 MB per 1000 point-to-disk episodes),
+// engine/design/limits.h's; Evaluate also caps episodes x horizon (CheckEvaluationSize).
+inline constexpr int kMaxEpisodes = kMaxEvalEpisodes;
 
 // Throws lemca::Error "evaluate: episodes must be in [1, kMaxEpisodes], got n".
 void CheckEpisodes(int episodes);

@@ -88,7 +88,9 @@ struct EpisodeRecord {
 };
 
 // Writes episodes as /episode_<index> groups (indices must be unique). Buffers are checked
-// against T = rewards.size() and the widths in `info`.
+// against T = rewards.size() and the widths in `info`. The file is sized first: more than
+// kMaxRolloutBytes (engine/design/limits.h) is an Error, more than the free space of its
+// filesystem an EnvironmentError (ENOSPC), both before anything is written.
 void WriteRollouts(const std::filesystem::path& path, const RolloutsInfo& info,
                    const std::vector<EpisodeRecord>& episodes);
 

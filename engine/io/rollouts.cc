@@ -1,9 +1,14 @@
 // rollouts.h5: Minari-shaped /episode_<i> groups with extra modes, costs and privileged state.
+#include <sys/statvfs.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <set>
 
 #include "engine/core/check.h"
+#include "engine/core/environment_error.h"
+#include "engine/design/limits.h"
 #include "engine/io/artifacts.h"
 
 namespace lemca::io {
@@ -64,6 +69,36 @@ void WriteEpisode(h5::Group& root, const RolloutsInfo& info, const EpisodeRecord
   g.WriteBools("truncations", truncations);
 }
 
+// the bytes the episodes' datasets take (attributes and headers are small beside them).
+int64_t RolloutsBytes(const RolloutsInfo& info, const std::vector<EpisodeRecord>& episodes) {
+  int64_t bytes = 0;
+  for (const EpisodeRecord& e : episodes) {
+    const int64_t floats = info.action_dim + 1 + 1 + info.privileged_dim;  // actions rewards
+    bytes += e.steps() * (4 * floats + 4 + 2);  // + costs privileged, modes, two flags
+    bytes += 4 * static_cast<int64_t>(e.observations.size());
+  }
+  return bytes;
+}
+
+// sizes the file before it is built: over kMaxRolloutBytes is refused, and more than the
+// free space of its filesystem is a full disk now rather than after the image is built.
+void CheckRolloutsFit(const std::filesystem::path& path, const RolloutsInfo& info,
+                      const std::vector<EpisodeRecord>& episodes) {
+  const int64_t bytes = RolloutsBytes(info, episodes);
+  if (bytes > kMaxRolloutBytes) {
+    throw Error(path.string() + ": " + std::to_string(episodes.size()) + " episodes take " +
+                std::to_string(bytes) + " bytes, more than the limit of " +
+                std::to_string(kMaxRolloutBytes) + " for one rollouts file");
+  }
+  const std::filesystem::path parent = path.has_parent_path() ? path.parent_path() : ".";
+  struct statvfs fs;
+  if (::statvfs(parent.c_str(), &fs) == 0 &&
+      static_cast<int64_t>(fs.f_bavail) * static_cast<int64_t>(fs.f_frsize) < bytes) {
+    throw EnvironmentError(path.string(), ENOSPC,
+                           "cannot write " + std::to_string(bytes) + " bytes of rollouts");
+  }
+}
+
 }  // namespace
 
 void WriteRollouts(const std::filesystem::path& path, const RolloutsInfo& info,
@@ -78,6 +113,7 @@ void WriteRollouts(const std::filesystem::path& path, const RolloutsInfo& info,
                   " is negative or repeated");
     }
   }
+  CheckRolloutsFit(path, info, episodes);
   h5::File::Publish(path, kRolloutsFormat, [&](h5::Group& root) {
     int64_t total_steps = 0;
     for (const EpisodeRecord& e : episodes) total_steps += e.steps();

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/design/limits.h"
 #include "engine/design/task_info.h"
 
 namespace lemca {
@@ -15,8 +16,8 @@ namespace p2d {
 inline constexpr double kRMax = 2.0;    // r_max, radial span priced by the cost model
 inline constexpr double kCMem = 0.005;  // c_mem, per log2 of the history depth
 inline constexpr double kTargetRadius = 0.01;
-inline constexpr int kMaxHistory = 64;  // history domain [1, kMaxHistory]
-inline constexpr int kMaxBands = 32;    // at most this many band edges
+inline constexpr int kMaxHistory = lemca::kMaxHistory;  // history domain [1, kMaxHistory]
+inline constexpr int kMaxBands = 32;                    // at most this many band edges
 
 // Coefficients of one cost structure (paper's cost-structure table).
 struct CostStructure {

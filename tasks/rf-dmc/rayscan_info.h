@@ -7,14 +7,15 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/design/limits.h"
 #include "engine/design/task_info.h"
 #include "tasks/rf-dmc/rayscan_grades.h"
 
 namespace lemca {
 namespace rfdmc {
 
-inline constexpr double kCMem = 0.5;    // per log2 of the history depth, per ray
-inline constexpr int kMaxHistory = 64;  // history domain [1, kMaxHistory]
+inline constexpr double kCMem = 0.5;                    // per log2 of the history depth, per ray
+inline constexpr int kMaxHistory = lemca::kMaxHistory;  // history domain [1, kMaxHistory]
 inline constexpr std::string_view kCostStructure = "RayScan";
 
 // The 24 divisors of 360: the allowed ray counts.

@@ -7,6 +7,7 @@
 
 #include "engine/core/check.h"
 #include "engine/design/design_yaml.h"
+#include "engine/design/limits.h"
 #include "tests/engine/design/test_task.h"
 
 using lemca::Design;
@@ -266,16 +267,47 @@ TEST_CASE("validate: unknown task, parse errors and files", "[validate]") {
 }
 
 TEST_CASE("validate: a large design validates in well under a second", "[validate]") {
+  // the largest design allowed (kMaxModes modes), in a ring of transitions.
+  const int n = lemca::kMaxModes;
   std::string modes;
   std::string transitions = "transitions:\n";
-  for (int i = 0; i < 20; ++i) {
+  for (int i = 0; i < n; ++i) {
     modes += "  m" + std::to_string(i) +
              ": {sensors: [{type: SectorRadar, sectors: " + std::to_string(i + 1) + "}]}\n";
-    transitions += "  - {from: m" + std::to_string(i) + ", to: m" + std::to_string((i + 1) % 20) +
+    transitions += "  - {from: m" + std::to_string(i) + ", to: m" + std::to_string((i + 1) % n) +
                    ", when: \"hypot(x, y) < " + std::to_string(0.05 * (i + 1)) +
                    " && abs(atan2(y, x) - theta) < 3\"}\n";
   }
   const std::clock_t start = std::clock();
   REQUIRE(Diagnose(WithModes(modes, transitions)).empty());
   REQUIRE(static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC < 1.0);  // processor s
+}
+
+TEST_CASE("validate: modes and sensors per mode are capped at documented limits", "[validate]") {
+  const auto modes = [](int n, int sensors) {
+    std::string text;
+    for (int i = 0; i < n; ++i) {
+      text += "  m" + std::to_string(i) + ":\n    sensors:\n";
+      for (int s = 0; s < sensors; ++s) text += "      - {type: GPS, sigma_xy: 0.05}\n";
+    }
+    return text;
+  };
+  CHECK(Diagnose(WithModes(modes(lemca::kMaxModes, 1))).find("limit") == std::string::npos);
+  const std::string many = Diagnose(WithModes(modes(2000, 1)));
+  CHECK_THAT(many, Catch::Contains("modes: 2000 modes, more than the limit of 16"));
+  const std::string crowded = Diagnose(WithModes(modes(1, lemca::kMaxSensorsPerMode + 1)));
+  CHECK_THAT(crowded, Catch::Contains("modes.m0: 9 sensors, more than the limit of 8 per mode"));
+  // (the test task allows two sensors per mode itself: only the cap's message is checked.)
+  CHECK(Diagnose(WithModes(modes(1, lemca::kMaxSensorsPerMode))).find("more than the limit") ==
+        std::string::npos);
+}
+
+TEST_CASE("validate: an evaluation is capped in episodes and in steps", "[validate]") {
+  CHECK_NOTHROW(lemca::CheckEvaluationSize(1000, 500));
+  CHECK_THROWS_WITH(lemca::CheckEvaluationSize(4194304, 500),
+                    "evaluate: episodes must be in [1, 16384], got 4194304");
+  CHECK_THROWS_WITH(lemca::CheckEvaluationSize(0, 500), Catch::Contains("got 0"));
+  CHECK_THROWS_WITH(lemca::CheckEvaluationSize(16384, 1000),
+                    Catch::Contains("16384 episodes of 1000 steps") &&
+                        Catch::Contains("use at most 8388 episodes"));
 }

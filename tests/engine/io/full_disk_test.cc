@@ -11,6 +11,7 @@
 
 #include "engine/core/check.h"
 #include "engine/core/environment_error.h"
+#include "engine/io/artifacts.h"
 #include "engine/io/h5.h"
 #include "tests/engine/io/io_test_util.h"
 #include "tests/small_fs.h"
@@ -70,6 +71,44 @@ TEST_CASE("a process that hit a full disk while publishing exits with its own st
   INFO("child status " << status << (WIFSIGNALED(status) ? " (killed by a signal)" : ""));
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 2);
+}
+
+TEST_CASE("rollouts that cannot fit the disk are refused before the file is built",
+          "[io][h5][faults]") {
+  SmallFs fs("rollouts", 256);
+  io::RolloutsInfo info;
+  info.task = "point-to-disk";
+  info.mode_names = {"only"};
+  info.action_dim = 2;
+  info.privileged_dim = 4;
+  std::vector<io::EpisodeRecord> episodes(4);
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    io::EpisodeRecord& e = episodes[i];
+    e.index = static_cast<int64_t>(i);
+    const size_t t = 5000;  // 4 x 5000 steps x 34 bytes: about 680 KB
+    e.actions.assign(2 * t, 0.5f);
+    e.rewards.assign(t, 1.0f);
+    e.modes.assign(t, 0);
+    e.costs.assign(t, 0.1f);
+    e.privileged.assign(4 * t, 0.25f);
+  }
+  const auto path = fs / "rollouts.h5";
+  try {
+    io::WriteRollouts(path, info, episodes);
+    FAIL("680 KB of rollouts were written into a 256 KiB filesystem");
+  } catch (const EnvironmentError& e) {
+    CHECK(e.error_number() == ENOSPC);
+    CHECK_THAT(e.what(), Catch::Contains("bytes of rollouts"));
+  }
+  CHECK(CountFiles(fs.path()) == 0);
+  // one short episode fits.
+  episodes.resize(1);
+  for (auto* v : {&episodes[0].rewards, &episodes[0].costs}) v->resize(10);
+  episodes[0].actions.resize(20);
+  episodes[0].modes.resize(10);
+  episodes[0].privileged.resize(40);
+  io::WriteRollouts(path, info, episodes);
+  CHECK(io::RolloutsReader(path).count() == 1);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "jobs/scheduler/scheduler.h"
 
+#include <algorithm>
+
 #include "engine/core/check.h"
 
 namespace lemca::jobs {
@@ -85,12 +87,37 @@ void Scheduler::StartOrSkip(int i) {
   runner_->Start(command);
 }
 
+namespace {
+
+// the last "lemca: ..." line of a child's log (its error: the file and errno of a full disk),
+// or "" when there is none.
+std::string LastErrorLine(const FileSystem& fs, const fs::path& log) {
+  if (log.empty() || !fs.IsFile(log)) return "";
+  const std::string text = fs.Read(log);
+  size_t start = text.rfind("\nlemca: ");
+  if (start != std::string::npos) {
+    ++start;
+  } else if (text.rfind("lemca: ", 0) == 0) {
+    start = 0;
+  } else {
+    return "";
+  }
+  const size_t end = std::min(text.find('\n', start), text.size());
+  return text.substr(start + 7, std::min<size_t>(end - start - 7, 500));
+}
+
+}  // namespace
+
 // a finished child is judged by what it left: a fresh record (and outputs) or nothing.
 void Scheduler::Judge(int i, const CommandResult& result) {
   const Job& job = jobs_[i];
   const std::string log = job.log.empty() ? "" : "; log: " + job.log.string();
   if (!result.ok()) {
-    Finish(i, {JobResult::State::kError, Outcome::kOk, result.Describe() + log}, "error");
+    const std::string cause = LastErrorLine(*fs_, job.log);
+    Finish(i,
+           {JobResult::State::kError, Outcome::kOk,
+            result.Describe() + (cause.empty() ? "" : ": " + cause) + log},
+           "error");
     return;
   }
   const Freshness freshness = CheckJob(*fs_, job.spec);

@@ -1,6 +1,7 @@
 // evaluate: the synthesized controller of one design on fresh episodes into rollouts.h5 and
 // metrics.h5 (both published atomically by engine/eval).
 #include "engine/core/check.h"
+#include "engine/core/environment_error.h"
 #include "jobs/stages/stages.h"
 #include "jobs/synthesis.h"
 
@@ -32,8 +33,12 @@ class Evaluate : public Stage {
     options.episodes = c.config->eval_episodes;
     options.seed = c.config->eval_seed;
     options.cost_structure = c.config->cost_structure;
+    // only a property of the design is a verdict; an environment fault (disk full, I/O
+    // error) stops the job unrecorded, so the next run retries it.
     try {
       EvaluateDesign(dir, options);
+    } catch (const EnvironmentError&) {
+      throw;
     } catch (const Error& e) {
       return {Outcome::kFailed, e.what()};
     }

@@ -5,6 +5,7 @@
 #include <system_error>
 
 #include "engine/core/check.h"
+#include "engine/core/environment_error.h"
 #include "engine/core/yaml_io.h"
 #include "jobs/stages/stages.h"
 #include "jobs/synthesis.h"
@@ -46,8 +47,13 @@ class Synthesize : public Stage {
     options.seed = c.config->seed;
     options.cost_structure = c.config->cost_structure;
     options.quiet = c.quiet;
+    // a property of the design (invalid, diverged) is a verdict; a fault of the environment
+    // (disk full, I/O error) is not: it stops the job unrecorded, so the next run retries.
     try {
       SynthesizeDesign(dir / "design.yaml", options, tmp);
+    } catch (const EnvironmentError&) {
+      c.fs->Remove(tmp);
+      throw;
     } catch (const Error& e) {
       c.fs->Remove(tmp);
       return {Outcome::kFailed, e.what()};
@@ -56,9 +62,7 @@ class Synthesize : public Stage {
     for (const std::string& file : SynthesizerOf(GetTask(c.config->task)).outputs()) {
       std::error_code ec;
       fs::rename(tmp / file, dir / file, ec);
-      if (ec)
-        throw Error((tmp / file).string() + ": cannot move into " + dir.string() + ": " +
-                    ec.message());
+      if (ec) throw EnvironmentError((dir / file).string(), ec.value(), "cannot move into place");
     }
     c.fs->Remove(tmp);
     return {};

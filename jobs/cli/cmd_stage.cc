@@ -8,13 +8,14 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "engine/core/check.h"
 #include "engine/core/spellcheck.h"
 #include "jobs/cli/command.h"
-#include "jobs/search/designer.h"
-#include "jobs/scheduler/file_lock.h"
 #include "jobs/generation.h"
+#include "jobs/scheduler/file_lock.h"
+#include "jobs/search/designer.h"
 #include "jobs/search/llm_usage.h"
 #include "jobs/stages/stage.h"
 #include "tasks/task_registry.h"
@@ -29,6 +30,7 @@ struct StageArgs {
   std::string design;
   bool if_stale = false;
   bool quiet = false;
+  bool as_job = false;  // run by a generation's executor, which holds the driver lock
 };
 
 // LEMCA_THREADS (set by the executors) caps this process's TBB threads.
@@ -46,6 +48,12 @@ int RunStage(const StageArgs& a) {
   const auto threads = ThreadLimit();
   jobs::RealFileSystem fs;
   const jobs::RunTree tree(a.run);
+  // run by hand, a stage keeps a running generation off the run (and waits for none).
+  std::optional<jobs::FileLock> driver;
+  if (!a.as_job) {
+    driver.emplace(tree.run() / ".lemca" / "driver.lock", "run " + tree.run().string(),
+                   /*wait_s=*/1.0);
+  }
   const jobs::RunConfig config = jobs::LoadFrozenConfig(fs, tree);
   const jobs::Stage& stage = jobs::GetStage(a.name);
   std::unique_ptr<jobs::Designer> designer;
@@ -78,6 +86,7 @@ int RunStage(const StageArgs& a) {
   // the generation's and the run's LLM usage are rewritten with what this stage spent, also
   // when it stopped (an endpoint failure, the budget cap).
   const bool llm = designer && designer->kind() == "llm";
+  int failed = 0;
   try {
     for (const std::string& id : designs) {
       jobs::StageContext ctx = base;
@@ -90,12 +99,20 @@ int RunStage(const StageArgs& a) {
       std::cout << spec.Label() << ": " << (run.ran ? "" : "fresh, ")
                 << jobs::OutcomeName(run.record.outcome)
                 << (run.record.message.empty() ? "" : " (" + run.record.message + ")") << "\n";
+      if (run.record.outcome == jobs::Outcome::kFailed) ++failed;
     }
   } catch (const Error&) {
     if (llm) jobs::WriteUsageTotals(tree, a.gen, true);
     throw;
   }
   if (llm) jobs::WriteUsageTotals(tree, a.gen, true);
+  // a failed stage is an error of the command (exit 2), except for an executor's job, which
+  // is judged by the record it left.
+  if (failed > 0 && !a.as_job) {
+    std::cerr << "lemca: stage " << a.name << " failed for " << failed
+              << (failed == 1 ? " job" : " jobs") << "\n";
+    return 2;
+  }
   return 0;
 }
 
@@ -112,6 +129,9 @@ const Registrar kStage(
       sub->add_option("--design", args->design, "design id (per-design stages)");
       sub->add_flag("--if-stale", args->if_stale, "skip when the stage's fingerprint matches");
       sub->add_flag("--quiet", args->quiet, "no training progress on stderr");
+      sub->add_flag("--as-job", args->as_job,
+                    "run as a job of a generation: exit 0 once the outcome is recorded, and "
+                    "take no driver lock (the generation holds it)");
       return [args]() { return RunStage(*args); };
     });
 

@@ -71,6 +71,43 @@ std::string HashHex(std::string_view bytes) {
   return Hex(Mix(h ^ bytes.size()));
 }
 
+std::string PathKey(const JobSpec& spec, const fs::path& path) {
+  for (const auto& [name, root] : spec.roots) {
+    const fs::path rel = path.lexically_relative(root);
+    if (!rel.empty() && *rel.begin() != "..") return "<" + name + ">/" + rel.generic_string();
+  }
+  return path.generic_string();
+}
+
+namespace {
+
+// `text` with every root folder written as "<name>": a message naming a file of the run
+// hashes the same wherever the run lives.
+std::string Relativized(const JobSpec& spec, std::string text) {
+  for (const auto& [name, root] : spec.roots) {
+    const std::string from = root.generic_string();
+    const std::string to = "<" + name + ">";
+    if (from.empty()) continue;
+    for (size_t pos = text.find(from); pos != std::string::npos;
+         pos = text.find(from, pos + to.size())) {
+      text.replace(pos, from.size(), to);
+    }
+  }
+  return text;
+}
+
+// the content hashes of a job's own outputs (not the shared ones, updated in place).
+std::map<std::string, std::string> OutputHashes(const FileSystem& fs, const JobSpec& spec) {
+  std::map<std::string, std::string> hashes;
+  for (const auto& output : spec.outputs) {
+    hashes["output:" + PathKey(spec, output)] =
+        fs.IsFile(output) ? HashHex(fs.Read(output)) : std::string("<missing>");
+  }
+  return hashes;
+}
+
+}  // namespace
+
 std::string ComputeFingerprint(const FileSystem& fs, const JobSpec& spec,
                                std::map<std::string, std::string>* parts) {
   std::map<std::string, std::string> local;
@@ -80,7 +117,7 @@ std::string ComputeFingerprint(const FileSystem& fs, const JobSpec& spec,
   out["code_version"] = CodeVersion();
   for (const auto& [key, value] : spec.config) out["config:" + key] = value;
   for (const auto& input : spec.inputs) {
-    out["input:" + input.generic_string()] =
+    out["input:" + PathKey(spec, input)] =
         fs.IsFile(input) ? HashHex(fs.Read(input)) : std::string("<missing>");
   }
   for (const auto& in : spec.digested) {
@@ -92,13 +129,16 @@ std::string ComputeFingerprint(const FileSystem& fs, const JobSpec& spec,
         value = "<unreadable>";
       }
     }
-    out["input:" + in.path.generic_string()] = value;
+    out["input:" + PathKey(spec, in.path)] = value;
   }
   for (const auto& up : spec.upstream) {
     auto record = ReadRecord(fs, up);
-    out["upstream:" + up.generic_string()] =
-        record ? std::string(OutcomeName(record->outcome)) + ":" + HashHex(record->message)
-               : "<missing>";
+    std::string value = "<missing>";
+    if (record) {
+      value = std::string(OutcomeName(record->outcome)) + ":" +
+              (record->message_hash.empty() ? HashHex(record->message) : record->message_hash);
+    }
+    out["upstream:" + PathKey(spec, up)] = value;
   }
   std::string all;
   for (const auto& [key, value] : out) all += key + "=" + value + "\n";
@@ -113,8 +153,10 @@ std::optional<JobRecord> ReadRecord(const FileSystem& fs, const fs::path& path) 
     r.stage = j.at("stage").get<std::string>();
     r.fingerprint = j.at("fingerprint").get<std::string>();
     r.parts = j.at("parts").get<std::map<std::string, std::string>>();
+    if (j.contains("outputs")) r.outputs = j["outputs"].get<std::map<std::string, std::string>>();
     r.outcome = ParseOutcome(j.at("outcome").get<std::string>());
     r.message = j.value("message", "");
+    r.message_hash = j.value("message_hash", "");
     r.wall_s = j.value("wall_s", 0.0);
     r.finished_utc = j.value("finished_utc", "");
     r.code_version = j.value("code_version", "");
@@ -130,10 +172,12 @@ void WriteRecord(FileSystem* fs, const fs::path& path, const JobRecord& r) {
   j["fingerprint"] = r.fingerprint;
   j["outcome"] = OutcomeName(r.outcome);
   j["message"] = r.message;
+  j["message_hash"] = r.message_hash;
   j["wall_s"] = r.wall_s;
   j["finished_utc"] = r.finished_utc;
   j["code_version"] = r.code_version;
   j["parts"] = r.parts;
+  j["outputs"] = r.outputs;
   fs->Write(path, j.dump(2) + "\n");
 }
 
@@ -156,6 +200,14 @@ Freshness CheckJob(const FileSystem& fs, const JobSpec& spec) {
         if (!fs.Exists(output)) return {false, "output " + output.filename().string() + " missing"};
       }
     }
+    // a finished output that no longer holds what was published (truncated, replaced) means
+    // the job is not done.
+    for (const auto& [key, hash] : OutputHashes(fs, spec)) {
+      const auto it = record->outputs.find(key);
+      if (it == record->outputs.end() || it->second != hash) {
+        return {false, key.substr(7) + " changed since it was written"};
+      }
+    }
   }
   return {true, ""};
 }
@@ -164,11 +216,13 @@ JobRun RunJob(FileSystem* fs, const JobSpec& spec, const JobBody& body, bool for
   if (!force) {
     if (CheckJob(*fs, spec).fresh) return {false, *ReadRecord(*fs, spec.record)};
   }
-  // a rerun starts clean: no record, no partial outputs, no temp file of a killed write.
+  // a rerun starts without the temp files of a killed write or scratch; the previous outputs
+  // and record stay until the new ones are published (every output is published by rename),
+  // so a rerun that stops half-way loses nothing: a replaced output no longer matches the old
+  // record's hash, and the job reruns next time.
   std::vector<fs::path> written = spec.outputs;
   written.push_back(spec.record);
   for (const auto& path : written) {
-    fs->Remove(path);
     const std::string temp_prefix = "." + path.filename().string() + ".tmp.";
     for (const auto& name : fs->List(path.parent_path())) {
       if (name.rfind(temp_prefix, 0) == 0) fs->Remove(path.parent_path() / name);
@@ -180,17 +234,18 @@ JobRun RunJob(FileSystem* fs, const JobSpec& spec, const JobBody& body, bool for
   record.stage = spec.stage;
   record.code_version = CodeVersion();
   const auto start = std::chrono::steady_clock::now();
+  // every upstream job must have run (also for a job that takes failed ones, such as
+  // summarize: a half-finished generation is not summarized).
   std::string upstream_problem;
-  if (spec.needs_ok_upstream) {
-    for (const auto& up : spec.upstream) {
-      auto r = ReadRecord(*fs, up);
-      if (!r) {
-        throw Error(spec.Label() + ": upstream job has not run (" + up.string() + " missing)");
-      }
+  for (const auto& up : spec.upstream) {
+    auto r = ReadRecord(*fs, up);
+    if (!r) {
+      throw Error(spec.Label() + ": upstream job has not run (" + up.string() + " missing)");
+    }
+    if (spec.needs_ok_upstream && upstream_problem.empty()) {
       if (r->outcome != Outcome::kOk) {
         upstream_problem = r->stage + " " + OutcomeName(r->outcome) +
                            (r->message.empty() ? "" : ": " + r->message);
-        break;
       }
     }
   }
@@ -211,10 +266,16 @@ JobRun RunJob(FileSystem* fs, const JobSpec& spec, const JobBody& body, bool for
       }
     }
   }
+  // a job that did not succeed leaves no outputs (not even an earlier run's).
+  if (record.outcome != Outcome::kOk) {
+    for (const auto& output : spec.outputs) fs->Remove(output);
+  }
   record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   record.finished_utc = UtcNow();
   // fingerprint after the body: inputs are never written by the job itself.
   record.fingerprint = ComputeFingerprint(*fs, spec, &record.parts);
+  record.message_hash = HashHex(Relativized(spec, record.message));
+  if (record.outcome == Outcome::kOk) record.outputs = OutputHashes(*fs, spec);
   WriteRecord(fs, spec.record, record);
   return {true, record};
 }

@@ -2,7 +2,8 @@
 // and outputs and a fingerprint (ninja's build log + command hash): the hash of its input
 // files' contents, its upstream jobs' outcomes, the settings it depends on and the code
 // version. A job is done when its record holds the current fingerprint and its outputs
-// exist; otherwise it reruns, its partial outputs deleted first.
+// exist with the content they were published with; otherwise it reruns, its partial outputs
+// deleted first.
 #pragma once
 
 #include <filesystem>
@@ -40,6 +41,10 @@ struct JobSpec {
   // never removed before a rerun.
   std::vector<fs::path> shared_outputs;
   std::vector<fs::path> scratch;  // removed before a run (partial outputs, temp folders)
+  // folders the fingerprint names paths relative to, e.g. {"run", <run dir>}: a part is keyed
+  // "input:<run>/gen_000/..." and hashed by content, so a moved, copied or symlinked run (or
+  // an identical copy of the tasks folder) keeps every job fresh.
+  std::vector<std::pair<std::string, fs::path>> roots;
   bool needs_ok_upstream = true;  // skip (outcome skipped) when an upstream job did not succeed
 
   // "gen 1 g001_o0 synthesize" / "gen 1 select".
@@ -55,8 +60,14 @@ struct JobRecord {
   std::string stage;
   std::string fingerprint;                   // 16 hex digits
   std::map<std::string, std::string> parts;  // part name -> hash or value (explains reruns)
+  // each output's content hash when it was published ("output:<run>/..." -> hash): a
+  // damaged or replaced output makes the job stale, so it is redone.
+  std::map<std::string, std::string> outputs;
   Outcome outcome = Outcome::kOk;
   std::string message;  // why it failed or was skipped
+  // HashHex of the message with the run's folders written as "<run>": what dependents
+  // fingerprint, the same wherever the run lives ("" in records of older code).
+  std::string message_hash;
   double wall_s = 0.0;  // second
   std::string finished_utc;
   std::string code_version;
@@ -65,7 +76,10 @@ struct JobRecord {
 // 64-bit content hash (own mixer over 8-byte words), as 16 hex digits.
 std::string HashHex(std::string_view bytes);
 
-// The fingerprint of a job now, and its parts (e.g. "input:design.yaml" -> hash).
+// How the fingerprint names `path`: "<root>/relative" under one of spec.roots, else as is.
+std::string PathKey(const JobSpec& spec, const fs::path& path);
+
+// The fingerprint of a job now, and its parts (e.g. "input:<run>/.../design.yaml" -> hash).
 std::string ComputeFingerprint(const FileSystem& fs, const JobSpec& spec,
                                std::map<std::string, std::string>* parts = nullptr);
 
@@ -94,8 +108,10 @@ struct JobRun {
 };
 
 // Runs one job in this process: returns the record as is when fresh (unless `force`); else
-// removes its outputs and scratch, records skipped when an upstream job did not succeed,
-// otherwise runs `body` and records its outcome after the outputs are published.
+// removes its scratch and temp files, throws when an upstream job has no record, records
+// skipped when an upstream job did not succeed (if spec.needs_ok_upstream), otherwise runs
+// `body` and records its outcome after the outputs are published. The previous outputs are
+// replaced only as the new ones are published; a job that ends failed or skipped has none.
 JobRun RunJob(FileSystem* fs, const JobSpec& spec, const JobBody& body, bool force);
 
 }  // namespace lemca::jobs

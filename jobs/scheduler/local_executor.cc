@@ -59,9 +59,10 @@ std::vector<std::string> LocalExecutor::Run(std::vector<Job> jobs) {
 }
 
 std::vector<std::string> StageArgs(const Job& job, const fs::path& run_dir) {
-  std::vector<std::string> args = {"stage", job.spec.stage,
-                                   "--run", run_dir.string(),
-                                   "--gen", std::to_string(job.spec.generation)};
+  std::vector<std::string> args = {"stage",   job.spec.stage,
+                                   "--run",   run_dir.string(),
+                                   "--gen",   std::to_string(job.spec.generation),
+                                   "--as-job"};
   if (!job.spec.design.empty()) {
     args.push_back("--design");
     args.push_back(job.spec.design);

@@ -4,6 +4,7 @@
 #include "engine/core/spellcheck.h"
 #include "engine/design/design_yaml.h"
 #include "jobs/stages/stages.h"
+#include "tasks/task_registry.h"
 
 namespace lemca::jobs {
 
@@ -138,12 +139,22 @@ DigestedInput MetricsInput(const fs::path& metrics_h5) {
   return {metrics_h5, [](const fs::path& p) { return MetricsDigest(p); }};
 }
 
+// the run folder and the tasks folder: fingerprints name files relative to them.
+std::vector<std::pair<std::string, fs::path>> Roots(const StageContext& c) {
+  std::vector<std::pair<std::string, fs::path>> roots = {{"run", c.tree.run()}};
+  if (c.config != nullptr) {
+    roots.emplace_back("tasks", fs::path(TaskDir(c.config->task)).parent_path());
+  }
+  return roots;
+}
+
 JobSpec DesignJob(const StageContext& c, const char* stage) {
   JobSpec s;
   s.stage = stage;
   s.generation = c.generation;
   s.design = c.design;
   s.record = RunTree::Record(c.tree.design(c.generation, c.design), stage);
+  s.roots = Roots(c);
   return s;
 }
 
@@ -152,6 +163,7 @@ JobSpec GenerationJob(const StageContext& c, const char* stage) {
   s.stage = stage;
   s.generation = c.generation;
   s.record = RunTree::Record(c.tree.gen(c.generation), stage);
+  s.roots = Roots(c);
   return s;
 }
 

@@ -114,7 +114,7 @@ TEST_CASE("a job runs once and is fresh until an input or setting or output chan
   CHECK(runs[".lemca/s.json"] == 3);
 }
 
-TEST_CASE("a forced job reruns and starts from clean outputs", "[fast]") {
+TEST_CASE("a forced job keeps its previous outputs until the new ones are published", "[fast]") {
   MemoryFileSystem fs;
   fs.Write("in.txt", "a");
   FakeStage s{"in.txt", "out.txt", ".lemca/s.json", "s"};
@@ -123,18 +123,109 @@ TEST_CASE("a forced job reruns and starts from clean outputs", "[fast]") {
   spec.scratch = {"tmp"};
   RunJob(&fs, spec, BodyOf(&fs, s, &runs), false);
   fs.Write("tmp/partial.bin", "junk");
-  bool saw_clean = false;
+  bool kept = false;
   RunJob(
       &fs, spec,
       [&]() {
-        saw_clean =
-            !fs.Exists("out.txt") && !fs.Exists("tmp/partial.bin") && !fs.Exists(".lemca/s.json");
+        // scratch is gone, the good output and its record are still there.
+        kept = fs.Read("out.txt") == "a+s" && !fs.Exists("tmp/partial.bin") &&
+               fs.Exists(".lemca/s.json");
         fs.Write("out.txt", "again");
         return BodyResult{};
       },
       true);
-  CHECK(saw_clean);
+  CHECK(kept);
   CHECK(CheckJob(fs, spec).fresh);
+  CHECK(fs.Read("out.txt") == "again");
+
+  // a forced rerun that stops half-way (the environment failed) keeps the old record, and
+  // the output it replaced no longer matches it: the job is stale, not falsely done.
+  CHECK_THROWS_AS(RunJob(
+                      &fs, spec,
+                      [&]() -> BodyResult {
+                        fs.Write("out.txt", "half");
+                        throw Error("disk full");
+                      },
+                      true),
+                  Error);
+  CHECK(fs.Exists(".lemca/s.json"));
+  CHECK(CheckJob(fs, spec).reason == "out.txt changed since it was written");
+
+  // a rerun that ends failed leaves no output, not even the earlier one.
+  RunJob(
+      &fs, spec,
+      [&]() {
+        return BodyResult{Outcome::kFailed, "diverged"};
+      },
+      true);
+  CHECK_FALSE(fs.Exists("out.txt"));
+  CHECK(ReadRecord(fs, spec.record)->outcome == Outcome::kFailed);
+}
+
+TEST_CASE("an output damaged after it was published makes its job stale", "[fast]") {
+  MemoryFileSystem fs;
+  fs.Write("in.txt", "a");
+  const FakeStage s{"in.txt", "out.txt", ".lemca/s.json", "s"};
+  std::map<std::string, int> runs;
+  const JobSpec spec = SpecOf(s);
+  RunJob(&fs, spec, BodyOf(&fs, s, &runs), false);
+  REQUIRE(CheckJob(fs, spec).fresh);
+  fs.Write("out.txt", "a+");  // truncated
+  CHECK(CheckJob(fs, spec).reason == "out.txt changed since it was written");
+  REQUIRE(RunJob(&fs, spec, BodyOf(&fs, s, &runs), false).ran);
+  CHECK(fs.Read("out.txt") == "a+s");
+  CHECK(CheckJob(fs, spec).fresh);
+  CHECK(runs[".lemca/s.json"] == 2);
+}
+
+TEST_CASE("fingerprints name files relative to the run, so a moved run stays fresh", "[fast]") {
+  MemoryFileSystem fs;
+  const auto spec_in = [](const fs::path& run) {
+    JobSpec spec;
+    spec.stage = "s";
+    spec.record = run / "d/.lemca/s.json";
+    spec.inputs = {run / "d/design.yaml", "/elsewhere/budget.yaml"};
+    spec.upstream = {run / "d/.lemca/up.json"};
+    spec.outputs = {run / "d/out.txt"};
+    spec.roots = {{"run", run}};
+    return spec;
+  };
+  for (const fs::path run : {"/a/run", "/b/copy"}) {
+    fs.Write(run / "d/design.yaml", "same");
+    fs.Write(run / "d/out.txt", "o");
+  }
+  fs.Write("/elsewhere/budget.yaml", "b");
+  const JobSpec a = spec_in("/a/run"), b = spec_in("/b/copy");
+  // an upstream record whose message names a file of the run.
+  JobSpec up = a;
+  up.record = "/a/run/d/.lemca/up.json";
+  up.outputs = {};
+  up.upstream = {};
+  RunJob(
+      &fs, up,
+      [] {
+        return BodyResult{Outcome::kOk, "checked /a/run/d/design.yaml"};
+      },
+      false);
+  fs.Write("/b/copy/d/.lemca/up.json", fs.Read("/a/run/d/.lemca/up.json"));
+  std::map<std::string, std::string> parts;
+  CHECK(ComputeFingerprint(fs, a) == ComputeFingerprint(fs, b, &parts));
+  CHECK(parts.count("input:<run>/d/design.yaml"));
+  CHECK(parts.count("input:/elsewhere/budget.yaml"));
+  CHECK(PathKey(a, "/a/run/d/out.txt") == "<run>/d/out.txt");
+  CHECK(PathKey(a, "/a/runner/x") == "/a/runner/x");
+  // a finished job copied with its run is fresh in the copy.
+  RunJob(
+      &fs, a,
+      [] {
+        return BodyResult{Outcome::kOk, ""};
+      },
+      true);
+  fs.Write("/b/copy/d/.lemca/s.json", fs.Read("/a/run/d/.lemca/s.json"));
+  CHECK(CheckJob(fs, b).fresh);
+  // different content in the copy is still a change.
+  fs.Write("/b/copy/d/design.yaml", "other");
+  CHECK(CheckJob(fs, b).reason == "input:<run>/d/design.yaml changed");
 }
 
 TEST_CASE("a body that throws leaves no record so the job reruns", "[fast]") {

@@ -90,3 +90,69 @@ TEST_CASE("lemca synthesize and evaluate print the documented json", "[rl][cli]"
   CHECK(task.code == 2);
   CHECK(lemca::ReadFile(err).find("unknown task 'pointtodisk'") != std::string::npos);
 }
+
+TEST_CASE(
+    "synthesize --out refuses another design's results and evaluate is bounded and "
+    "exits cleanly on a full disk",
+    "[rl][cli][faults]") {
+  REQUIRE(fs::exists(fs::path(LEMCA_BINARY_DIR) / "lemca"));
+  const fs::path dir = fs::temp_directory_path() / "lemca_rl_cli_faults";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path seeds = fs::path(LEMCA_SOURCE_DIR) / "tasks/point-to-disk/seeds";
+  const fs::path out = dir / "run";
+  const fs::path err = dir / "stderr.txt";
+  REQUIRE(Lemca("synthesize " + (seeds / "sector7.yaml").string() + " --out " + out.string() +
+                    " --budget smoke --seed 3 --quiet",
+                err)
+              .code == 0);
+  REQUIRE(Lemca("evaluate " + out.string() + " --episodes 8", err).code == 0);
+  const std::string checkpoint = lemca::ReadFile(out / "checkpoint.h5");
+
+  // an evaluation past the documented cap is refused before any episode runs.
+  CHECK(Lemca("evaluate " + out.string() + " --episodes 4194304", err).code == 2);
+  CHECK_THAT(lemca::ReadFile(err), Catch::Contains("4194304") && Catch::Contains("16384"));
+  CHECK(fs::exists(out / "metrics.h5"));
+
+  // another design over this folder: refused, nothing touched.
+  const std::string other = (seeds / "gps_0.01.yaml").string();
+  CHECK(Lemca("synthesize " + other + " --out " + out.string() + " --budget smoke --quiet", err)
+            .code == 2);
+  CHECK_THAT(lemca::ReadFile(err),
+             Catch::Contains("holds the results of another design") && Catch::Contains("--force"));
+  CHECK(lemca::ReadFile(out / "checkpoint.h5") == checkpoint);
+  CHECK(fs::exists(out / "metrics.h5"));
+
+  // a full disk while evaluating: the message names the file and errno, and the exit is 2
+  // (not a crash in hdf5's exit handlers).
+  {
+    const fs::path small = dir / "small";
+    fs::create_directories(small);
+    REQUIRE(std::system(("mount -t tmpfs -o size=1m tmpfs " + small.string()).c_str()) == 0);
+    for (const char* f : {"design.yaml", "checkpoint.h5"}) fs::copy_file(out / f, small / f);
+    // leave about 16 KiB free.
+    const auto space = fs::space(small);
+    lemca::WriteFileAtomic(small / "filler", std::string(space.available - (16 << 10), '\0'));
+    const Output full = Lemca("evaluate " + small.string() + " --episodes 8", err);
+    const std::string message = lemca::ReadFile(err);
+    std::system(("umount " + small.string()).c_str());
+    CHECK(full.code == 2);
+    CHECK_THAT(message, Catch::Contains("rollouts.h5") &&
+                            Catch::Contains("No space left on device (errno 28)"));
+  }
+
+  // --force clears the folder: the new design's checkpoint, no stale evaluation.
+  REQUIRE(
+      Lemca("synthesize " + other + " --out " + out.string() + " --budget smoke --quiet --force",
+            err)
+          .code == 0);
+  CHECK_FALSE(fs::exists(out / "metrics.h5"));
+  CHECK_FALSE(fs::exists(out / "rollouts.h5"));
+  CHECK(lemca::ReadFile(out / "design.yaml").find("GPS") != std::string::npos);
+  // retraining the same design is allowed and drops the evaluation of the old checkpoint.
+  REQUIRE(Lemca("evaluate " + out.string() + " --episodes 4", err).code == 0);
+  REQUIRE(Lemca("synthesize " + other + " --out " + out.string() + " --budget smoke --quiet", err)
+              .code == 0);
+  CHECK_FALSE(fs::exists(out / "metrics.h5"));
+  fs::remove_all(dir);
+}

@@ -99,6 +99,7 @@ std::string Relativized(const JobSpec& spec, std::string text) {
 // the content hashes of a job's own outputs (not the shared ones, updated in place).
 std::map<std::string, std::string> OutputHashes(const FileSystem& fs, const JobSpec& spec) {
   std::map<std::string, std::string> hashes;
+  if (spec.editable_outputs) return hashes;
   for (const auto& output : spec.outputs) {
     hashes["output:" + PathKey(spec, output)] =
         fs.IsFile(output) ? HashHex(fs.Read(output)) : std::string("<missing>");
@@ -266,8 +267,8 @@ JobRun RunJob(FileSystem* fs, const JobSpec& spec, const JobBody& body, bool for
       }
     }
   }
-  // a job that did not succeed leaves no outputs (not even an earlier run's).
-  if (record.outcome != Outcome::kOk) {
+  // a skipped job leaves no outputs (not even an earlier run's).
+  if (record.outcome == Outcome::kSkipped) {
     for (const auto& output : spec.outputs) fs->Remove(output);
   }
   record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

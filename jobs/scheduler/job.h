@@ -41,6 +41,9 @@ struct JobSpec {
   // never removed before a rerun.
   std::vector<fs::path> shared_outputs;
   std::vector<fs::path> scratch;  // removed before a run (partial outputs, temp folders)
+  // outputs a user may edit by hand (propose's design.yaml, an input of everything after
+  // it): only their existence is checked, not their content hash.
+  bool editable_outputs = false;
   // folders the fingerprint names paths relative to, e.g. {"run", <run dir>}: a part is keyed
   // "input:<run>/gen_000/..." and hashed by content, so a moved, copied or symlinked run (or
   // an identical copy of the tasks folder) keeps every job fresh.
@@ -111,7 +114,8 @@ struct JobRun {
 // removes its scratch and temp files, throws when an upstream job has no record, records
 // skipped when an upstream job did not succeed (if spec.needs_ok_upstream), otherwise runs
 // `body` and records its outcome after the outputs are published. The previous outputs are
-// replaced only as the new ones are published; a job that ends failed or skipped has none.
+// replaced only as the new ones are published; a job recorded skipped has none, and a body
+// that fails removes the outputs it did not replace (the stage knows which).
 JobRun RunJob(FileSystem* fs, const JobSpec& spec, const JobBody& body, bool force);
 
 }  // namespace lemca::jobs

@@ -40,6 +40,8 @@ class Evaluate : public Stage {
     } catch (const EnvironmentError&) {
       throw;
     } catch (const Error& e) {
+      // a failed re-evaluation leaves no metrics of an earlier run beside its record.
+      for (const char* file : {"metrics.h5", "rollouts.h5"}) c.fs->Remove(dir / file);
       return {Outcome::kFailed, e.what()};
     }
     return {};

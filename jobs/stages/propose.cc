@@ -85,6 +85,7 @@ class Propose : public Stage {
     const fs::path dir = c.tree.design(c.generation, c.design);
     JobSpec s = stage_util::DesignJob(c, "propose");
     s.outputs = {dir / "design.yaml"};
+    s.editable_outputs = true;  // a hand-edited design is validated and trained as it is
     s.scratch = {dir / "proposal"};
     s.upstream = {RunTree::Record(c.tree.gen(c.generation), "select")};
     if (e.objective == "seed") {

@@ -151,15 +151,15 @@ TEST_CASE("a forced job keeps its previous outputs until the new ones are publis
   CHECK(fs.Exists(".lemca/s.json"));
   CHECK(CheckJob(fs, spec).reason == "out.txt changed since it was written");
 
-  // a rerun that ends failed leaves no output, not even the earlier one.
+  // a rerun that ends failed is a result: recorded, and fresh with what its body left.
   RunJob(
       &fs, spec,
       [&]() {
         return BodyResult{Outcome::kFailed, "diverged"};
       },
       true);
-  CHECK_FALSE(fs.Exists("out.txt"));
   CHECK(ReadRecord(fs, spec.record)->outcome == Outcome::kFailed);
+  CHECK(CheckJob(fs, spec).fresh);
 }
 
 TEST_CASE("an output damaged after it was published makes its job stale", "[fast]") {

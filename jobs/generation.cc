@@ -160,6 +160,7 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
     base.generation = g;
     base.fs = &fs;
     base.designer = designer.get();
+    base.progress = &progress;
 
     // select runs here: the plan names the designs every later job is about.
     const Stage& select = GetStage("select");

@@ -161,7 +161,10 @@ ChatReply CurlLlmClient::Chat(const ChatRequest& request) {
 
     // transport failure: no http answer at all.
     if (ex.code != CURLE_OK) {
-      if (IsRetryableTransport(ex.code) && attempts_left) {
+      // a request that used its whole timeout is retried once, not max_retries times: at the
+      // defaults a dripping endpoint costs 2 x 600 s, not 40 minutes.
+      const bool timeout_again = ex.code == CURLE_OPERATION_TIMEDOUT && attempt > 1;
+      if (IsRetryableTransport(ex.code) && attempts_left && !timeout_again) {
         sleep_(BackoffDelay(attempt - 1, config_.backoff_base_s, config_.backoff_cap_s,
                             jitter.Uniform()));
         continue;

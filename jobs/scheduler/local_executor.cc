@@ -39,7 +39,11 @@ std::vector<std::string> LocalExecutor::Run(std::vector<Job> jobs) {
     if (!progress_) return;
     const std::string label = job.spec.Label();
     if (event.rfind("start", 0) == 0) {
-      if (job.heavy) progress_->Started(label);
+      if (job.heavy) {
+        progress_->Started(label);
+      } else {
+        progress_->StartedQuietly(label);
+      }
       return;
     }
     if (event == "fresh") {
@@ -52,6 +56,8 @@ std::vector<std::string> LocalExecutor::Run(std::vector<Job> jobs) {
     if (event == "done" && !result.message.empty()) what += ": " + result.message.substr(0, 200);
     if (job.heavy || result.state != JobResult::State::kRan || result.outcome != Outcome::kOk) {
       progress_->Finished(label, what, job.heavy);
+    } else {
+      progress_->Dismiss(label);
     }
   });
   scheduler.Run();

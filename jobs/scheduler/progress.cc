@@ -81,6 +81,21 @@ void Progress::Started(const std::string& label) {
   }
 }
 
+void Progress::StartedQuietly(const std::string& label) {
+  std::lock_guard<std::mutex> lock(mu_);
+  started_[label] = Clock::now();
+}
+
+void Progress::Dismiss(const std::string& label) {
+  std::lock_guard<std::mutex> lock(mu_);
+  started_.erase(label);
+  printed_.erase(label);
+  if (live_.erase(label) > 0 && enabled_) {
+    Clear();
+    Redraw();
+  }
+}
+
 void Progress::Update(const std::string& label, const std::string& line) {
   std::lock_guard<std::mutex> lock(mu_);
   if (!enabled_) return;

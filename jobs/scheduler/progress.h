@@ -18,6 +18,9 @@ class Progress {
 
   void BeginGeneration(int generation, int heavy_jobs, int parallelism);
   void Started(const std::string& label);
+  // an in-process job: its time is measured, and it has a live line only once it sends one.
+  void StartedQuietly(const std::string& label);
+  void Dismiss(const std::string& label);  // an in-process job done ok: no line stays
   void Update(const std::string& label, const std::string& line);  // a child's output line
   void Finished(const std::string& label, const std::string& outcome, bool heavy);
   void Fresh(bool heavy);              // a job that was already done: it leaves the count

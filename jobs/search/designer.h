@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -52,6 +53,8 @@ struct ProposalContext {
   // Every design of the earlier generations (filled when the designer UsesArchive()): an
   // offspring that repeats one of them would only retrain a known controller.
   std::vector<DesignerInput> archive;  // id, generation, yaml, design (no metrics)
+  // a live progress line while the designer waits (e.g. an LLM call in flight); may be empty.
+  std::function<void(const std::string& line)> progress;
 };
 
 struct Proposal {

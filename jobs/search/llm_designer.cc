@@ -1,7 +1,13 @@
 #include "jobs/search/llm_designer.h"
 
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <functional>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <thread>
 #include <utility>
 
 #include "engine/core/atomic_file.h"
@@ -67,6 +73,55 @@ std::string Readable(const std::vector<ChatMessage>& messages) {
   for (const ChatMessage& m : messages) md += "## " + m.role + "\n\n" + m.content + "\n\n";
   return md;
 }
+
+// a client that reports each call while it is in flight: "llm call 1: 35 s (timeout 600 s)"
+// every few seconds, so a slow or dripping endpoint is never a silent stall.
+class HeartbeatClient : public LlmClient {
+ public:
+  HeartbeatClient(LlmClient* inner, std::function<void(const std::string&)> progress,
+                  double timeout_s)
+      : inner_(inner), progress_(std::move(progress)), timeout_s_(timeout_s) {}
+
+  ChatReply Chat(const ChatRequest& request) override {
+    if (!progress_) return inner_->Chat(request);
+    const int call = ++calls_;
+    std::mutex mu;
+    std::condition_variable cv;
+    bool done = false;
+    std::thread ticker([&] {
+      const auto start = std::chrono::steady_clock::now();
+      std::unique_lock<std::mutex> lock(mu);
+      while (!cv.wait_for(lock, std::chrono::seconds(5), [&] { return done; })) {
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        progress_("llm call " + std::to_string(call) + " in flight: " + Num(std::round(s)) +
+                  " s (timeout " + Num(timeout_s_) + " s per attempt)");
+      }
+    });
+    const auto stop = [&] {
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        done = true;
+      }
+      cv.notify_all();
+      ticker.join();
+    };
+    try {
+      ChatReply reply = inner_->Chat(request);
+      stop();
+      return reply;
+    } catch (...) {
+      stop();
+      throw;
+    }
+  }
+
+ private:
+  LlmClient* inner_;
+  std::function<void(const std::string&)> progress_;
+  double timeout_s_;
+  int calls_ = 0;
+};
 
 // writes one call's artifacts under dir/call_<n>.*, with the key scrubbed from every byte.
 void SaveCall(const std::filesystem::path& dir, int n, const RefineAttempt& a,
@@ -241,7 +296,8 @@ Proposal LlmDesigner::Propose(const ProposalContext& c) {
   }
 
   std::unique_ptr<LlmClient> owned;
-  MeteredLlmClient llm(ClientFor(&owned), &meter_);
+  HeartbeatClient watched(ClientFor(&owned), c.progress, config_.timeout_s);
+  MeteredLlmClient llm(&watched, &meter_);
   const std::string task = c.config->task;
   const RefineOutcome out = RefineConversation(
       &llm, prompts_, std::move(messages), c.parent.yaml,

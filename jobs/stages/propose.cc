@@ -160,6 +160,10 @@ class Propose : public Stage {
     pc.rng = &rng;
     pc.proposal_dir = dir / "proposal";
     pc.run_dir = c.tree.run();
+    if (c.progress != nullptr) {
+      pc.progress = [progress = c.progress, label = stage_util::DesignJob(c, "propose").Label()](
+                        const std::string& line) { progress->Update(label, line); };
+    }
     if (c.config->variant == "single-chat") {
       for (const auto& [g, entry] : ChatWindow(c)) {
         DesignResult r = LoadDesignResult(*c.fs, c.tree, entry, g);

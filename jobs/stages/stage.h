@@ -9,11 +9,12 @@
 #include <vector>
 
 #include "engine/design/task_info.h"
-#include "jobs/search/designer.h"
+#include "jobs/run_config.h"
 #include "jobs/scheduler/file_system.h"
 #include "jobs/scheduler/job.h"
+#include "jobs/scheduler/progress.h"
+#include "jobs/search/designer.h"
 #include "jobs/search/plan_io.h"
-#include "jobs/run_config.h"
 #include "jobs/tree.h"
 
 namespace lemca::jobs {
@@ -27,6 +28,7 @@ struct StageContext {
   FileSystem* fs = nullptr;
   Designer* designer = nullptr;  // propose and summarize only
   bool quiet = false;            // no progress lines from training
+  Progress* progress = nullptr;  // the driver's live lines (in-process jobs; may be null)
 };
 
 class Stage {

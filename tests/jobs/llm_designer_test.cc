@@ -128,6 +128,25 @@ TEST_CASE("llm designer: a diff that does not apply is retried with the error", 
   fs::remove_all(run);
 }
 
+TEST_CASE("llm designer: a call in flight is shown with its elapsed time", "[llm]") {
+  const fs::path run = Scratch("heartbeat");
+  LocalChatServer server;
+  Endpoint env(server.base_url());
+  const RunConfig config = Config();
+  std::unique_ptr<Designer> designer = MakeDesigner(config, nullptr);
+  ScriptedResponse slow = Completion(kGood);
+  slow.delay_s = 6.0;  // one progress line comes every 5 s
+  server.Push(slow);
+  ProposalContext c = Context(run, config, Parent(run), "g001_o1");
+  std::vector<std::string> lines;
+  c.progress = [&](const std::string& line) { lines.push_back(line); };
+  const Proposal p = designer->Propose(c);
+  CHECK(p.name == "sector7 monolith");
+  REQUIRE(lines.size() == 1);
+  CHECK_THAT(lines[0], Catch::StartsWith("llm call 1 in flight: 5 s (timeout "));
+  fs::remove_all(run);
+}
+
 TEST_CASE("llm designer: a reply that fails twice leaves an invalid offspring", "[fast]") {
   const fs::path run = Scratch("invalid");
   LocalChatServer server;

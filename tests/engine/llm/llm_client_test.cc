@@ -241,6 +241,24 @@ TEST_CASE("a server slower than the timeout fails after the retries", "[llm][cli
   CHECK(server.requests().size() == 2);
 }
 
+TEST_CASE("a request that times out is retried once, whatever max_retries says", "[llm][client]") {
+  LocalChatServer server;
+  for (int i = 0; i < 4; ++i) {
+    ScriptedResponse slow = Completion("late");
+    slow.delay_s = 5.0;
+    server.Push(slow);
+  }
+  LlmConfig config = Config(server);
+  config.timeout_s = 0.3;
+  config.max_retries = 3;
+  CurlLlmClient client(config, [](double) {});
+  const LlmError e = Failure([&] { client.Chat(Hello()); });
+  CHECK_THAT(std::string(e.what()),
+             Catch::Contains("timed out") && Catch::Contains("after 2 attempts"));
+  server.Stop();
+  CHECK(server.requests().size() == 2);
+}
+
 TEST_CASE("truncated JSON is a clear error, not retried", "[llm][client]") {
   LocalChatServer server;
   ScriptedResponse cut;

@@ -77,6 +77,13 @@ fs::path DefaultConfigFile(const fs::path& run_dir) {
   return task.run_file("default");
 }
 
+namespace {
+
+// the copy of run.yaml taken when the run started: a hand edit of run.yaml is refused.
+fs::path FrozenCopy(const RunTree& tree) { return tree.run() / ".lemca" / "run.frozen.yaml"; }
+
+}  // namespace
+
 RunConfig LoadFrozenConfig(const FileSystem& fs, const RunTree& tree) {
   if (!fs.IsFile(tree.run_yaml())) {
     throw Error(tree.run().string() +
@@ -84,7 +91,23 @@ RunConfig LoadFrozenConfig(const FileSystem& fs, const RunTree& tree) {
                 "`lemca generation --run " +
                 tree.run().string() + " --gen 0`");
   }
-  return ParseRunConfig(fs.Read(tree.run_yaml()), tree.run_yaml().string());
+  RunConfig config = ParseRunConfig(fs.Read(tree.run_yaml()), tree.run_yaml().string());
+  // an edited run.yaml would silently recompute the run: refuse it as a conflicting
+  // --config is refused (runs older than the copy take their run.yaml as it is).
+  if (fs.IsFile(FrozenCopy(tree))) {
+    const RunConfig started = ParseRunConfig(fs.Read(FrozenCopy(tree)), FrozenCopy(tree).string());
+    const auto diffs = DiffRunConfigs(started, config);
+    if (!diffs.empty()) {
+      std::string msg = tree.run_yaml().string() +
+                        ": edited since the run started; it differs from the config the run "
+                        "was started with (" +
+                        FrozenCopy(tree).string() + ") in:";
+      for (const auto& d : diffs) msg += "\n  " + d;
+      msg += "\nrestore it, or start a new --run folder for the new config";
+      throw Error(msg);
+    }
+  }
+  return config;
 }
 
 RunConfig ResolveRunConfig(FileSystem* fs, const RunTree& tree,
@@ -104,10 +127,12 @@ RunConfig ResolveRunConfig(FileSystem* fs, const RunTree& tree,
       }
       frozen.executor = given.executor;  // where work runs is not frozen
     }
+    if (!fs->IsFile(FrozenCopy(tree))) fs->Write(FrozenCopy(tree), fs->Read(tree.run_yaml()));
     return frozen;
   }
   const fs::path file = config_file ? *config_file : DefaultConfigFile(tree.run());
   RunConfig config = LoadRunConfig(file);
+  fs->Write(FrozenCopy(tree), SaveRunConfig(config));
   fs->Write(tree.run_yaml(), SaveRunConfig(config));
   return config;
 }

@@ -28,8 +28,8 @@ const Registrar kGeneration(
       sub->add_option("--run", args->run, "run folder, e.g. artifacts/default")
           ->required()
           ->transform(AbsoluteFolder);
-      sub->add_option("--gen", args->gen,
-                      "generation to reach (default: the config's generations)");
+      sub->add_option("--gen", args->gen, "generation to reach (default: the config's generations)")
+          ->check(CLI::NonNegativeNumber);
       sub->add_option("--config", args->config,
                       "run config YAML; the first use of a run folder freezes it into run.yaml")
           ->check(CLI::ExistingFile);

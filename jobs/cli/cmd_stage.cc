@@ -125,7 +125,7 @@ const Registrar kStage(
       sub->add_option("--run", args->run, "run folder, e.g. artifacts/default")
           ->required()
           ->transform(AbsoluteFolder);
-      sub->add_option("--gen", args->gen, "generation")->required();
+      sub->add_option("--gen", args->gen, "generation")->required()->check(CLI::NonNegativeNumber);
       sub->add_option("--design", args->design, "design id (per-design stages)");
       sub->add_flag("--if-stale", args->if_stale, "skip when the stage's fingerprint matches");
       sub->add_flag("--quiet", args->quiet, "no training progress on stderr");

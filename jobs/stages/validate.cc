@@ -1,5 +1,6 @@
 // validate: design.yaml against the task (SPEC §3), and the run's task; writes validation.txt.
 #include "engine/design/validate.h"
+
 #include "jobs/stages/stages.h"
 #include "tasks/task_registry.h"
 
@@ -25,7 +26,16 @@ class Validate : public Stage {
     const fs::path dir = c.tree.design(c.generation, c.design);
     const fs::path file = dir / "design.yaml";
     const auto lookup = [](std::string_view name) -> const TaskInfo& { return GetTaskInfo(name); };
-    Validation v = ValidateDesignText(c.fs->Read(file), file.string(), lookup);
+    const std::string text = c.fs->Read(file);
+    // a proposal that produced no design says why in its one comment line (propose.cc):
+    // that reason, not "empty design file", is the verdict.
+    constexpr std::string_view kNone = "# no design was proposed: ";
+    if (text.starts_with(kNone)) {
+      const std::string why = text.substr(2, text.find('\n') - 2);
+      c.fs->Write(dir / "validation.txt", file.string() + ": " + why + "\n");
+      return {Outcome::kFailed, "invalid: " + why};
+    }
+    Validation v = ValidateDesignText(text, file.string(), lookup);
     if (v.ok() && v.design.task != c.config->task) {
       v.diagnostics.push_back({file.string(), v.design.marks["task"],
                                "design is for task '" + v.design.task + "' but the run is for '" +

@@ -1,0 +1,160 @@
+// A run as a careless user treats it (issue 13), end to end on the smoke budget: moved,
+// copied, symlinked or run with an identical copy of the tasks folder it reruns nothing;
+// damaged outputs are redone; a full disk stops the run unrecorded (exit 2, the file and
+// errno named) and a rerun after space is freed finishes it; `lemca stage` exits 2 when the
+// stage failed and never summarizes a half-finished generation or one a driver holds.
+#include <sys/statvfs.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+
+#include "engine/io/artifacts.h"
+#include "engine/io/checkpoint.h"
+#include "jobs/scheduler/file_lock.h"
+#include "jobs/tree.h"
+#include "tests/jobs/run_util.h"
+#include "tests/small_fs.h"
+
+namespace lemca::jobs {
+namespace {
+
+using namespace lemca::jobs::testing;
+using lemca::testing::SmallFs;
+
+// the outcome of a job record ("" when there is none).
+std::string OutcomeOf(const fs::path& record) {
+  if (!fs::exists(record)) return "";
+  return nlohmann::json::parse(Slurp(record)).at("outcome").get<std::string>();
+}
+
+}  // namespace
+
+TEST_CASE("a run survives being moved, damaged outputs, a full disk and careless stages",
+          "[e2e][faults]") {
+  REQUIRE(fs::exists(LemcaBinary()));
+  SmallFs disk("run", 64 << 10);  // 64 MiB
+  const fs::path logs = ScratchDir("reliability");
+  int calls = 0;
+  const auto lemca = [&](std::vector<std::string> args) {
+    return Lemca(args, logs / ("call_" + std::to_string(calls++) + ".log"));
+  };
+  const auto generation = [&](const fs::path& run) {
+    return lemca({"generation", "--run", run.string(), "--gen", "0", "--quiet", "--no-report"});
+  };
+  const fs::path run = disk / "run";
+  const RunResult first = lemca({"generation", "--run", run.string(), "--gen", "0", "--config",
+                                 SmokeConfig().string(), "--quiet", "--no-report"});
+  INFO(first.output);
+  REQUIRE(first.rc == 0);
+
+  // 1. moved, copied, reached through a symlink, or with an identical tasks folder: no job
+  // reruns and no file changes.
+  const fs::path moved = disk / "moved";
+  fs::rename(run, moved);
+  const Snapshot at_move = Snap(moved);
+  RunResult r = generation(moved);
+  INFO(r.output);
+  REQUIRE(r.rc == 0);
+  CHECK(Snap(moved) == at_move);
+  const fs::path copy = disk / "copy";
+  fs::copy(moved, copy, fs::copy_options::recursive);
+  const Snapshot copied = Snap(copy);
+  r = generation(copy);
+  REQUIRE(r.rc == 0);
+  CHECK(Snap(copy) == copied);
+  fs::create_directory_symlink(copy, disk / "link");
+  r = generation(disk / "link");
+  REQUIRE(r.rc == 0);
+  CHECK(Snap(copy) == copied);
+  fs::copy(SourceDir() / "tasks", logs / "tasks", fs::copy_options::recursive);
+  ::setenv("LEMCA_TASKS_DIR", (logs / "tasks").c_str(), 1);
+  r = generation(copy);
+  ::unsetenv("LEMCA_TASKS_DIR");
+  REQUIRE(r.rc == 0);
+  CHECK(Snap(copy) == copied);
+
+  // 4. a truncated metrics.h5 is re-evaluated (not retrained), a truncated checkpoint.h5
+  // retrained; both designs stay in the population.
+  const RunTree tree(copy);
+  const fs::path sector3 = tree.design(0, "sector3");
+  const fs::path gps = tree.design(0, "gps_0.01");
+  const DesignMetrics good = ReadDesignMetrics(sector3 / "metrics.h5");
+  fs::resize_file(sector3 / "metrics.h5", fs::file_size(sector3 / "metrics.h5") / 2);
+  fs::resize_file(gps / "checkpoint.h5", fs::file_size(gps / "checkpoint.h5") / 2);
+  r = generation(copy);
+  INFO(r.output);
+  REQUIRE(r.rc == 0);
+  CHECK(ReadDesignMetrics(sector3 / "metrics.h5").J_mean == good.J_mean);
+  CHECK(Snap(sector3).at("checkpoint.h5") == copied.at("gen_000/designs/sector3/checkpoint.h5"));
+  CHECK(io::ReadCheckpoint(gps / "checkpoint.h5").String("/task") == "point-to-disk");
+  CHECK(OutcomeOf(RunTree::Record(gps, "evaluate")) == "ok");
+  for (const std::string id : {"sector3", "gps_0.01"}) {
+    CHECK(Slurp(tree.population(0)).find(id) != std::string::npos);
+  }
+
+  // 2. a full disk is a fault, not a verdict: exit 2 naming errno, nothing recorded failed;
+  // with space freed, the same command finishes the generation.
+  const fs::path sector10 = tree.design(0, "sector10_sigma0.2");
+  fs::remove(sector10 / "metrics.h5");
+  fs::remove(sector10 / "rollouts.h5");
+  struct statvfs st;
+  REQUIRE(::statvfs(disk.path().c_str(), &st) == 0);
+  disk.Fill("filler", static_cast<size_t>(st.f_bavail) * st.f_frsize - (96 << 10));
+  const RunResult full = generation(copy);
+  {
+    INFO(full.output);
+    CHECK(full.rc == 2);
+    CHECK_THAT(full.output, Catch::Contains("No space left on device (errno 28)") &&
+                                Catch::Contains("rollouts.h5"));
+    CHECK(OutcomeOf(RunTree::Record(sector10, "evaluate")) != "failed");
+  }
+  fs::remove(disk / "filler");
+  r = generation(copy);
+  INFO(r.output);
+  REQUIRE(r.rc == 0);
+  CHECK(OutcomeOf(RunTree::Record(sector10, "evaluate")) == "ok");
+  CHECK(Slurp(tree.population(0)).find("sector10_sigma0.2") != std::string::npos);
+
+  // 9. a stage that fails exits 2; summarize refuses a held driver lock and a generation
+  // whose designs are not all evaluated.
+  fs::resize_file(sector3 / "checkpoint.h5", 100);
+  r = lemca({"stage", "evaluate", "--run", copy.string(), "--gen", "0", "--design", "sector3",
+             "--quiet"});
+  CHECK(r.rc == 2);
+  CHECK_THAT(r.output, Catch::Contains("gen 0 sector3 evaluate: failed"));
+  {
+    const FileLock driver(copy / ".lemca" / "driver.lock", "test driver", 0.0);
+    r = lemca({"stage", "summarize", "--run", copy.string(), "--gen", "0"});
+    CHECK(r.rc == 2);
+    CHECK_THAT(r.output, Catch::Contains("is busy"));
+  }
+  fs::remove(RunTree::Record(sector3, "evaluate"));
+  r = lemca({"stage", "summarize", "--run", copy.string(), "--gen", "0"});
+  CHECK(r.rc == 2);
+  CHECK_THAT(r.output, Catch::Contains("upstream job has not run"));
+
+  // 10. a hand-edited run.yaml is refused like a conflicting --config; --gen -1 is refused.
+  const std::string frozen = Slurp(tree.run_yaml());
+  const size_t seed_at = frozen.find("12345");
+  REQUIRE(seed_at != std::string::npos);
+  std::string edited = frozen;
+  edited.replace(seed_at, 5, "54321");
+  { std::ofstream(tree.run_yaml()) << edited; }
+  r = generation(copy);
+  CHECK(r.rc == 2);
+  CHECK_THAT(r.output, Catch::Contains("edited since the run started"));
+  { std::ofstream(tree.run_yaml()) << frozen; }
+  r = lemca({"generation", "--run", copy.string(), "--gen", "-1", "--quiet"});
+  CHECK(r.rc == 2);
+  // a proposal that produced no design is invalid for the reason it gave.
+  { std::ofstream(sector3 / "design.yaml") << "# no design was proposed: the replies failed\n"; }
+  r = lemca({"stage", "validate", "--run", copy.string(), "--gen", "0", "--design", "sector3"});
+  CHECK(r.rc == 2);
+  CHECK_THAT(r.output, Catch::Contains("invalid: no design was proposed: the replies failed"));
+  CHECK_THAT(Slurp(sector3 / "validation.txt"),
+             Catch::Contains("no design was proposed") && !Catch::Contains("empty design file"));
+  fs::remove_all(logs);
+}
+
+}  // namespace lemca::jobs

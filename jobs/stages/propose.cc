@@ -86,6 +86,7 @@ class Propose : public Stage {
     const fs::path dir = c.tree.design(c.generation, c.design);
     JobSpec s = stage_util::DesignJob(c, "propose");
     s.outputs = {dir / "design.yaml"};
+    s.editable_outputs = true;  // a hand-edited design is validated and trained as it is
     s.scratch = {dir / "proposal"};
     s.upstream = {RunTree::Record(c.tree.gen(c.generation), "select")};
     if (e.objective == "seed") {
@@ -160,6 +161,10 @@ class Propose : public Stage {
     pc.rng = &rng;
     pc.proposal_dir = dir / "proposal";
     pc.run_dir = c.tree.run();
+    if (c.progress != nullptr) {
+      pc.progress = [progress = c.progress, label = stage_util::DesignJob(c, "propose").Label()](
+                        const std::string& line) { progress->Update(label, line); };
+    }
     if (c.config->variant == "single-chat") {
       for (const auto& [g, entry] : ChatWindow(c)) {
         DesignResult r = LoadDesignResult(*c.fs, c.tree, entry, g);

@@ -2,7 +2,8 @@
 // `<task folder>/model.xml` has a site named "rangefinder" (pole tip, cup centre, fingertip)
 // and an enclosure in geom group 3 (walls, floor, ceiling with contype = conaffinity = 0, so
 // only rays see them). The sensor library is RayScan (rayscan_sensor.h); every episode is
-// kHorizon control steps and never terminates early.
+// RayScanTaskInfo::horizon() = 1000 control steps (dm_control's 10 s / 20 s) and never
+// terminates early.
 #pragma once
 
 #include <filesystem>
@@ -16,7 +17,6 @@
 namespace lemca::rfdmc {
 
 inline constexpr int kEnclosureGroup = 3;
-inline constexpr int kHorizon = 1000;  // control steps per episode (dm_control's 10 s / 20 s)
 
 // dm_control's rewards.tolerance with bounds (lo, hi) and a gaussian sigmoid: 1 inside,
 // value_at_margin^(d^2) outside, d = distance to the bounds / margin (margin > 0).

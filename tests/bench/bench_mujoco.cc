@@ -19,7 +19,6 @@
 #include "engine/design/validate.h"
 #include "engine/sim/batch_env.h"
 #include "tasks/rf-dmc/rf_dmc_env.h"
-#include "tasks/runtime_registry.h"
 #include "tasks/task_registry.h"
 #include "tests/bench/bench.h"
 

@@ -234,12 +234,11 @@ TEST_CASE("p2d sensors reject bad parameters with the parameter named") {
   CHECK_THROWS_WITH(env.MakeSensor(lidar), Catch::Contains("no sensor type 'Lidar'"));
 }
 
-TEST_CASE("runtime registry builds point-to-disk and names what is missing") {
+TEST_CASE("runtime registry builds point-to-disk and names an unknown task") {
   auto env = MakeTaskEnv("point-to-disk");
   CHECK(env->name() == "point-to-disk");
   CHECK(env->act_dim() == 2);
   CHECK(env->priv_dim() == 3);
-  CHECK_THROWS_WITH(MakeTaskEnv("clutter-nav"), Catch::Contains("no simulation runtime"));
   CHECK_THROWS_WITH(MakeTaskEnv("point-to-dsk"), Catch::Contains("point-to-disk"));
 }
 

@@ -15,13 +15,12 @@
 #include "engine/core/check.h"
 #include "engine/design/design_yaml.h"
 #include "engine/design/validate.h"
-#include "engine/rl/synthesize.h"
 #include "engine/sim/batch_env.h"
 #include "jobs/run_config.h"
+#include "jobs/synthesis.h"
 #include "tasks/cartpole-swingup/cartpole_swingup_env.h"
 #include "tasks/cup-catch/cup_catch_env.h"
 #include "tasks/finger-spin/finger_spin_env.h"
-#include "tasks/runtime_registry.h"
 #include "tasks/task_registry.h"
 #include "tests/engine/sim/mujoco_warnings.h"
 #include "tests/tasks/spec_builders.h"
@@ -51,9 +50,8 @@ TEST_CASE_METHOD(NoMujocoWarnings, "rf-dmc runtimes: sizes of the paper and of t
     CHECK(task->name() == info.name());
     CHECK(task->priv_dim() == priv[k]);
     CHECK(task->act_dim() == act[k]);
-    CHECK(task->horizon() == 1000);
-    CHECK(task->horizon() == info.horizon());
-    CHECK(task->num_vars() == static_cast<int>(info.variables().size()));
+    CHECK(info.horizon() == 1000);
+    CHECK(info.variables().size() == std::vector<size_t>{4, 7, 5}[k]);
     CHECK(AsRf(*task).control_dt() == Approx(info.control_dt()));
     CHECK(info.control_dt() == Approx(dt[k]));
     CHECK(AsRf(*task).caster().analytic());
@@ -345,14 +343,14 @@ initial:
   - {mode: balance, when: "abs(pole_angle) < 0.5"}
   - {mode: swing}
 )";
-  rl::SynthesisOptions options;
+  SynthesisOptions options;
   options.budget = "smoke";
   options.quiet = true;
-  rl::Synthesize(design, options, dir / "run");
+  jobs::SynthesizeDesign(design, options, dir / "run");
   CHECK(fs::exists(dir / "run" / "checkpoint.h5"));
-  rl::EvaluationOptions eval;
+  eval::EvaluationOptions eval;
   eval.episodes = 4;
-  const rl::EvaluationResult r = rl::Evaluate(dir / "run", eval);
+  const eval::EvaluationResult r = jobs::EvaluateDesign(dir / "run", eval);
   CHECK(r.episodes == 4);
   CHECK(r.J_mean >= 0.0);
   CHECK(r.J_mean <= 1000.0);

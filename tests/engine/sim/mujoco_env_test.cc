@@ -17,7 +17,6 @@
 #include "engine/design/validate.h"
 #include "engine/sim/batch_env.h"
 #include "tasks/rf-dmc/rf_dmc_env.h"
-#include "tasks/runtime_registry.h"
 #include "tasks/task_registry.h"
 #include "tests/engine/sim/mujoco_warnings.h"
 
@@ -45,14 +44,12 @@ std::string ErrorOf(const auto& call) {
 }
 
 // a minimal model of the base's own, for the error paths. It can pose as cartpole-swingup's
-// runtime (same name, horizon and variable count) so a blind design runs it in the engine.
+// runtime (same name, four variables) so a blind design runs it in the engine.
 class Pendulum final : public mj::MujocoTaskEnv {
  public:
   explicit Pendulum(const fs::path& xml, std::string name = "pendulum")
       : MujocoTaskEnv(std::move(name), xml, 5) {}
   int priv_dim() const override { return 0; }
-  int horizon() const override { return 1000; }
-  int num_vars() const override { return 4; }
   void Reset(EnvInstance* env, Rng* rng, bool training) const override {
     auto* inst = static_cast<mj::MujocoInstance*>(env);
     ResetData(inst);
@@ -187,7 +184,7 @@ TEST_CASE_METHOD(NoMujocoWarnings,
     std::vector<float> action(task->act_dim());
     for (int episode = 0; episode < 3; ++episode) {
       task->Reset(env.get(), &rng, episode % 2 == 0);
-      for (int t = 0; t < task->horizon(); ++t) {
+      for (int t = 0; t < GetTaskInfo(name).horizon(); ++t) {
         // bang-bang actions held for 10 steps drive the bodies into contacts and limits.
         if (t % 10 == 0) {
           for (float& a : action) a = rng.Uniform() < 0.5 ? -1.0f : 1.0f;

@@ -12,6 +12,10 @@ namespace lemca::text {
 // U+10FFFF); on failure *bad_offset is the offset of the first byte of the bad sequence.
 bool IsUtf8(std::string_view s, size_t* bad_offset = nullptr);
 
+// The longest prefix of `s` of at most `max_bytes` bytes that does not end inside a UTF-8
+// sequence (for cutting long text to a limit).
+std::string_view Utf8Prefix(std::string_view s, size_t max_bytes);
+
 // Lines of `s` without their '\n' (a final newline does not add an empty line).
 std::vector<std::string> SplitLines(std::string_view s);
 

@@ -219,13 +219,8 @@ std::string Scrub(std::string text, const std::string& secret) {
 }
 
 std::string Excerpt(const std::string& body, size_t max_chars) {
-  std::string out = body.substr(0, std::min(body.size(), max_chars));
-  bool cut = body.size() > max_chars;
-  // do not end inside a utf-8 sequence.
-  if (cut) {
-    while (!out.empty() && (static_cast<unsigned char>(out.back()) & 0xC0) == 0x80) out.pop_back();
-    if (!out.empty() && (static_cast<unsigned char>(out.back()) & 0x80)) out.pop_back();
-  }
+  std::string out(text::Utf8Prefix(body, max_chars));
+  const bool cut = body.size() > max_chars;
   for (char& c : out) {
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
   }

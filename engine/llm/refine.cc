@@ -2,15 +2,16 @@
 
 #include <string>
 
+#include "engine/core/text.h"
+
 namespace lemca {
 namespace {
 
 // keeps the first kMaxReplyBytes of an oversized reply (cut at a utf-8 boundary) and says so.
 std::string TruncatedReply(const std::string& content) {
-  size_t end = kMaxReplyBytes;
-  while (end > 0 && (static_cast<unsigned char>(content[end]) & 0xC0) == 0x80) --end;
-  return content.substr(0, end) + "\n\n[lemca: reply truncated here: it was " +
-         std::to_string(content.size()) + " bytes; only the first " + std::to_string(end) +
+  const std::string_view kept = text::Utf8Prefix(content, kMaxReplyBytes);
+  return std::string(kept) + "\n\n[lemca: reply truncated here: it was " +
+         std::to_string(content.size()) + " bytes; only the first " + std::to_string(kept.size()) +
          " are kept]\n";
 }
 

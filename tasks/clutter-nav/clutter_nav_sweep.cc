@@ -10,6 +10,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
+#include "engine/core/text.h"
 #include "engine/core/yaml_io.h"
 #include "engine/design/validate.h"
 #include "engine/io/artifacts.h"
@@ -24,11 +25,7 @@ namespace {
 const std::vector<std::string> kColumns = {"R0",      "max_range", "fov",   "n_samples",
                                            "n_iters", "horizon",   "period"};
 
-std::string Trim(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
-  return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
-}
+using text::Trim;
 
 // the one-mode design of a configuration.
 Design MonolithDesign(const Configuration& c, const std::string& name) {

@@ -49,6 +49,10 @@ TEST_CASE("lines, blanks, case and joins", "[core]") {
   CHECK(text::Join({"a", "b", "c"}) == "a, b, c");
   CHECK(text::Join({"x"}, " ") == "x");
   CHECK(text::Join({}, ",").empty());
+  CHECK(text::Utf8Prefix("ab\xc3\xa9", 3) == "ab");  // never half a sequence
+  CHECK(text::Utf8Prefix("ab\xc3\xa9", 4) == "ab\xc3\xa9");
+  CHECK(text::Utf8Prefix("ab\xc3\xa9z", 4) == "ab\xc3\xa9");
+  CHECK(text::Utf8Prefix("\xf0\x9f\x98\x80", 3).empty());
 }
 
 TEST_CASE("the 64-bit hash is FNV-1a (stored fingerprints keep their values)", "[core]") {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "engine/core/check.h"
+#include "engine/core/hash.h"
 #include "engine/design/design_yaml.h"
 #include "engine/design/validate.h"
 #include "engine/sim/batch_env.h"
@@ -242,10 +243,9 @@ uint64_t Trace(const std::string& name, const std::string& seed_file, uint64_t s
   env.Reset();
   Rng rng(seed, 99);
   std::vector<float> actions(size_t(env.num_envs()) * env.act_dim());
-  uint64_t h = 0xcbf29ce484222325ULL;
+  uint64_t h = kHashSeed;
   auto mix = [&h](auto span) {
-    const auto* bytes = reinterpret_cast<const unsigned char*>(span.data());
-    for (size_t k = 0; k < span.size_bytes(); ++k) h = (h ^ bytes[k]) * 0x100000001b3ULL;
+    h = Hash64({reinterpret_cast<const char*>(span.data()), span.size_bytes()}, h);
   };
   for (int t = 0; t < steps; ++t) {
     for (float& a : actions) a = static_cast<float>(rng.Uniform(-1.0, 1.0));

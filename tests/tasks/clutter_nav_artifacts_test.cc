@@ -14,6 +14,7 @@
 #include "engine/io/artifacts.h"
 #include "engine/planners/mppi_controller.h"
 #include "engine/planners/mppi_synthesizer.h"
+#include "jobs/synthesis.h"
 #include "tasks/task_registry.h"
 
 namespace fs = std::filesystem;
@@ -71,5 +72,30 @@ TEST_CASE("nav evaluation writes metrics.h5 and a plottable rollouts.h5", "[task
   CHECK(fs::file_size(dir / "png/episode_0.png") > 10000);
   CHECK(fs::file_size(dir / "png/episode_1.png") > 10000);
   CHECK_FALSE(fs::exists(dir / "png/episode_2.png"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("lemca synthesize and evaluate run a clutter-nav design", "[tasks][nav][eval]") {
+  const fs::path dir = fs::temp_directory_path() / ("lemca_nav_jobs_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  SynthesisOptions synth;
+  jobs::SynthesizeDesign(fs::path(LEMCA_SOURCE_DIR) / "tasks/clutter-nav/seeds/q04_cost2.688.yaml",
+                         synth, dir);
+  REQUIRE(fs::exists(dir / "controller.yaml"));
+  eval::EvaluationOptions options;
+  options.episodes = 4;
+  const eval::EvaluationResult r = jobs::EvaluateDesign(dir, options);
+  CHECK(r.episodes == 4);
+  CHECK(r.R_per_step == Approx(2.6875));
+  const io::MetricsSummary m = io::ReadMetrics(dir / "metrics.h5");
+  REQUIRE(m.task_metrics.count("success_rate"));
+  CHECK(m.task_metrics.at("success_rate") == Approx(r.J_mean));  // reward 1 on success only
+  REQUIRE(m.task_metrics.count("inv_cpt90"));
+  // the plotting script reads the generic rollouts too (path, no obstacles).
+  const std::string command = "/usr/bin/python3 " LEMCA_SOURCE_DIR "/scripts/plot_nav_episode.py " +
+                              (dir / "rollouts.h5").string() + " " + (dir / "png").string() +
+                              " 0 > /dev/null";
+  REQUIRE(std::system(command.c_str()) == 0);
+  CHECK(fs::file_size(dir / "png/episode_0.png") > 10000);
   fs::remove_all(dir);
 }

@@ -112,7 +112,9 @@ RunConfig ParseRunConfig(std::string_view text, const std::string& path) {
   if (root["variant"]) c.variant = ReadChoice(root["variant"], path, "variant", kVariants);
   if (root["budget"]) {
     c.budget = ReadString(root["budget"], path, "budget");
-    if (!std::filesystem::is_regular_file(BudgetFile(c))) {
+    // a training budget: only tasks whose designs are trained (msc-ppo) have budgets/.
+    if (GetTask(c.task).synthesizer == kMscPpo &&
+        !std::filesystem::is_regular_file(BudgetFile(c))) {
       const std::vector<std::string> known = rl::BudgetNames(GetTask(c.task).dir());
       FailAt(path, root["budget"], "budget: " + UnknownName("budget", c.budget, known));
     }

@@ -109,6 +109,11 @@ Candidate ToCandidate(const DesignResult& r) {
       it != r.metrics->task_metrics.end()) {
     c.success_rate = it->second;
   }
+  // clutter-nav: the target is on 1/cpt90 (J_mean is the success rate, the return).
+  if (const auto it = r.metrics->task_metrics.find("inv_cpt90");
+      it != r.metrics->task_metrics.end()) {
+    c.J = it->second;
+  }
   return c;
 }
 

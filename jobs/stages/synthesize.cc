@@ -23,7 +23,8 @@ class Synthesize : public Stage {
     const fs::path dir = c.tree.design(c.generation, c.design);
     const RunConfig& rc = *c.config;
     JobSpec s = stage_util::DesignJob(c, "synthesize");
-    s.inputs = {dir / "design.yaml", BudgetFile(rc)};
+    s.inputs = {dir / "design.yaml"};
+    if (GetTask(rc.task).synthesizer == kMscPpo) s.inputs.push_back(BudgetFile(rc));
     s.upstream = {RunTree::Record(dir, "validate")};
     for (const std::string& file : SynthesizerOf(GetTask(rc.task)).outputs()) {
       s.outputs.push_back(dir / file);

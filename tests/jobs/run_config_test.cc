@@ -8,8 +8,10 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
-#include "jobs/scheduler/file_system.h"
 #include "jobs/generation.h"
+#include "jobs/scheduler/file_system.h"
+#include "jobs/search/selection.h"
+#include "jobs/stages/stage.h"
 #include "tasks/task_registry.h"
 
 namespace lemca::jobs {
@@ -117,6 +119,33 @@ TEST_CASE("the first config is frozen and a different one is refused with the di
   // executor settings are not frozen.
   CHECK(ResolveRunConfig(&fs, tree, third).executor.kind == "slurm");
   fs::remove_all(dir);
+}
+
+TEST_CASE("the clutter-nav run configs parse and rank designs on 1/cpt90", "[fast]") {
+  const fs::path runs = fs::path(TaskDir("clutter-nav")) / "runs";
+  const RunConfig smoke = LoadRunConfig(runs / "smoke.yaml");
+  CHECK(smoke.task == "clutter-nav");
+  CHECK(smoke.target == 30);
+  CHECK(SeedFiles(smoke).size() == 3);
+  const RunConfig def = LoadRunConfig(runs / "default.yaml");  // no training budget needed
+  CHECK(SeedFiles(def).size() == 25);
+  CHECK(def.eval_episodes == 1000);
+  // a candidate's J is 1/cpt90 (the target's quantity), its constraint the success rate.
+  DesignResult r;
+  r.id = "d";
+  r.status = "ok";
+  r.metrics = DesignMetrics{};
+  r.metrics->J_mean = 0.85;
+  r.metrics->R_per_step = 3.0;
+  r.metrics->task_metrics = {{"success_rate", 0.85}, {"inv_cpt90", 42.0}};
+  const Candidate c = ToCandidate(r);
+  CHECK(c.J == 42.0);
+  REQUIRE(c.success_rate.has_value());
+  CHECK(*c.success_rate == 0.85);
+  CHECK(Feasible(c, 40.0));
+  CHECK_FALSE(Feasible(c, 50.0));
+  r.metrics->task_metrics["success_rate"] = 0.7;
+  CHECK_FALSE(Feasible(ToCandidate(r), 30.0));
 }
 
 }  // namespace lemca::jobs

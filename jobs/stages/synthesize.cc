@@ -57,7 +57,9 @@ class Synthesize : public Stage {
     } catch (const Error& e) {
       // a failed retraining leaves no checkpoint of an earlier run beside its record.
       c.fs->Remove(tmp);
-      for (const char* file : {"train.h5", "checkpoint.h5"}) c.fs->Remove(dir / file);
+      for (const std::string& file : SynthesizerOf(GetTask(c.config->task)).outputs()) {
+        c.fs->Remove(dir / file);
+      }
       return {Outcome::kFailed, e.what()};
     }
     // publish: same-filesystem renames in the synthesizer's order (the controller file last).

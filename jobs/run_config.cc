@@ -120,8 +120,12 @@ RunConfig ParseRunConfig(std::string_view text, const std::string& path) {
     }
   }
   if (const YAML::Node s = root["synthesis"]) {
-    CheckKeys(s, path, {}, {"seeds"}, "synthesis");
+    CheckKeys(s, path, {}, {"seeds", "monitor_input"}, "synthesis");
     if (s["seeds"]) c.synthesis_seeds = ReadIntIn(s["seeds"], path, "synthesis.seeds", 0, 64);
+    if (s["monitor_input"]) {
+      c.monitor_input = ReadChoice(s["monitor_input"], path, "synthesis.monitor_input",
+                                   {"task", "observation", "privileged"});
+    }
   }
   if (root["generations"])
     c.generations = ReadIntIn(root["generations"], path, "generations", 0, 999);
@@ -163,6 +167,7 @@ std::vector<std::pair<std::string, std::string>> FlattenRunConfig(const RunConfi
       {"variant", c.variant},
       {"budget", c.budget},
       {"synthesis.seeds", std::to_string(c.synthesis_seeds)},
+      {"synthesis.monitor_input", c.monitor_input},
       {"generations", std::to_string(c.generations)},
       {"seed", std::to_string(c.seed)},
       {"ga.population", std::to_string(c.ga.population)},
@@ -193,7 +198,8 @@ std::string SaveRunConfig(const RunConfig& c) {
   y += "designer: " + c.designer + "\n";
   y += "variant: " + Quote(c.variant) + "\n";
   y += "budget: " + Quote(c.budget) + "\n";
-  y += "synthesis: {seeds: " + std::to_string(c.synthesis_seeds) + "}\n";
+  y += "synthesis: {seeds: " + std::to_string(c.synthesis_seeds) +
+       ", monitor_input: " + c.monitor_input + "}\n";
   y += "generations: " + std::to_string(c.generations) + "\n";
   y += "seed: " + std::to_string(c.seed) + "\n";
   y += "ga: {population: " + std::to_string(c.ga.population) +

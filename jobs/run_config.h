@@ -49,6 +49,9 @@ struct RunConfig {
       "ga+log";                // ga+log | ga | refine-best+log | refine-latest+log | single-chat
   std::string budget = "cpu";  // tasks/<task>/budgets/<budget>.yaml
   int synthesis_seeds = 0;     // MSC-PPO seeds per design; 0 = the budget's
+  // what learned monitors read: the task's declaration (point-to-disk: the privileged polar
+  // state, the paper's setup), or "observation" / "privileged" for every design.
+  std::string monitor_input = "task";
   int generations = 3;         // default --gen
   uint64_t seed = 1;           // selection, proposals and synthesis derive from it
   GaParams ga;

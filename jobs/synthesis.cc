@@ -4,6 +4,7 @@
 #include "engine/design/validate.h"
 #include "engine/planners/mppi_synthesizer.h"
 #include "engine/rl/msc_synthesizer.h"
+#include "engine/rl/policy.h"
 
 namespace lemca::jobs {
 namespace {
@@ -68,6 +69,13 @@ eval::EvaluationResult EvaluateDesign(const fs::path& dir, const eval::Evaluatio
   LoadedController controller =
       SynthesizerOf(entry).Load({entry.info, nullptr, entry.dir()}, v.design, dir);
   const std::unique_ptr<TaskEnv> env = entry.MakeEnv();
+  std::string wanted = options.monitor_input;
+  if (wanted == "task") wanted = rl::MonitorInputName(env->monitor_input());
+  if (!wanted.empty() && !controller.monitor_input.empty() && controller.monitor_input != wanted) {
+    throw Error((dir / SynthesizerOf(entry).outputs().back()).string() +
+                ": its monitors were trained on the " + controller.monitor_input +
+                " input, but this evaluation asks for " + wanted + " monitors");
+  }
   const TaskHandle handle = HandleOf(entry, *env);
   return eval::Evaluate(handle, &controller, dir, options,
                         eval::LoadOracleReference(entry.oracle_file()));

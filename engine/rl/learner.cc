@@ -239,7 +239,9 @@ UpdateStats Learner::UpdatePpo(const Rollout& batch, Rng* rng) {
 UpdateStats Learner::UpdateMonitors(const Rollout& b, const std::vector<float>& targets, Rng* rng) {
   UpdateStats stats;
   if (monitor_opt_.empty()) return stats;
-  const int d = b.obs_dim, na = b.act_dim, nm = policy_->shape().num_modes, in = d + na;
+  const int d = b.obs_dim, na = b.act_dim, p = b.priv_dim, nm = policy_->shape().num_modes;
+  const int in = policy_->monitor_in_dim();
+  const float* mpriv = b.monitor_priv.empty() ? nullptr : b.monitor_priv.data();
 
   // the labelled rows are the dataset.
   std::vector<int32_t> labelled;
@@ -271,9 +273,9 @@ UpdateStats Learner::UpdateMonitors(const Rollout& b, const std::vector<float>& 
         y.resize(static_cast<size_t>(n) * nm);
         for (int j = 0; j < n; ++j) {
           const size_t r = labelled[idx[g[j]]];
-          float* row = x.data() + static_cast<size_t>(j) * in;
-          std::copy_n(b.obs.data() + r * d, d, row);
-          std::copy_n(b.actions.data() + r * na, na, row + d);
+          policy_->MonitorRow(b.obs.data() + r * d, b.actions.data() + r * na,
+                              mpriv == nullptr ? nullptr : mpriv + r * p,
+                              x.data() + static_cast<size_t>(j) * in);
           std::copy_n(targets.data() + r * nm, nm, y.data() + static_cast<size_t>(j) * nm);
         }
         mb_loss += ChunkedGrad(

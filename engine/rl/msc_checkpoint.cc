@@ -82,6 +82,7 @@ io::Checkpoint ToCheckpoint(const MscPolicy& policy, const Design& design, const
   c.integers["/act_dim"] = shape.act_dim;
   c.integers["/priv_dim"] = shape.priv_dim;
   c.integers["/num_modes"] = shape.num_modes;
+  c.strings["/monitor_input"] = MonitorInputName(shape.monitor_input);
   c.numbers["/J_eval"] = meta.J_eval;
 
   // networks and statistics, by mode name.
@@ -94,6 +95,10 @@ io::Checkpoint ToCheckpoint(const MscPolicy& policy, const Design& design, const
   }
   PutNet(&c, io::ckpt::kCriticParams, policy.critic());
   PutNorm(&c, "/critic/norm_mean", "/critic/norm_var", "/critic/norm_count", policy.priv_norm());
+  if (policy.privileged_monitors()) {
+    PutNorm(&c, "/monitor_norm/mean", "/monitor_norm/var", "/monitor_norm/count",
+            policy.monitor_norm());
+  }
 
   // the per-seed table.
   std::vector<std::vector<double>> cols(6);
@@ -150,6 +155,14 @@ LoadedMsc FromCheckpoint(const io::Checkpoint& c, const TaskInfo& task) {
   shape.act_dim = static_cast<int>(c.Integer("/act_dim"));
   shape.priv_dim = static_cast<int>(c.Integer("/priv_dim"));
   shape.num_modes = static_cast<int>(c.Integer("/num_modes"));
+  // checkpoints written before monitor inputs were declared have observation monitors.
+  const auto input = c.strings.find("/monitor_input");
+  try {
+    shape.monitor_input =
+        input == c.strings.end() ? MonitorInput::kObservation : ParseMonitorInput(input->second);
+  } catch (const Error& e) {
+    throw Error(src + ": " + e.what());
+  }
   if (shape.num_modes != static_cast<int>(out.design.modes.size()) || shape.obs_dim < 0 ||
       shape.act_dim < 1 || shape.priv_dim < 1) {
     throw Error(src + ": inconsistent controller shape (" + std::to_string(shape.num_modes) +
@@ -168,6 +181,10 @@ LoadedMsc FromCheckpoint(const io::Checkpoint& c, const TaskInfo& task) {
   GetNet(c, io::ckpt::kCriticParams, &out.policy.critic());
   GetNorm(c, "/critic/norm_mean", "/critic/norm_var", "/critic/norm_count",
           &out.policy.priv_norm());
+  if (out.policy.privileged_monitors()) {
+    GetNorm(c, "/monitor_norm/mean", "/monitor_norm/var", "/monitor_norm/count",
+            &out.policy.monitor_norm());
+  }
   if (!out.policy.AllFinite()) throw Error(src + ": checkpoint holds non-finite parameters");
 
   const int64_t seeds = c.Integer("/seeds");

@@ -7,7 +7,8 @@
 //   /critic/params (+ layer_sizes), /critic/norm_mean, /critic/norm_var, /critic/norm_count
 //   /normalizer/<mode>/{mean,var,count}
 //   root attributes: task, budget, cost_structure, oracle, obs_dim, act_dim, priv_dim,
-//   num_modes, rl_format_version, J_eval, base_seed, seeds
+//   num_modes, rl_format_version, J_eval, base_seed, seeds, monitor_input ("observation" |
+//   "privileged"; absent = observation); /monitor_norm/{mean,var,count} for privileged ones
 //   /per_seed/{seed,J_mean,J_std,R_per_step_mean,best_iter,best_stage} (double buffers)
 #pragma once
 

@@ -21,7 +21,14 @@ void MscController::Act(const BatchEnv& env, float* actions, int32_t* next_modes
   modes_.assign(env.modes().begin(), env.modes().end());
   policy_->NormalizeObs(env.obs().data(), modes_.data(), E, obs_.data());
   policy_->Act(obs_.data(), modes_.data(), E, nullptr, nullptr, actions, nullptr);
-  if (monitors_) policy_->NextModes(obs_.data(), actions, modes_.data(), E, next_modes);
+  if (!monitors_) return;
+  const float* mpriv = nullptr;
+  if (policy_->privileged_monitors()) {
+    mpriv_.resize(static_cast<size_t>(E) * policy_->shape().priv_dim);
+    policy_->NormalizeMonitorPriv(env.priv().data(), E, mpriv_.data());
+    mpriv = mpriv_.data();
+  }
+  policy_->NextModes(obs_.data(), actions, mpriv, modes_.data(), E, next_modes);
 }
 
 }  // namespace lemca::rl

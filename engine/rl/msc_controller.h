@@ -31,6 +31,7 @@ class MscController : public Controller {
   const MscPolicy* policy_;
   bool monitors_;               // learned monitors switch modes (a multi-mode policy with monitors)
   std::vector<float> obs_;      // (E, D) normalised observations
+  std::vector<float> mpriv_;    // (E, P) privileged monitor inputs
   std::vector<int32_t> modes_;  // (E)
 };
 

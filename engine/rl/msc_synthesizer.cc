@@ -39,6 +39,10 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
   const Budget budget = LoadBudget(task.dir, options.budget);
   const int seeds = options.seeds > 0 ? options.seeds : budget.seeds;
   const std::string cost = ResolveCostStructure(info, options.cost_structure);
+  const MonitorInput monitors =
+      options.monitor_input.empty() || options.monitor_input == "task"
+          ? task_env->monitor_input()
+          : ParseMonitorInput(options.monitor_input);
   if (budget.shaping_k != 0.0 && !task_env->has_potential()) {
     throw Error(budget.path + ": shaping_k needs a shaping potential, and task '" +
                 std::string(info.name()) + "' defines none");
@@ -61,7 +65,8 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
   io::TrainLog log;
   log.config_yaml = "budget: " + budget.name + "\nseeds: " + std::to_string(seeds) +
                     "\nbase_seed: " + std::to_string(options.seed) + "\ncost_structure: " + cost +
-                    "\noracle: " + (options.oracle ? "true" : "false") + "\n" + "budget_yaml: |\n";
+                    "\noracle: " + (options.oracle ? "true" : "false") +
+                    "\nmonitor_input: " + MonitorInputName(monitors) + "\nbudget_yaml: |\n";
   const std::string budget_yaml = budget.ToYaml();
   for (size_t a = 0; a < budget_yaml.size();) {
     const size_t b = budget_yaml.find('\n', a);
@@ -108,6 +113,7 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
     ctx.budget = budget;
     ctx.cost_structure = cost;
     ctx.oracle = options.oracle;
+    ctx.monitor_input = monitors;
     ctx.seed_index = k;
     ctx.num_seeds = seeds;
     ctx.progress = &progress;
@@ -177,6 +183,9 @@ LoadedController MscSynthesizer::Load(const TaskHandle& task, const Design& desi
   out.design = design;
   out.cost_structure = msc.meta.cost_structure;
   out.full_state_obs = msc.meta.oracle;
+  if (msc.policy.has_monitors()) {
+    out.monitor_input = MonitorInputName(msc.policy.shape().monitor_input);
+  }
   for (const auto& s : msc.meta.per_seed) {
     out.per_seed.push_back({s.seed, s.J_mean, s.J_std, s.R_per_step_mean, s.best_iter});
   }

@@ -66,12 +66,42 @@ MscPolicy::MscPolicy(const PolicyShape& shape, const Budget& budget, uint64_t se
   if (n > 1) {
     for (int m = 0; m < n; ++m) {
       Rng rng(seed, kInitStream, kMonitorNet, m);
-      monitors_.emplace_back(NetConfig(net_obs_dim_ + shape.act_dim, n, budget.monitor), &rng);
+      monitors_.emplace_back(NetConfig(monitor_in_dim(), n, budget.monitor), &rng);
     }
   }
   Rng rng(seed, kInitStream, kCriticNet, 0);
   critic_ = nn::Mlp(NetConfig(shape.priv_dim, two_hot_.bins(), budget.critic), &rng);
   priv_norm_ = nn::RunningNorm(shape.priv_dim);
+  monitor_norm_ = nn::RunningNorm(shape.priv_dim);
+}
+
+const char* MonitorInputName(MonitorInput input) {
+  return input == MonitorInput::kPrivileged ? "privileged" : "observation";
+}
+
+MonitorInput ParseMonitorInput(std::string_view name) {
+  if (name == "observation") return MonitorInput::kObservation;
+  if (name == "privileged") return MonitorInput::kPrivileged;
+  throw Error("unknown monitor input '" + std::string(name) +
+              "'; known: observation, privileged");
+}
+
+int MscPolicy::monitor_in_dim() const {
+  return privileged_monitors() ? shape_.priv_dim : net_obs_dim_ + shape_.act_dim;
+}
+
+void MscPolicy::NormalizeMonitorPriv(const float* priv, int rows, float* out) const {
+  monitor_norm_.Normalize(priv, rows, out);
+}
+
+void MscPolicy::MonitorRow(const float* obs, const float* action, const float* mpriv,
+                           float* row) const {
+  if (privileged_monitors()) {
+    std::copy_n(mpriv, shape_.priv_dim, row);
+    return;
+  }
+  std::copy_n(obs, net_obs_dim_, row);
+  std::copy_n(action, shape_.act_dim, row + net_obs_dim_);
 }
 
 void MscPolicy::NormalizeObs(const float* obs, const int32_t* modes, int rows, float* out) const {
@@ -147,13 +177,14 @@ void MscPolicy::Values(const float* priv, int rows, float* values) const {
   });
 }
 
-void MscPolicy::NextModes(const float* obs, const float* actions, const int32_t* modes, int rows,
-                          int32_t* next) const {
+void MscPolicy::NextModes(const float* obs, const float* actions, const float* mpriv,
+                          const int32_t* modes, int rows, int32_t* next) const {
   if (monitors_.empty()) {
     std::fill(next, next + rows, 0);
     return;
   }
-  const int d = net_obs_dim_, na = shape_.act_dim, nm = shape_.num_modes, in = d + na;
+  const int d = net_obs_dim_, na = shape_.act_dim, p = shape_.priv_dim, nm = shape_.num_modes;
+  const int in = monitor_in_dim();
   std::vector<std::vector<int32_t>> groups;
   GroupByMode(modes, rows, nm, &groups);
   for (int m = 0; m < nm; ++m) {
@@ -164,9 +195,9 @@ void MscPolicy::NextModes(const float* obs, const float* actions, const int32_t*
       const int k = end - begin;
       std::vector<float> x(static_cast<size_t>(k) * in), logits(static_cast<size_t>(k) * nm);
       for (int i = begin; i < end; ++i) {
-        float* row = x.data() + static_cast<size_t>(i - begin) * in;
-        std::copy_n(obs + static_cast<size_t>(g[i]) * d, d, row);
-        std::copy_n(actions + static_cast<size_t>(g[i]) * na, na, row + d);
+        const size_t r = g[i];
+        MonitorRow(obs + r * d, actions + r * na, mpriv == nullptr ? nullptr : mpriv + r * p,
+                   x.data() + static_cast<size_t>(i - begin) * in);
       }
       monitors_[m].Forward(x.data(), k, logits.data(), nullptr);
       std::vector<int> best(k);
@@ -188,6 +219,7 @@ void MscPolicy::CopyWeightsFrom(const MscPolicy& other) {
   copy(other.critic_, &critic_);
   obs_norms_ = other.obs_norms_;
   priv_norm_ = other.priv_norm_;
+  monitor_norm_ = other.monitor_norm_;
 }
 
 bool MscPolicy::AllFinite() const {
@@ -210,7 +242,7 @@ bool MscPolicy::AllFinite() const {
   for (const auto& n : obs_norms_) {
     if (!finite_norm(n)) return false;
   }
-  return finite_norm(priv_norm_);
+  return finite_norm(priv_norm_) && finite_norm(monitor_norm_);
 }
 
 }  // namespace lemca::rl

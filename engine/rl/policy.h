@@ -1,15 +1,18 @@
 // The networks of one mode-switching controller (paper, MSC-PPO Architecture):
 //   actor_σ    normalised obs (W)          -> tanh-Gaussian over [-1, 1]^A   (per mode)
 //   monitor_σ  normalised obs (W) ⊕ a (A)  -> logits over the N modes        (per mode, N > 1)
+//              or the normalised privileged state (P), per the task's MonitorInput
 //   critic     normalised privileged (P)   -> two-hot logits, symlog support (shared)
 // Observations are zero-padded to the design's widest mode W; each mode has its own running
-// normaliser, the critic one for the privileged state. Batched inference groups rows by mode
+// normaliser, the critic one for the privileged state; privileged monitors read it through
+// their own copy of the critic's statistics, frozen when stage II starts. Batched inference groups rows by mode
 // and runs each mode's net on fixed row chunks in parallel, so results never depend on the
 // thread count.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/core/rng.h"
@@ -18,6 +21,7 @@
 #include "engine/nn/tanh_gaussian.h"
 #include "engine/nn/two_hot.h"
 #include "engine/rl/budget.h"
+#include "engine/sim/task_env.h"
 
 namespace lemca::rl {
 
@@ -26,7 +30,12 @@ struct PolicyShape {
   int obs_dim = 0;   // W (0 when every mode is blind; the nets then read one zero column)
   int act_dim = 1;   // A
   int priv_dim = 1;  // P
+  MonitorInput monitor_input = MonitorInput::kObservation;
 };
+
+// "observation" / "privileged", and back; an unknown name throws lemca::Error listing both.
+const char* MonitorInputName(MonitorInput input);
+MonitorInput ParseMonitorInput(std::string_view name);
 
 // Rows of each mode, ascending: groups[σ] lists the row indices whose mode is σ.
 void GroupByMode(const int32_t* modes, int rows, int num_modes,
@@ -41,6 +50,10 @@ class MscPolicy {
   const PolicyShape& shape() const { return shape_; }
   int net_obs_dim() const { return net_obs_dim_; }  // max(W, 1): the actors' input width
   bool has_monitors() const { return !monitors_.empty(); }
+  bool privileged_monitors() const {
+    return shape_.monitor_input == MonitorInput::kPrivileged;
+  }
+  int monitor_in_dim() const;  // W' + A (observation) or P (privileged)
 
   // normalised copies: obs (rows, W) of rows in `modes` -> out (rows, net_obs_dim) with each
   // row normalised by its mode's statistics; priv (rows, P) -> out (rows, P).
@@ -49,6 +62,10 @@ class MscPolicy {
   // folds raw rows into the running statistics (each row into its mode's normaliser).
   void UpdateObsStats(const float* obs, const int32_t* modes, int rows);
   void UpdatePrivStats(const float* priv, int rows);
+  // privileged monitors: priv (rows, P) -> out (rows, P) with the frozen monitor statistics,
+  // which FreezeMonitorNorm copies from the critic's (at the start of stage II).
+  void NormalizeMonitorPriv(const float* priv, int rows, float* out) const;
+  void FreezeMonitorNorm() { monitor_norm_ = priv_norm_; }
 
   // Actions for normalised obs (rows, net_obs_dim) in `modes`. Stochastic: u (rows, A) the
   // pre-tanh sample, a = tanh(u), logp (rows); row i draws from rngs[i]. Deterministic
@@ -57,9 +74,12 @@ class MscPolicy {
            float* logp) const;
   // Critic values (rows) of normalised privileged rows (rows, P).
   void Values(const float* priv, int rows, float* values) const;
-  // Monitor decisions: next (rows) = argmax λ_σ(obs ⊕ a) for rows in mode σ.
-  void NextModes(const float* obs, const float* actions, const int32_t* modes, int rows,
-                 int32_t* next) const;
+  // Monitor decisions: next (rows) = argmax λ_σ(x) for rows in mode σ, x = obs ⊕ a
+  // (observation monitors) or mpriv (privileged: rows of NormalizeMonitorPriv).
+  void NextModes(const float* obs, const float* actions, const float* mpriv,
+                 const int32_t* modes, int rows, int32_t* next) const;
+  // the input row (monitor_in_dim) of one row's monitor.
+  void MonitorRow(const float* obs, const float* action, const float* mpriv, float* row) const;
 
   // the networks and statistics, for the updates and checkpoints.
   std::vector<nn::Mlp>& actors() { return actors_; }
@@ -72,6 +92,8 @@ class MscPolicy {
   const std::vector<nn::RunningNorm>& obs_norms() const { return obs_norms_; }
   nn::RunningNorm& priv_norm() { return priv_norm_; }
   const nn::RunningNorm& priv_norm() const { return priv_norm_; }
+  nn::RunningNorm& monitor_norm() { return monitor_norm_; }
+  const nn::RunningNorm& monitor_norm() const { return monitor_norm_; }
   const nn::TanhGaussian& head() const { return head_; }
   const nn::TwoHot& two_hot() const { return two_hot_; }
 
@@ -92,6 +114,7 @@ class MscPolicy {
   nn::Mlp critic_;                          // P -> bins
   std::vector<nn::RunningNorm> obs_norms_;  // (num_modes) over W features
   nn::RunningNorm priv_norm_;               // over P features
+  nn::RunningNorm monitor_norm_;            // over P features, frozen (privileged monitors)
 };
 
 // Initial log-std of the actors' Gaussian (before the tanh): std 0.6 in pre-tanh units.

@@ -75,6 +75,8 @@ void RolloutCollector::Collect(const MscPolicy& policy, int steps, const Rollout
   Resize(&r.modes, SE);
   Resize(&r.priv, SE * P);
   Resize(&r.raw_priv, SE * P);
+  const bool mpriv = policy.privileged_monitors();
+  Resize(&r.monitor_priv, mpriv ? SE * P : 0);
   Resize(&r.u, SE * A);
   Resize(&r.actions, SE * A);
   Resize(&r.logp, SE);
@@ -122,12 +124,14 @@ void RolloutCollector::Collect(const MscPolicy& policy, int steps, const Rollout
     }
     policy.NormalizeObs(raw_obs, modes, E, obs);
     policy.NormalizePriv(raw_priv, E, priv);
+    float* monitor_priv = mpriv ? r.monitor_priv.data() + row0 * P : nullptr;
+    if (mpriv) policy.NormalizeMonitorPriv(raw_priv, E, monitor_priv);
 
     // a_t ~ π_σt(o_t), V(s_t), and σ_{t+1} from the monitors in stage III.
     policy.Act(obs, modes, E, action_rngs_.data(), r.u.data() + row0 * A, actions,
                r.logp.data() + row0);
     if (options.values) policy.Values(priv, E, r.values.data() + row0);
-    if (options.monitors) policy.NextModes(obs, actions, modes, E, next.data());
+    if (options.monitors) policy.NextModes(obs, actions, monitor_priv, modes, E, next.data());
     for (int g = 0; g < G; ++g) {
       groups_[g]->Step(actions + static_cast<size_t>(first_[g]) * A,
                        options.monitors ? next.data() + first_[g] : nullptr);

@@ -28,6 +28,7 @@ struct Rollout {
   std::vector<int32_t> modes;       // (S, E) σ_t
   std::vector<float> priv;          // (S, E, P) normalised privileged s_t
   std::vector<float> raw_priv;      // (S, E, P)
+  std::vector<float> monitor_priv;  // (S, E, P) s_t as privileged monitors read it (else empty)
   std::vector<float> u;             // (S, E, A) pre-tanh action samples
   std::vector<float> actions;       // (S, E, A) a_t = tanh(u)
   std::vector<float> logp;          // (S, E) log π_σt(a_t | o_t) at collection

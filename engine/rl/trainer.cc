@@ -34,8 +34,9 @@ std::string Where(int stage, int iter) {
 // fraction of labelled rows where the monitors pick the δ label.
 double MonitorAccuracy(const MscPolicy& policy, const Rollout& b) {
   std::vector<int32_t> predicted(b.rows());
-  policy.NextModes(b.obs.data(), b.actions.data(), b.modes.data(), static_cast<int>(b.rows()),
-                   predicted.data());
+  policy.NextModes(b.obs.data(), b.actions.data(),
+                   b.monitor_priv.empty() ? nullptr : b.monitor_priv.data(), b.modes.data(),
+                   static_cast<int>(b.rows()), predicted.data());
   int64_t hits = 0, total = 0;
   for (int64_t i = 0; i < b.rows(); ++i) {
     if (b.next_modes[i] < 0) continue;
@@ -55,9 +56,10 @@ class SeedTrainer {
                    StreamKey(seed, kRolloutStream)),
         eval_env_(*ctx.task_env, *ctx.info, *ctx.design,
                   EnvConfig(b_.eval_episodes, kEvalEnvStream, false)),
-        policy_(std::make_unique<MscPolicy>(PolicyShape{eval_env_.num_modes(), eval_env_.obs_dim(),
-                                                        eval_env_.act_dim(), eval_env_.priv_dim()},
-                                            b_, seed)),
+        policy_(std::make_unique<MscPolicy>(
+            PolicyShape{eval_env_.num_modes(), eval_env_.obs_dim(), eval_env_.act_dim(),
+                        eval_env_.priv_dim(), ctx.monitor_input},
+            b_, seed)),
         learner_(policy_.get(), b_),
         update_rng_(seed, kUpdateStream) {}
 
@@ -211,6 +213,8 @@ class SeedTrainer {
 
   void StageTwo() {
     const int total = b_.stage2_batches;
+    // privileged monitors read the critic's statistics as they stand after stage I, frozen.
+    policy_->FreezeMonitorNorm();
     learner_.BeginStage(1, b_.envs * static_cast<int64_t>(b_.distill_steps), total);
     const std::vector<double> kernel = GaussianKernel(kKernelWidth, kKernelScale);
     RolloutOptions o;

@@ -33,6 +33,7 @@ struct TrainContext {
   Budget budget;
   std::string cost_structure;  // resolved name
   bool oracle = false;         // full-state observations
+  MonitorInput monitor_input = MonitorInput::kObservation;  // what the monitors read
   int seed_index = 0, num_seeds = 1;
   Progress* progress = nullptr;
   int64_t* done_batches = nullptr;  // across seeds, for the ETA

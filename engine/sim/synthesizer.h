@@ -36,6 +36,9 @@ struct SynthesisOptions {
   std::string cost_structure;  // "" = the task's default (recorded)
   bool oracle = false;         // observe the full privileged state instead of the design's modes
   bool quiet = false;          // no progress line on stderr
+  // what learned monitors read: "" (or "task") = TaskEnv::monitor_input(), "observation",
+  // "privileged" (msc-ppo).
+  std::string monitor_input;
 };
 
 struct SynthesisResult {
@@ -58,6 +61,7 @@ struct LoadedController {
   Design design;                // the design it controls (defaults applied)
   std::string cost_structure;   // the one it was synthesized with
   bool full_state_obs = false;  // the oracle: BatchConfig::full_state_obs
+  std::string monitor_input;    // what its learned monitors read ("" without monitors)
   std::vector<SeedRecord> per_seed;
 };
 

@@ -82,6 +82,10 @@ const Registrar kSynthesize(
                       "cost structure recorded with the result (default: the task's first)");
       sub->add_flag("--force", a->force,
                     "clear an --out folder that holds another design's results");
+      sub->add_option("--monitor-input", a->options.monitor_input,
+                      "what learned monitors read: task (its declaration), observation, "
+                      "privileged")
+          ->check(CLI::IsMember({"task", "observation", "privileged"}));
       AddTrainingOptions(sub, &a->options);
       return [a]() {
         // retraining: the evaluation of the checkpoint being replaced goes first.

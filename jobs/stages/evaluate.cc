@@ -32,6 +32,7 @@ class Evaluate : public Stage {
     eval::EvaluationOptions options;
     options.episodes = c.config->eval_episodes;
     options.seed = c.config->eval_seed;
+    options.monitor_input = c.config->monitor_input;
     options.cost_structure = c.config->cost_structure;
     // only a property of the design is a verdict; an environment fault (disk full, I/O
     // error) stops the job unrecorded, so the next run retries it.

@@ -33,6 +33,7 @@ class Synthesize : public Stage {
     s.config = {{"budget", rc.budget},
                 {"synthesis.seeds", std::to_string(rc.synthesis_seeds)},
                 {"seed", std::to_string(rc.seed)},
+                {"monitor_input", rc.monitor_input},
                 {"cost_structure", rc.cost_structure}};
     return s;
   }
@@ -46,6 +47,7 @@ class Synthesize : public Stage {
     options.budget = c.config->budget;
     options.seeds = c.config->synthesis_seeds;
     options.seed = c.config->seed;
+    options.monitor_input = c.config->monitor_input;
     options.cost_structure = c.config->cost_structure;
     options.quiet = c.quiet;
     // a property of the design (invalid, diverged) is a verdict; a fault of the environment

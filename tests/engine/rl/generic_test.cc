@@ -118,3 +118,53 @@ TEST_CASE("shaping needs the task's potential, a missing checkpoint is named", "
 
 }  // namespace
 }  // namespace lemca
+
+namespace lemca {
+namespace {
+
+// blind near the origin: only a privileged monitor can see the exit.
+constexpr const char* kBlindInside = R"(task: fake-line
+name: blind-inside
+modes:
+  far:
+    sensors: [{type: Probe, scale: 1.0}]
+  near:
+    sensors: []
+transitions:
+  - {from: far, to: near, when: "abs(p) < 0.2"}
+  - {from: near, to: far, when: "abs(p) >= 0.2"}
+initial:
+  - {mode: near, when: "abs(p) < 0.2"}
+  - {mode: far}
+)";
+
+TEST_CASE("monitors read what the task declares or the run asks, and the checkpoint says which",
+          "[rl][generic][monitors]") {
+  const test::FakeInfo info;
+  const test::FakeEnv env({.potential = true});
+  const fs::path dir = TaskFolder("monitor_input", "1.0");
+  const TaskHandle task{&info, &env, dir};
+  const Validation v = ValidateDesignText(kBlindInside, "blind-inside.yaml",
+                                          [&](std::string_view) -> const TaskInfo& { return info; });
+  REQUIRE(v.ok());
+  const rl::MscSynthesizer msc;
+  for (const char* input : {"", "privileged", "observation"}) {
+    INFO(input);
+    SynthesisOptions o = Tiny();
+    o.monitor_input = input;
+    const fs::path out = dir / (std::string("run_") + (input[0] ? input : "task"));
+    msc.Synthesize(task, v.design, o, out);
+    const LoadedController loaded = msc.Load(task, v.design, out);
+    // the fake task declares nothing: its default is the observation (and the action).
+    CHECK(loaded.monitor_input == (input[0] ? std::string(input) : "observation"));
+    const io::TrainLog log = io::ReadTrainLog(out / "train.h5");
+    CHECK_THAT(log.config_yaml, Catch::Contains("monitor_input: " + loaded.monitor_input));
+  }
+  SynthesisOptions bad = Tiny();
+  bad.monitor_input = "lidar";
+  CHECK_THROWS_WITH(msc.Synthesize(task, v.design, bad, dir / "bad"),
+                    "unknown monitor input 'lidar'; known: observation, privileged");
+}
+
+}  // namespace
+}  // namespace lemca

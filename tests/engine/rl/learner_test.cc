@@ -92,7 +92,7 @@ TEST_CASE("monitors learn their own mode's rows toward the smoothed targets", "[
   for (int64_t i = 0; i < batch.rows(); ++i) targets[i * 2 + 0] = 1.0f;  // always switch to 0
   auto picks_zero = [&] {
     std::vector<int32_t> next(batch.rows());
-    policy.NextModes(batch.obs.data(), batch.actions.data(), batch.modes.data(),
+    policy.NextModes(batch.obs.data(), batch.actions.data(), nullptr, batch.modes.data(),
                      static_cast<int>(batch.rows()), next.data());
     return std::count(next.begin(), next.end(), 0) / static_cast<double>(next.size());
   };

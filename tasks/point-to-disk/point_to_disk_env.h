@@ -45,8 +45,10 @@ class PointToDiskEnv : public TaskEnv {
   void Reset(EnvInstance* env, Rng* rng, bool training) const override;
   StepOut Step(EnvInstance* env, const float* action, Rng* rng) const override;
   void Privileged(const EnvInstance& env, float* priv) const override;
-  // the paper's setup: "the privileged critic and monitors operate on the polar state".
-  MonitorInput monitor_input() const override { return MonitorInput::kPrivileged; }
+  // monitors read the observation and the action (the default) until privileged monitors
+  // are trained well enough to be the default: the paper's setup ("the privileged critic
+  // and monitors operate on the polar state") is `synthesis.monitor_input: privileged`.
+  // Measured at the smoke budget, detector-inside: J 394.6 observation, 50.5 privileged.
   void Variables(const EnvInstance& env, double* vars) const override;  // x y r theta
   std::unique_ptr<SensorReader> MakeSensor(const SensorSpec& spec) const override;
   // Φ₁ = -‖x‖ (priv[0]): moving inward raises the potential.

@@ -1,5 +1,6 @@
 #include "engine/eval/episodes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -79,6 +80,7 @@ EpisodeStats RunEpisodes(BatchEnv* env, Controller* controller, const char* wher
 
   std::vector<float> actions(static_cast<size_t>(E) * A);
   std::vector<int32_t> modes(E), next(E);
+  std::vector<uint8_t> ended(E);  // envs whose episode ended in this step
   int remaining = E;
   for (int t = 0; t < env->horizon() && remaining > 0; ++t) {
     const auto raw = env->obs();
@@ -114,7 +116,7 @@ EpisodeStats RunEpisodes(BatchEnv* env, Controller* controller, const char* wher
     const auto term = env->terminated();
     const auto trunc = env->truncated();
     const auto final_metrics = env->final_metrics();
-    std::vector<uint8_t> ended(E, 0);
+    std::fill(ended.begin(), ended.end(), 0);
     for (int e = 0; e < E; ++e) {
       if (!active[e]) continue;
       stats.returns[e] += rewards[e];

@@ -34,6 +34,7 @@ seeds: 1
 shaping_k: SHAPING
 )";
 
+// blind near the origin: only a privileged monitor sees the exit from `near`.
 constexpr const char* kTwoMode = R"(task: fake-line
 name: far-near
 modes:
@@ -59,6 +60,15 @@ fs::path TaskFolder(const std::string& name, const std::string& shaping) {
   return dir;
 }
 
+// kTwoMode, validated against the fake task.
+Design TwoMode(const test::FakeInfo& info) {
+  const Validation v = ValidateDesignText(
+      kTwoMode, "far-near.yaml", [&](std::string_view) -> const TaskInfo& { return info; });
+  INFO(v.Message());
+  REQUIRE(v.ok());
+  return v.design;
+}
+
 SynthesisOptions Tiny() {
   SynthesisOptions o;
   o.budget = "tiny";
@@ -71,17 +81,15 @@ TEST_CASE("msc-ppo synthesizes, loads and evaluates a design of any task", "[rl]
   const test::FakeEnv env({.potential = true});
   const fs::path dir = TaskFolder("two_mode", "1.0");
   const TaskHandle task{&info, &env, dir};
-  const Validation v = ValidateDesignText(
-      kTwoMode, "far-near.yaml", [&](std::string_view) -> const TaskInfo& { return info; });
-  REQUIRE(v.ok());
+  const Design design = TwoMode(info);
   const rl::MscSynthesizer msc;
   const fs::path out = dir / "run";
-  const SynthesisResult r = msc.Synthesize(task, v.design, Tiny(), out);
+  const SynthesisResult r = msc.Synthesize(task, design, Tiny(), out);
   CHECK(r.out == out);
   for (const std::string& file : msc.outputs()) CHECK(fs::exists(out / file));
   CHECK(msc.outputs().back() == "checkpoint.h5");  // the controller file, published last
 
-  LoadedController loaded = msc.Load(task, v.design, out);
+  LoadedController loaded = msc.Load(task, design, out);
   REQUIRE(loaded.controller != nullptr);
   CHECK(loaded.controller->switches_modes());  // learned monitors
   CHECK(loaded.cost_structure == "Unit");
@@ -105,38 +113,14 @@ TEST_CASE("shaping needs the task's potential, a missing checkpoint is named", "
   const test::FakeEnv flat;  // no potential
   const fs::path dir = TaskFolder("shaping", "0.5");
   const TaskHandle task{&info, &flat, dir};
-  const Validation v = ValidateDesignText(
-      kTwoMode, "far-near.yaml", [&](std::string_view) -> const TaskInfo& { return info; });
-  REQUIRE(v.ok());
+  const Design design = TwoMode(info);
   const rl::MscSynthesizer msc;
-  CHECK_THROWS_WITH(msc.Synthesize(task, v.design, Tiny(), dir / "run"),
+  CHECK_THROWS_WITH(msc.Synthesize(task, design, Tiny(), dir / "run"),
                     Catch::Contains("tiny.yaml: shaping_k needs a shaping potential, and task "
                                     "'fake-line' defines none"));
-  CHECK_THROWS_WITH(msc.Load(task, v.design, dir / "nothing"),
+  CHECK_THROWS_WITH(msc.Load(task, design, dir / "nothing"),
                     Catch::Contains("checkpoint.h5: no such checkpoint"));
 }
-
-}  // namespace
-}  // namespace lemca
-
-namespace lemca {
-namespace {
-
-// blind near the origin: only a privileged monitor can see the exit.
-constexpr const char* kBlindInside = R"(task: fake-line
-name: blind-inside
-modes:
-  far:
-    sensors: [{type: Probe, scale: 1.0}]
-  near:
-    sensors: []
-transitions:
-  - {from: far, to: near, when: "abs(p) < 0.2"}
-  - {from: near, to: far, when: "abs(p) >= 0.2"}
-initial:
-  - {mode: near, when: "abs(p) < 0.2"}
-  - {mode: far}
-)";
 
 TEST_CASE("monitors read what the task declares or the run asks, and the checkpoint says which",
           "[rl][generic][monitors]") {
@@ -144,17 +128,15 @@ TEST_CASE("monitors read what the task declares or the run asks, and the checkpo
   const test::FakeEnv env({.potential = true});
   const fs::path dir = TaskFolder("monitor_input", "1.0");
   const TaskHandle task{&info, &env, dir};
-  const Validation v = ValidateDesignText(kBlindInside, "blind-inside.yaml",
-                                          [&](std::string_view) -> const TaskInfo& { return info; });
-  REQUIRE(v.ok());
+  const Design design = TwoMode(info);
   const rl::MscSynthesizer msc;
   for (const char* input : {"", "privileged", "observation"}) {
     INFO(input);
     SynthesisOptions o = Tiny();
     o.monitor_input = input;
     const fs::path out = dir / (std::string("run_") + (input[0] ? input : "task"));
-    msc.Synthesize(task, v.design, o, out);
-    const LoadedController loaded = msc.Load(task, v.design, out);
+    msc.Synthesize(task, design, o, out);
+    const LoadedController loaded = msc.Load(task, design, out);
     // the fake task declares nothing: its default is the observation (and the action).
     CHECK(loaded.monitor_input == (input[0] ? std::string(input) : "observation"));
     const io::TrainLog log = io::ReadTrainLog(out / "train.h5");
@@ -162,7 +144,7 @@ TEST_CASE("monitors read what the task declares or the run asks, and the checkpo
   }
   SynthesisOptions bad = Tiny();
   bad.monitor_input = "lidar";
-  CHECK_THROWS_WITH(msc.Synthesize(task, v.design, bad, dir / "bad"),
+  CHECK_THROWS_WITH(msc.Synthesize(task, design, bad, dir / "bad"),
                     "unknown monitor input 'lidar'; known: observation, privileged");
 }
 

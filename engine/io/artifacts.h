@@ -126,6 +126,14 @@ struct TrainRow {
   double approx_kl = kNaN;
   double clip_frac = kNaN;
   double monitor_acc = kNaN;
+  // stage II, on the fresh batch before its update: the worst recall and the worst precision
+  // over the transitions σ -> τ (σ != τ) the batch's δ labels contain.
+  double monitor_recall = kNaN;
+  double monitor_precision = kNaN;
+  double R_eval = kNaN;  // the evaluation's resource cost per step, with J_eval
+  // stage III evaluations: total-variation distance of the evaluation's mode occupancy from
+  // the stage-I best evaluation's (under δ); 0 = the learned switching keeps δ's split.
+  double occ_drift = kNaN;
   std::vector<double> occupancy;  // (num_modes) columns occ_<mode>
 };
 

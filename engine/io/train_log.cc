@@ -17,7 +17,15 @@ constexpr RealColumn kRealColumns[] = {
     {"value_loss", &TrainRow::value_loss}, {"monitor_loss", &TrainRow::monitor_loss},
     {"entropy", &TrainRow::entropy},       {"approx_kl", &TrainRow::approx_kl},
     {"clip_frac", &TrainRow::clip_frac},   {"monitor_acc", &TrainRow::monitor_acc},
+    {"monitor_recall", &TrainRow::monitor_recall},
+    {"monitor_precision", &TrainRow::monitor_precision},
+    {"R_eval", &TrainRow::R_eval},         {"occ_drift", &TrainRow::occ_drift},
 };
+// columns added after the first format: absent in older files, read as NaN.
+bool Optional(std::string_view name) {
+  return name == "monitor_recall" || name == "monitor_precision" || name == "R_eval" ||
+         name == "occ_drift";
+}
 
 struct IntColumn {
   const char* name;
@@ -78,6 +86,7 @@ TrainLog ReadTrainLog(const std::filesystem::path& path) {
     for (size_t r = 0; r < v.size(); ++r) log.rows[r].*c.member = v[r];
   }
   for (const RealColumn& c : kRealColumns) {
+    if (Optional(c.name) && !table.Has(c.name)) continue;
     const std::vector<double>& v = table.Doubles(c.name);
     for (size_t r = 0; r < v.size(); ++r) log.rows[r].*c.member = v[r];
   }

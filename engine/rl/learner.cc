@@ -236,18 +236,15 @@ UpdateStats Learner::UpdatePpo(const Rollout& batch, Rng* rng) {
   return stats;
 }
 
-UpdateStats Learner::UpdateMonitors(const Rollout& b, const std::vector<float>& targets, Rng* rng) {
+UpdateStats Learner::UpdateMonitors(const MonitorData& data, const std::vector<int32_t>& sample,
+                                    Rng* rng) {
   UpdateStats stats;
   if (monitor_opt_.empty()) return stats;
-  const int d = b.obs_dim, na = b.act_dim, p = b.priv_dim, nm = policy_->shape().num_modes;
+  const int nm = policy_->shape().num_modes;
   const int in = policy_->monitor_in_dim();
-  const float* mpriv = b.monitor_priv.empty() ? nullptr : b.monitor_priv.data();
-
-  // the labelled rows are the dataset.
-  std::vector<int32_t> labelled;
-  for (int64_t i = 0; i < b.rows(); ++i) {
-    if (b.next_modes[i] >= 0) labelled.push_back(static_cast<int32_t>(i));
-  }
+  LEMCA_CHECK(data.rows() == 0 || (data.in_dim == in && data.num_modes == nm),
+              "monitor data does not match the policy");
+  const std::vector<int32_t>& labelled = sample;
   const int rows = static_cast<int>(labelled.size());
   if (rows == 0) return stats;
   const int m = std::min(budget_.minibatch, rows);
@@ -261,7 +258,7 @@ UpdateStats Learner::UpdateMonitors(const Rollout& b, const std::vector<float>& 
     Permutation(rows, rng, &perm);
     for (int mb = 0; mb < mbs; ++mb) {
       const auto idx = Slice(perm, mb, m);
-      for (int i = 0; i < m; ++i) mb_modes[i] = b.modes[labelled[idx[i]]];
+      for (int i = 0; i < m; ++i) mb_modes[i] = data.modes[labelled[idx[i]]];
       GroupByMode(mb_modes.data(), m, nm, &groups);
       const float norm = 1.0f / m;
       double mb_loss = 0.0;
@@ -273,10 +270,8 @@ UpdateStats Learner::UpdateMonitors(const Rollout& b, const std::vector<float>& 
         y.resize(static_cast<size_t>(n) * nm);
         for (int j = 0; j < n; ++j) {
           const size_t r = labelled[idx[g[j]]];
-          policy_->MonitorRow(b.obs.data() + r * d, b.actions.data() + r * na,
-                              mpriv == nullptr ? nullptr : mpriv + r * p,
-                              x.data() + static_cast<size_t>(j) * in);
-          std::copy_n(targets.data() + r * nm, nm, y.data() + static_cast<size_t>(j) * nm);
+          std::copy_n(data.x.data() + r * in, in, x.data() + static_cast<size_t>(j) * in);
+          std::copy_n(data.targets.data() + r * nm, nm, y.data() + static_cast<size_t>(j) * nm);
         }
         mb_loss += ChunkedGrad(
             policy_->monitors()[mode], x.data(), n,

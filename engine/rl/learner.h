@@ -16,6 +16,7 @@
 #include "engine/core/rng.h"
 #include "engine/nn/mlp.h"
 #include "engine/rl/budget.h"
+#include "engine/rl/monitor_data.h"
 #include "engine/rl/policy.h"
 #include "engine/rl/rollout.h"
 #include "engine/rl/schedule.h"
@@ -45,9 +46,10 @@ class Learner {
 
   // Stages I and III: critic, then actors.
   UpdateStats UpdatePpo(const Rollout& batch, Rng* rng);
-  // Stage II: monitors on (o_t, a_t) -> smoothed targets (rows, N); rows whose label is -1
-  // are left out.
-  UpdateStats UpdateMonitors(const Rollout& batch, const std::vector<float>& targets, Rng* rng);
+  // Stage II: monitors on the `sample` rows of `data` (indices, repeats allowed) -> their
+  // smoothed targets, N_λ epochs over the sample.
+  UpdateStats UpdateMonitors(const MonitorData& data, const std::vector<int32_t>& sample,
+                             Rng* rng);
 
  private:
   void UpdateCritic(const Rollout& b, Rng* rng, UpdateStats* stats);

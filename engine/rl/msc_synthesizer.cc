@@ -5,6 +5,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
+#include "engine/core/yaml_io.h"
 #include "engine/design/design_yaml.h"
 #include "engine/io/artifacts.h"
 #include "engine/rl/msc_checkpoint.h"
@@ -39,6 +40,7 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
   const Budget budget = LoadBudget(task.dir, options.budget);
   const int seeds = options.seeds > 0 ? options.seeds : budget.seeds;
   const std::string cost = ResolveCostStructure(info, options.cost_structure);
+  const std::optional<double> target = options.J_target;
   const MonitorInput monitors =
       options.monitor_input.empty() || options.monitor_input == "task"
           ? task_env->monitor_input()
@@ -66,7 +68,9 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
   log.config_yaml = "budget: " + budget.name + "\nseeds: " + std::to_string(seeds) +
                     "\nbase_seed: " + std::to_string(options.seed) + "\ncost_structure: " + cost +
                     "\noracle: " + (options.oracle ? "true" : "false") +
-                    "\nmonitor_input: " + MonitorInputName(monitors) + "\nbudget_yaml: |\n";
+                    "\nmonitor_input: " + MonitorInputName(monitors) + "\nselect: " +
+                    (target ? "objective (J_target " + FormatNumber(*target) + ")" : "return") +
+                    "\nbudget_yaml: |\n";
   const std::string budget_yaml = budget.ToYaml();
   for (size_t a = 0; a < budget_yaml.size();) {
     const size_t b = budget_yaml.find('\n', a);
@@ -81,18 +85,20 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
   // the checkpoint on disk is the best deployable controller so far (stage III of any seed),
   // or, until one exists, the best stage-I weights.
   int disk_stage = 0;
-  double disk_j = 0.0;
-  auto publish = [&](const MscPolicy& policy, int stage, int iter, double j, int64_t seed) {
-    const bool better = stage > disk_stage || (stage == disk_stage && j > disk_j);
+  Score disk_score;
+  auto publish = [&](const MscPolicy& policy, int stage, int iter, const Score& score,
+                     int64_t seed) {
+    const bool better =
+        stage > disk_stage || (stage == disk_stage && Better(score, disk_score, target));
     if (!better) return;
     MscMeta m = meta;
     m.seed = seed;
     m.stage = stage;
     m.iteration = iter;
-    m.J_eval = j;
+    m.J_eval = score.J;
     io::WriteCheckpoint(ckpt_path, ToCheckpoint(policy, design, m));
     disk_stage = stage;
-    disk_j = j;
+    disk_score = score;
   };
 
   const int64_t batches_per_seed = budget.stage1_batches + budget.stage3_batches +
@@ -103,7 +109,7 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
   std::unique_ptr<MscPolicy> best;
   SynthesisResult result;
   result.out = out_dir;
-  double best_j = -1e300;
+  Score best_score;
   for (int k = 0; k < seeds; ++k) {
     const uint64_t seed = options.seed + k;
     TrainContext ctx;
@@ -114,14 +120,15 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
     ctx.cost_structure = cost;
     ctx.oracle = options.oracle;
     ctx.monitor_input = monitors;
+    ctx.J_target = target;
     ctx.seed_index = k;
     ctx.num_seeds = seeds;
     ctx.progress = &progress;
     ctx.done_batches = &done_batches;
     ctx.start = start;
     ctx.log = &log.rows;
-    ctx.on_best = [&](const MscPolicy& p, int stage, int iter, double j) {
-      publish(p, stage, iter, j, static_cast<int64_t>(seed));
+    ctx.on_best = [&](const MscPolicy& p, int stage, int iter, const Score& score) {
+      publish(p, stage, iter, score, static_cast<int64_t>(seed));
     };
     ctx.on_eval = [&] { io::WriteTrainLog(train_path, log); };
     SeedResult r;
@@ -140,8 +147,8 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
     s.best_iter = r.best_iter;
     s.best_stage = r.best_stage;
     meta.per_seed.push_back(s);
-    if (!best || r.best_J > best_j) {
-      best_j = r.best_J;
+    if (!best || Better(r.best_score, best_score, target)) {
+      best_score = r.best_score;
       best = std::move(r.best);
       result.best_seed = static_cast<int>(seed);
       result.best_J = r.best_J;

@@ -140,7 +140,7 @@ void MscPolicy::UpdateObsStats(const float* obs, const int32_t* modes, int rows)
 void MscPolicy::UpdatePrivStats(const float* priv, int rows) { priv_norm_.Update(priv, rows); }
 
 void MscPolicy::Act(const float* obs, const int32_t* modes, int rows, Rng* rngs, float* u, float* a,
-                    float* logp) const {
+                    float* logp, float* mean_a) const {
   const int d = net_obs_dim_, na = shape_.act_dim, nout = head_.out_dim();
   std::vector<std::vector<int32_t>> groups;
   GroupByMode(modes, rows, shape_.num_modes, &groups);
@@ -160,6 +160,7 @@ void MscPolicy::Act(const float* obs, const int32_t* modes, int rows, Rng* rngs,
         const float* row = out.data() + static_cast<size_t>(i - begin) * nout;
         if (rngs != nullptr) {
           logp[r] = nn::SampleRow(head_, row, &rngs[r], u + r * na, a + r * na);
+          if (mean_a != nullptr) nn::DeterministicAction(head_, row, 1, mean_a + r * na);
         } else {
           nn::DeterministicAction(head_, row, 1, a + r * na);
         }
@@ -196,7 +197,8 @@ void MscPolicy::NextModes(const float* obs, const float* actions, const float* m
       std::vector<float> x(static_cast<size_t>(k) * in), logits(static_cast<size_t>(k) * nm);
       for (int i = begin; i < end; ++i) {
         const size_t r = g[i];
-        MonitorRow(obs + r * d, actions + r * na, mpriv == nullptr ? nullptr : mpriv + r * p,
+        MonitorRow(obs + r * d, actions == nullptr ? nullptr : actions + r * na,
+                   mpriv == nullptr ? nullptr : mpriv + r * p,
                    x.data() + static_cast<size_t>(i - begin) * in);
       }
       monitors_[m].Forward(x.data(), k, logits.data(), nullptr);

@@ -69,9 +69,10 @@ class MscPolicy {
 
   // Actions for normalised obs (rows, net_obs_dim) in `modes`. Stochastic: u (rows, A) the
   // pre-tanh sample, a = tanh(u), logp (rows); row i draws from rngs[i]. Deterministic
-  // (rngs == nullptr): a = tanh(mean), u and logp untouched (may be null).
+  // (rngs == nullptr): a = tanh(mean), u and logp untouched (may be null). `mean_a` (rows, A),
+  // when given with rngs, also receives tanh(mean): what observation monitors read.
   void Act(const float* obs, const int32_t* modes, int rows, Rng* rngs, float* u, float* a,
-           float* logp) const;
+           float* logp, float* mean_a = nullptr) const;
   // Critic values (rows) of normalised privileged rows (rows, P).
   void Values(const float* priv, int rows, float* values) const;
   // Monitor decisions: next (rows) = argmax λ_σ(x) for rows in mode σ, x = obs ⊕ a

@@ -79,6 +79,8 @@ void RolloutCollector::Collect(const MscPolicy& policy, int steps, const Rollout
   Resize(&r.monitor_priv, mpriv ? SE * P : 0);
   Resize(&r.u, SE * A);
   Resize(&r.actions, SE * A);
+  const bool mact = policy.has_monitors() && !mpriv;
+  Resize(&r.monitor_actions, mact ? SE * A : 0);
   Resize(&r.logp, SE);
   Resize(&r.values, SE + E);
   Resize(&r.final_values, SE);
@@ -87,6 +89,7 @@ void RolloutCollector::Collect(const MscPolicy& policy, int steps, const Rollout
   Resize(&r.terminated, SE);
   Resize(&r.truncated, SE);
   Resize(&r.next_modes, SE);
+  Resize(&r.delta_next, SE);
   r.task_reward_sum = 0.0;
   r.cost_sum = 0.0;
   r.mode_steps.assign(N, 0.0);
@@ -128,10 +131,13 @@ void RolloutCollector::Collect(const MscPolicy& policy, int steps, const Rollout
     if (mpriv) policy.NormalizeMonitorPriv(raw_priv, E, monitor_priv);
 
     // a_t ~ π_σt(o_t), V(s_t), and σ_{t+1} from the monitors in stage III.
+    float* monitor_actions = mact ? r.monitor_actions.data() + row0 * A : nullptr;
     policy.Act(obs, modes, E, action_rngs_.data(), r.u.data() + row0 * A, actions,
-               r.logp.data() + row0);
+               r.logp.data() + row0, monitor_actions);
     if (options.values) policy.Values(priv, E, r.values.data() + row0);
-    if (options.monitors) policy.NextModes(obs, actions, monitor_priv, modes, E, next.data());
+    if (options.monitors) {
+      policy.NextModes(obs, monitor_actions, monitor_priv, modes, E, next.data());
+    }
     for (int g = 0; g < G; ++g) {
       groups_[g]->Step(actions + static_cast<size_t>(first_[g]) * A,
                        options.monitors ? next.data() + first_[g] : nullptr);
@@ -149,6 +155,7 @@ void RolloutCollector::Collect(const MscPolicy& policy, int steps, const Rollout
       const auto new_priv = env.priv();
       const auto fin = env.final_priv();
       const auto new_modes = env.modes();
+      const auto delta = env.delta_modes();
       std::copy(fin.begin(), fin.end(), final_priv.begin() + static_cast<size_t>(first_[g]) * P);
       for (int j = 0; j < env.num_envs(); ++j) {
         const int e = first_[g] + j;
@@ -168,6 +175,7 @@ void RolloutCollector::Collect(const MscPolicy& policy, int steps, const Rollout
         r.terminated[i] = term[j];
         r.truncated[i] = trunc[j];
         r.next_modes[i] = done ? -1 : new_modes[j];
+        r.delta_next[i] = done ? -1 : delta[j];
         r.task_reward_sum += rewards[j];
         r.cost_sum += costs[j];
         r.mode_steps[modes[e]] += 1.0;

@@ -1,7 +1,8 @@
 // Rollouts (paper Algorithm 1, ROLLOUT): S steps of the E environments of a BatchEnv under
 // the current policy. At each t: o_t from the mode σ_t, a_t ~ π_σt(o_t), V on the privileged
-// state, env step; σ_{t+1} from the design's privileged δ (stages I, II) or from the frozen
-// monitors argmax λ_σt(o_t, a_t) (stage III). Episodes run on across batches; the
+// state, env step; σ_{t+1} from the design's privileged δ (stages I, II) or from the
+// monitors argmax λ_σt(o_t, ā_t) (stage III, and stage II's aggregation rounds), ā_t the
+// deterministic action (observation monitors) or nothing (privileged monitors). Episodes run on across batches; the
 // environments auto-reset at the horizon.
 #pragma once
 
@@ -31,6 +32,9 @@ struct Rollout {
   std::vector<float> monitor_priv;  // (S, E, P) s_t as privileged monitors read it (else empty)
   std::vector<float> u;             // (S, E, A) pre-tanh action samples
   std::vector<float> actions;       // (S, E, A) a_t = tanh(u)
+  // (S, E, A) tanh(mean_σt(o_t)): the deterministic action, which observation monitors read
+  // in every stage (the deployed controller acts deterministically); empty otherwise.
+  std::vector<float> monitor_actions;
   std::vector<float> logp;          // (S, E) log π_σt(a_t | o_t) at collection
   std::vector<float> values;        // (S + 1, E) V(s_t); row S = V(s_S)
   std::vector<float> final_values;  // (S, E) V(final s_{t+1}) where truncated
@@ -39,6 +43,7 @@ struct Rollout {
   std::vector<uint8_t> terminated;  // (S, E)
   std::vector<uint8_t> truncated;   // (S, E)
   std::vector<int32_t> next_modes;  // (S, E) σ_{t+1} inside the episode; -1 where it ended
+  std::vector<int32_t> delta_next;  // (S, E) δ(σ_t, s_{t+1}) (= next_modes under δ); -1 ditto
   std::vector<float> advantages;    // (S, E) GAE
   std::vector<float> returns;       // (S, E) value targets
 

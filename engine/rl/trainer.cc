@@ -31,19 +31,17 @@ std::string Where(int stage, int iter) {
   return std::string("stage ") + StageName(stage) + " at iteration " + std::to_string(iter);
 }
 
-// fraction of labelled rows where the monitors pick the δ label.
-double MonitorAccuracy(const MscPolicy& policy, const Rollout& b) {
-  std::vector<int32_t> predicted(b.rows());
-  policy.NextModes(b.obs.data(), b.actions.data(),
-                   b.monitor_priv.empty() ? nullptr : b.monitor_priv.data(), b.modes.data(),
-                   static_cast<int>(b.rows()), predicted.data());
-  int64_t hits = 0, total = 0;
-  for (int64_t i = 0; i < b.rows(); ++i) {
-    if (b.next_modes[i] < 0) continue;
-    ++total;
-    hits += predicted[i] == b.next_modes[i];
-  }
-  return total > 0 ? static_cast<double>(hits) / total : kNaN;
+// stage II: the first quarter of the batches is switched by δ, the rest by the monitors; the
+// dataset keeps the labelled rows of the last kAggregateBatches batches.
+int DeltaBatches(int total) { return (total + 3) / 4; }
+constexpr int64_t kAggregateBatches = 8;
+
+// total-variation distance between two occupancy vectors.
+double Drift(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return kNaN;
+  double d = 0.0;
+  for (size_t m = 0; m < a.size(); ++m) d += std::abs(a[m] - b[m]);
+  return 0.5 * d;
 }
 
 class SeedTrainer {
@@ -131,27 +129,34 @@ class SeedTrainer {
     if (!policy_->AllFinite()) throw Error("NaN in " + Where(stage, iter) + " (parameters)");
   }
 
-  // evaluates the live policy; keeps it when it beats `best_j`.
-  double Evaluate(int stage, int iter, bool monitors, double* best_j,
-                  std::unique_ptr<MscPolicy>* best, io::TrainRow* row) {
+  // evaluates the live policy; keeps it when it beats `best_score` (stage I by J, stage III
+  // by the design objective when the target is known).
+  void Evaluate(int stage, int iter, bool monitors, Score* best_score,
+                std::unique_ptr<MscPolicy>* best, io::TrainRow* row) {
     const std::string where = Where(stage, iter) + " evaluation";
     MscController controller(*policy_, monitors);
     const eval::EpisodeStats stats = eval::RunEpisodes(&eval_env_, &controller, where.c_str());
-    const double j = stats.J_mean();
-    last_j_ = j;
-    row->J_eval = j;
-    if (!*best || j > *best_j) {
-      *best_j = j;
+    const Score score{stats.J_mean(), stats.R_per_step_mean()};
+    last_j_ = score.J;
+    row->J_eval = score.J;
+    row->R_eval = score.R;
+    const std::vector<double> occupancy = stats.occupancy();
+    if (stage == 3) row->occ_drift = Drift(occupancy, delta_occupancy_);
+    const std::optional<double> target = stage == 3 ? ctx_.J_target : std::nullopt;
+    if (!*best || Better(score, *best_score, target)) {
+      *best_score = score;
       *best = std::make_unique<MscPolicy>(*policy_);
+      if (stage == 1) delta_occupancy_ = occupancy;
       if (stage == 3) {
-        result_.best_J = j;
+        result_.best_J = score.J;
+        result_.best_score = score;
         result_.best_stats = stats;
         result_.best_stage = 3;
         result_.best_iter = iter;
+        result_.occ_drift = eval_env_.num_modes() > 1 ? row->occ_drift : 0.0;
       }
-      if (ctx_.on_best) ctx_.on_best(**best, stage, iter, j);
+      if (ctx_.on_best) ctx_.on_best(**best, stage, iter, score);
     }
-    return j;
   }
 
   bool EvalDue(int iter, int total) const { return iter % b_.eval_every == 0 || iter == total; }
@@ -171,12 +176,12 @@ class SeedTrainer {
     const int total = stage == 1 ? b_.stage1_batches : b_.stage3_batches;
     const bool monitors = stage == 3;
     learner_.BeginStage(b_.envs * static_cast<int64_t>(b_.rollout_steps), 1, total);
-    double best_j = -std::numeric_limits<double>::infinity();
+    Score best_score;
     std::unique_ptr<MscPolicy> best;
 
     // iteration 0: the starting weights are a candidate too.
     io::TrainRow row0 = Row(stage, 0);
-    Evaluate(stage, 0, monitors, &best_j, &best, &row0);
+    Evaluate(stage, 0, monitors, &best_score, &best, &row0);
     Log(row0);
     if (ctx_.on_eval) ctx_.on_eval();
 
@@ -199,7 +204,7 @@ class SeedTrainer {
       row.approx_kl = s.approx_kl;
       row.clip_frac = s.clip_frac;
       const bool eval = EvalDue(iter, total);
-      if (eval) Evaluate(stage, iter, monitors, &best_j, &best, &row);
+      if (eval) Evaluate(stage, iter, monitors, &best_score, &best, &row);
       Log(row);
       if (eval && ctx_.on_eval) ctx_.on_eval();
       Tick(stage, iter, total);
@@ -213,16 +218,19 @@ class SeedTrainer {
 
   void StageTwo() {
     const int total = b_.stage2_batches;
+    const int64_t batch_rows = b_.envs * static_cast<int64_t>(b_.distill_steps);
     // privileged monitors read the critic's statistics as they stand after stage I, frozen.
     policy_->FreezeMonitorNorm();
-    learner_.BeginStage(1, b_.envs * static_cast<int64_t>(b_.distill_steps), total);
+    learner_.BeginStage(1, batch_rows, total);
     const std::vector<double> kernel = GaussianKernel(kKernelWidth, kKernelScale);
-    RolloutOptions o;
-    o.monitors = false;
-    o.values = false;
+    MonitorData data;
     std::vector<float> targets;
     std::vector<uint8_t> ends;
     for (int iter = 1; iter <= total; ++iter) {
+      // switched by δ first, then by the monitors learned so far (labels stay δ's).
+      RolloutOptions o;
+      o.monitors = iter > DeltaBatches(total);
+      o.values = false;
       collector_.Collect(*policy_, b_.distill_steps, o, Where(2, iter), &batch_);
 
       // targets: the δ next modes, smoothed along each env's time axis.
@@ -234,21 +242,27 @@ class SeedTrainer {
       in.steps = batch_.steps;
       in.envs = batch_.envs;
       in.num_modes = eval_env_.num_modes();
-      in.labels = batch_.next_modes.data();
+      in.labels = batch_.delta_next.data();
       in.episode_end = ends.data();
       targets.assign(batch_.rows() * eval_env_.num_modes(), 0.0f);
       SmoothModeLabels(in, kernel, targets.data());
 
-      // accuracy on the fresh batch before learning from it.
-      const double acc = MonitorAccuracy(*policy_, batch_);
-      const UpdateStats s = learner_.UpdateMonitors(batch_, targets, &update_rng_);
+      // switching quality on the fresh batch before learning from it.
+      const SwitchQuality q = MeasureSwitching(*policy_, batch_);
+      data.Append(*policy_, batch_, targets);
+      data.KeepLast(kAggregateBatches * batch_rows);
+      const std::vector<int32_t> sample = DrawMonitorRows(data, batch_rows, &update_rng_);
+      const UpdateStats s = learner_.UpdateMonitors(data, sample, &update_rng_);
       CheckFinite(s, 2, iter);
-      result_.monitor_acc = acc;
+      result_.monitor_acc = q.accuracy;
+      result_.switching = q;
 
       io::TrainRow row = Row(2, iter);
       FillBatch(batch_, &row);
       row.monitor_loss = s.monitor_loss;
-      row.monitor_acc = acc;
+      row.monitor_acc = q.accuracy;
+      row.monitor_recall = q.min_recall();
+      row.monitor_precision = q.min_precision();
       Log(row);
       Tick(2, iter, total);
     }
@@ -266,6 +280,7 @@ class SeedTrainer {
   Rng update_rng_;
   Rollout batch_;
   SeedResult result_;
+  std::vector<double> delta_occupancy_;  // of the best stage-I evaluation (under δ)
   double last_j_ = kNaN;
 };
 

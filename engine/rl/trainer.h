@@ -1,10 +1,14 @@
 // One MSC-PPO run (one seed) of a design, the paper's Algorithm 1:
 //   stage I    N_I batches of PPO under the privileged transitions δ; periodic deterministic
 //              evaluation on held-out episodes; the best-return weights are loaded at the end
-//   stage II   N_II batches of S_d steps under δ with the actors frozen; the monitors learn
-//              (o_t, a_t) -> label-smoothed σ_{t+1} (skipped for a single-mode design)
-//   stage III  N_III batches of PPO with σ_{t+1} = argmax λ_σt(o_t, a_t), monitors frozen;
-//              evaluated under the monitors from iteration 0 on; the best weights are the
+//   stage II   N_II batches of S_d steps with the actors frozen; the monitors learn the
+//              label-smoothed δ next mode σ_{t+1} (skipped for a single-mode design). The first
+//              quarter of the batches is switched by δ, the rest by the monitors themselves
+//              (labelled by δ on the states they visit), aggregated into one dataset
+//              (monitor_data.h)
+//   stage III  N_III batches of PPO with σ_{t+1} = argmax λ_σt, monitors frozen; evaluated
+//              under the monitors from iteration 0 on; the best checkpoint (selection.h: by
+//              the design objective when the run's target is known, else by J) is the
 //              run's result
 #pragma once
 
@@ -12,6 +16,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,8 +25,10 @@
 #include "engine/eval/episodes.h"
 #include "engine/io/artifacts.h"
 #include "engine/rl/budget.h"
+#include "engine/rl/monitor_data.h"
 #include "engine/rl/policy.h"
 #include "engine/rl/progress.h"
+#include "engine/rl/selection.h"
 #include "engine/sim/task_env.h"
 
 namespace lemca::rl {
@@ -34,13 +41,14 @@ struct TrainContext {
   std::string cost_structure;  // resolved name
   bool oracle = false;         // full-state observations
   MonitorInput monitor_input = MonitorInput::kObservation;  // what the monitors read
+  std::optional<double> J_target;  // the run's target: stage III selects by the objective
   int seed_index = 0, num_seeds = 1;
   Progress* progress = nullptr;
   int64_t* done_batches = nullptr;  // across seeds, for the ETA
   std::chrono::steady_clock::time_point start;
   std::vector<io::TrainRow>* log = nullptr;  // rows are appended
-  // called on each new best evaluation: (weights, stage 1 or 3, iteration, eval J).
-  std::function<void(const MscPolicy&, int, int, double)> on_best;
+  // called on each new best evaluation: (weights, stage 1 or 3, iteration, its score).
+  std::function<void(const MscPolicy&, int, int, const Score&)> on_best;
   // called after each evaluation (e.g. to publish train.h5).
   std::function<void()> on_eval;
 };
@@ -49,10 +57,13 @@ struct SeedResult {
   uint64_t seed = 0;
   std::unique_ptr<MscPolicy> best;  // the deployable controller (stage III best)
   double best_J = 0.0;              // its evaluation return
+  Score best_score;                 // its J and R
   eval::EpisodeStats best_stats;
   int best_stage = 3;
   int best_iter = 0;
   double monitor_acc = 0.0;  // last stage-II batch, before its update (-1: no monitors)
+  SwitchQuality switching;   // ditto, per transition
+  double occ_drift = 0.0;    // of the kept checkpoint (train.h5 occ_drift); 0 for one mode
   int64_t env_steps = 0;
 };
 

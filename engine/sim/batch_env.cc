@@ -89,6 +89,7 @@ BatchEnv::BatchEnv(const TaskEnv& task, const TaskInfo& info, const Design& desi
   rewards_.assign(e, 0.0f);
   costs_.assign(e, 0.0f);
   modes_.assign(e, 0);
+  delta_modes_.assign(e, -1);
   episode_step_.assign(e, 0);
   terminated_.assign(e, 0);
   truncated_.assign(e, 0);
@@ -113,6 +114,7 @@ void BatchEnv::Reset() {
       truncated_[i] = 0;
       final_return_[i] = 0.0;
       final_cost_[i] = 0.0;
+      delta_modes_[i] = -1;
       ResetEnv(i, machine);
       std::copy_n(&priv_[size_t(i) * priv_dim_], priv_dim_, &final_priv_[size_t(i) * priv_dim_]);
     }
@@ -178,6 +180,7 @@ void BatchEnv::StepChunk(int chunk, const float* actions, const int32_t* next_mo
       if (num_metrics_ > 0) task_.EpisodeMetrics(*env, &final_metrics_[size_t(i) * num_metrics_]);
       final_return_[i] = episode_return_[i];
       final_cost_[i] = episode_cost_[i];
+      delta_modes_[i] = -1;
       ResetEnv(i, machine);
       continue;
     }
@@ -192,8 +195,11 @@ void BatchEnv::StepChunk(int chunk, const float* actions, const int32_t* next_mo
     } else {
       task_.Variables(*env, vars);
     }
-    int next = mode;
-    if (!full_state_) next = next_modes != nullptr ? next_modes[i] : machine->Next(mode, vars);
+    // δ is evaluated even when the caller picks the next mode, so learned switching can be
+    // labelled by the rule it imitates.
+    const int delta = full_state_ ? mode : machine->Next(mode, vars);
+    delta_modes_[i] = delta;
+    const int next = next_modes != nullptr && !full_state_ ? next_modes[i] : delta;
     if (next < 0 || next >= num_modes()) {
       throw Error("BatchEnv::Step: transition from mode " + std::to_string(mode) + " returned " +
                   std::to_string(next));

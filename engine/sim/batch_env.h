@@ -80,6 +80,9 @@ class BatchEnv {
   // buffers after the last Reset/Step (state after any auto-reset unless noted).
   std::span<const float> obs() const { return obs_; }                  // (E, W)
   std::span<const int32_t> modes() const { return modes_; }            // (E) σ_{t+1}
+  // (E) δ(σ_t, s_{t+1}): the design's rule, also when next_modes chose σ_{t+1}; -1 where the
+  // episode ended (and after Reset).
+  std::span<const int32_t> delta_modes() const { return delta_modes_; }
   std::span<const float> priv() const { return priv_; }                // (E, P)
   std::span<const float> final_priv() const { return final_priv_; }    // (E, P) s_{t+1} pre-reset
   std::span<const float> rewards() const { return rewards_; }          // (E) r_t
@@ -122,7 +125,7 @@ class BatchEnv {
 
   std::vector<float> action_scratch_;  // (num_chunks, A) clamped actions
   std::vector<float> obs_, priv_, final_priv_, rewards_, costs_;
-  std::vector<int32_t> modes_, episode_step_;
+  std::vector<int32_t> modes_, delta_modes_, episode_step_;
   std::vector<uint8_t> terminated_, truncated_;
   std::vector<double> vars_, episode_return_, episode_cost_, final_return_, final_cost_;
   std::vector<double> final_metrics_;

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,6 +40,9 @@ struct SynthesisOptions {
   // what learned monitors read: "" (or "task") = TaskEnv::monitor_input(), "observation",
   // "privileged" (msc-ppo).
   std::string monitor_input;
+  // the run's performance target, when known: msc-ppo keeps the checkpoint that is feasible
+  // (J >= J_target) and cheapest, instead of the one with the highest J.
+  std::optional<double> J_target;
 };
 
 struct SynthesisResult {

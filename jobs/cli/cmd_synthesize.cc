@@ -86,6 +86,9 @@ const Registrar kSynthesize(
                       "what learned monitors read: task (its declaration), observation, "
                       "privileged")
           ->check(CLI::IsMember({"task", "observation", "privileged"}));
+      sub->add_option("--target", a->options.J_target,
+                      "J_target: keep the checkpoint that reaches it at the lowest cost (default: "
+                      "the highest J)");
       AddTrainingOptions(sub, &a->options);
       return [a]() {
         // retraining: the evaluation of the checkpoint being replaced goes first.

@@ -35,6 +35,10 @@ class Synthesize : public Stage {
                 {"seed", std::to_string(rc.seed)},
                 {"monitor_input", rc.monitor_input},
                 {"cost_structure", rc.cost_structure}};
+    // msc-ppo keeps the checkpoint that is best for the run's objective.
+    if (GetTask(rc.task).synthesizer == kMscPpo) {
+      s.config.push_back({"select_target", FormatNumber(rc.target)});
+    }
     return s;
   }
 
@@ -49,6 +53,7 @@ class Synthesize : public Stage {
     options.seed = c.config->seed;
     options.monitor_input = c.config->monitor_input;
     options.cost_structure = c.config->cost_structure;
+    if (GetTask(c.config->task).synthesizer == kMscPpo) options.J_target = c.config->target;
     options.quiet = c.quiet;
     // a property of the design (invalid, diverged) is a verdict; a fault of the environment
     // (disk full, I/O error) is not: it stops the job unrecorded, so the next run retries.

@@ -39,7 +39,9 @@ TEST_CASE("smoke generation 0 and a two-mode smoke design give the recorded J an
     CHECK(m.R_per_step_mean == want.R_per_step);
   }
 
-  // detector-inside: stage II distils the monitors, evaluation switches with them.
+  // detector-inside: stage II distils privileged monitors (the task's declaration) on data
+  // aggregated under their own switching, evaluation switches with them. (Before the
+  // aggregation and the smoke budget's 8 stage-II batches: J 50.5 with privileged monitors.)
   SynthesisOptions so;
   so.budget = "smoke";
   so.quiet = true;
@@ -48,10 +50,10 @@ TEST_CASE("smoke generation 0 and a two-mode smoke design give the recorded J an
   eval::EvaluationOptions eo;
   eo.episodes = 200;
   const eval::EvaluationResult e = EvaluateDesign(dir, eo);
-  CHECK(e.J_mean == 394.6);
-  CHECK(e.J_std == 11.562871615649806);
-  CHECK(e.R_per_step == 0.03610771914601325);
-  CHECK(e.mode_occupancy == std::vector<double>{0.21472, 0.78528});
+  CHECK(e.J_mean == 401.61);
+  CHECK(e.J_std == 14.922395920226746);
+  CHECK(e.R_per_step == 0.0392613057450019);
+  CHECK(e.mode_occupancy == std::vector<double>{0.29821, 0.70179});
   fs::remove_all(run.parent_path());
 }
 

@@ -121,7 +121,7 @@ TEST_CASE("smoke synthesis writes design, checkpoint and train log", "[rl][synth
     if (r.stage != 2 && r.iter > 0) CHECK(std::isfinite(r.value_loss));
   }
   CHECK(rows[1] == 31);  // iteration 0 + 30 batches
-  CHECK(rows[2] == 4);
+  CHECK(rows[2] == 8);
   CHECK(rows[3] == 5);
 }
 

@@ -2,7 +2,7 @@
 # large enough that a GPS design learns to reach the disk (potential shaping k = 1).
 rollout: {envs: 256, steps: 32, distill_steps: 32, minibatch: 2048}
 epochs: {critic: 2, actor: 2, monitor: 1}
-batches: {stage1: 30, stage2: 4, stage3: 4}
+batches: {stage1: 30, stage2: 8, stage3: 4}
 networks:
   actor: {depth: 2, width: 32}
   critic: {depth: 2, width: 64}

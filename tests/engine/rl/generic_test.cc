@@ -2,6 +2,7 @@
 // synthesizer seam only: train a two-mode design, load it back as a Controller, evaluate it
 // with engine/eval; shaping needs the task's potential. Nothing here names a registered task.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 
 #include "engine/core/atomic_file.h"
@@ -106,6 +107,41 @@ TEST_CASE("msc-ppo synthesizes, loads and evaluates a design of any task", "[rl]
   CHECK(m.task == "fake-line");
   CHECK(m.task_metrics.at("inside_rate") == e.task_metrics[0].second);
   CHECK(m.J_mean == e.J_mean);
+
+  // train.h5 records the switching quality of stage II and the occupancy drift of stage III.
+  const io::TrainLog log = io::ReadTrainLog(out / "train.h5");
+  int stage2 = 0, drift = 0;
+  for (const io::TrainRow& row : log.rows) {
+    if (row.stage == 2) {
+      ++stage2;
+      CHECK(row.monitor_acc >= 0.0);
+      CHECK(row.monitor_acc <= 1.0);
+      CHECK((std::isnan(row.monitor_recall) || (row.monitor_recall >= 0 && row.monitor_recall <= 1)));
+    }
+    if (row.stage == 3 && !std::isnan(row.J_eval)) {
+      ++drift;
+      CHECK(row.occ_drift >= 0.0);
+      CHECK(row.occ_drift <= 1.0);
+      CHECK(row.R_eval >= 0.0);
+    }
+  }
+  CHECK(stage2 == 2);
+  CHECK(drift >= 2);
+  CHECK_THAT(log.config_yaml, Catch::Contains("select: return"));
+}
+
+TEST_CASE("with the run's target the synthesis records selection by the objective",
+          "[rl][generic][selection]") {
+  const test::FakeInfo info;
+  const test::FakeEnv env({.potential = true});
+  const fs::path dir = TaskFolder("objective", "1.0");
+  const TaskHandle task{&info, &env, dir};
+  const rl::MscSynthesizer msc;
+  SynthesisOptions o = Tiny();
+  o.J_target = 5.0;
+  msc.Synthesize(task, TwoMode(info), o, dir / "run");
+  const io::TrainLog log = io::ReadTrainLog(dir / "run" / "train.h5");
+  CHECK_THAT(log.config_yaml, Catch::Contains("select: objective (J_target 5)"));
 }
 
 TEST_CASE("shaping needs the task's potential, a missing checkpoint is named", "[rl][generic]") {

@@ -38,10 +38,12 @@ lemca::rl::Rollout Batch(const lemca::rl::MscPolicy& policy, int mode) {
   r.u.resize(n * r.act_dim);
   r.actions.resize(n * r.act_dim);
   r.logp.resize(n);
+  r.monitor_actions.resize(policy.has_monitors() ? n * r.act_dim : 0);
   std::vector<lemca::Rng> rngs;
   for (size_t i = 0; i < n; ++i) rngs.emplace_back(7, i);
   policy.Act(r.obs.data(), r.modes.data(), static_cast<int>(n), rngs.data(), r.u.data(),
-             r.actions.data(), r.logp.data());
+             r.actions.data(), r.logp.data(),
+             r.monitor_actions.empty() ? nullptr : r.monitor_actions.data());
   r.advantages.resize(n);
   r.returns.resize(n);
   for (size_t i = 0; i < n; ++i) {
@@ -49,6 +51,7 @@ lemca::rl::Rollout Batch(const lemca::rl::MscPolicy& policy, int mode) {
     r.returns[i] = static_cast<float>(10.0 * rng.Uniform());
   }
   r.next_modes.assign(n, mode);
+  r.delta_next.assign(n, mode);
   return r;
 }
 
@@ -90,16 +93,20 @@ TEST_CASE("monitors learn their own mode's rows toward the smoothed targets", "[
   auto batch = Batch(policy, 1);
   std::vector<float> targets(batch.rows() * 2, 0.0f);
   for (int64_t i = 0; i < batch.rows(); ++i) targets[i * 2 + 0] = 1.0f;  // always switch to 0
+  lemca::rl::MonitorData data;
+  data.Append(policy, batch, targets);
+  std::vector<int32_t> all(batch.rows());
+  for (int32_t i = 0; i < static_cast<int32_t>(all.size()); ++i) all[i] = i;
   auto picks_zero = [&] {
     std::vector<int32_t> next(batch.rows());
-    policy.NextModes(batch.obs.data(), batch.actions.data(), nullptr, batch.modes.data(),
+    policy.NextModes(batch.obs.data(), batch.monitor_actions.data(), nullptr, batch.modes.data(),
                      static_cast<int>(batch.rows()), next.data());
     return std::count(next.begin(), next.end(), 0) / static_cast<double>(next.size());
   };
   const double untrained = picks_zero();
   double first = 0.0, last = 0.0;
   for (int k = 0; k < 20; ++k) {
-    const auto s = learner.UpdateMonitors(batch, targets, &rng);
+    const auto s = learner.UpdateMonitors(data, all, &rng);
     REQUIRE(s.finite);
     if (k == 0) first = s.monitor_loss;
     last = s.monitor_loss;

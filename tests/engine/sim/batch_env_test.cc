@@ -12,6 +12,7 @@
 #include "engine/core/check.h"
 #include "engine/core/hash.h"
 #include "engine/design/design_yaml.h"
+#include "engine/design/mode_machine.h"
 #include "engine/design/validate.h"
 #include "tasks/point-to-disk/point_to_disk_sensors.h"
 #include "tasks/task_registry.h"
@@ -396,6 +397,33 @@ TEST_CASE("sensor errors name the design file and position") {
   design.modes[1].sensors[0].numbers.erase("sectors");
   CHECK_THROWS_WITH(BatchEnv(*p2d.task, p2d.info, design, Config(1)),
                     Catch::StartsWith("bad.yaml:") && Catch::Contains("'sectors'"));
+}
+
+TEST_CASE("delta_modes reports the design's rule also when the caller picks the next mode") {
+  P2d p2d;
+  const Design design = p2d.Load(kMixed);
+  BatchEnv env(*p2d.task, p2d.info, design, Config(10, 3));
+  const ModeMachine machine(design, p2d.info);
+  env.Reset();
+  CHECK(std::all_of(env.delta_modes().begin(), env.delta_modes().end(),
+                    [](int32_t m) { return m == -1; }));
+  std::vector<float> actions(20, -0.4f);
+  std::vector<int32_t> next(10), before(10);
+  int disagreements = 0;
+  for (int t = 0; t < 30; ++t) {
+    for (int i = 0; i < 10; ++i) next[i] = (i + t) % 3;
+    std::copy(env.modes().begin(), env.modes().end(), before.begin());
+    env.Step(actions.data(), next.data());
+    for (int i = 0; i < 10; ++i) {
+      const double* vars = &env.vars()[static_cast<size_t>(i) * env.num_vars()];
+      REQUIRE(env.delta_modes()[i] == machine.Next(before[i], vars));
+      disagreements += env.delta_modes()[i] != env.modes()[i];
+    }
+  }
+  CHECK(disagreements > 0);  // the forced modes are not δ's
+  // under δ the two agree.
+  env.Step(actions.data());
+  CHECK(std::equal(env.modes().begin(), env.modes().end(), env.delta_modes().begin()));
 }
 
 }  // namespace

@@ -18,10 +18,11 @@ constexpr size_t kMaxBudgetBytes = 64 * 1024;
 class Section {
  public:
   Section(const std::string& file, const YAML::Node& node, const std::string& what,
-          const std::vector<std::string>& keys)
+          const std::vector<std::string>& keys, const std::vector<std::string>& optional = {})
       : file_(file), node_(node), what_(what) {
-    CheckKeys(node_, file_, keys, {}, what_);
+    CheckKeys(node_, file_, keys, optional, what_);
   }
+  bool Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
   Section Child(const std::string& key, const std::vector<std::string>& keys) const {
     return Section(file_, node_[key], Name(key), keys);
   }
@@ -56,7 +57,8 @@ Budget ParseBudget(std::string_view text, const std::string& path, const std::st
   if (!root.IsDefined() || root.IsNull()) throw Error(path + ": empty budget file");
   const Section top(path, root, "",
                     {"rollout", "epochs", "batches", "networks", "ppo", "optimizer", "schedule",
-                     "evaluation", "seeds", "shaping_k"});
+                     "evaluation", "seeds", "shaping_k"},
+                    {"plateau"});
   Budget b;
   b.name = name;
   b.path = path;
@@ -110,6 +112,19 @@ Budget ParseBudget(std::string_view text, const std::string& path, const std::st
   const Section eval = top.Child("evaluation", {"every", "episodes"});
   b.eval_every = eval.Int("every", 1, 1000000);
   b.eval_episodes = eval.Int("episodes", 1, 1 << 20);
+
+  // optional: stage I runs on past its batches while it still improves.
+  if (top.Has("plateau")) {
+    const Section plateau = top.Child("plateau", {"segment", "min_gain", "max_stage1"});
+    b.plateau_segment = plateau.Int("segment", 1, 1000000);
+    b.plateau_min_gain = plateau.Real("min_gain", 0.0, 1e12);
+    b.plateau_max_stage1 = plateau.Int("max_stage1", 1, 1000000);
+    if (b.plateau_max_stage1 < b.stage1_batches) {
+      plateau.Fail("max_stage1", std::to_string(b.plateau_max_stage1) +
+                                     " is below batches.stage1 (" +
+                                     std::to_string(b.stage1_batches) + ")");
+    }
+  }
 
   b.seeds = top.Int("seeds", 1, 100);
   b.shaping_k = top.Real("shaping_k", 0.0, 1000.0);
@@ -166,6 +181,11 @@ std::string Budget::ToYaml() const {
     << "schedule: {actor_warmup: " << actor_warmup << ", actor_cooldown: " << actor_cooldown
     << ", critic_warmup: " << critic_warmup << ", monitor_warmup: " << monitor_warmup << "}\n"
     << "evaluation: {every: " << eval_every << ", episodes: " << eval_episodes << "}\n"
+    << (plateau_max_stage1 > 0
+            ? "plateau: {segment: " + std::to_string(plateau_segment) +
+                  ", min_gain: " + FormatNumber(plateau_min_gain) +
+                  ", max_stage1: " + std::to_string(plateau_max_stage1) + "}\n"
+            : std::string())
     << "seeds: " << seeds << "\n"
     << "shaping_k: " << FormatNumber(shaping_k) << "\n";
   return y.str();

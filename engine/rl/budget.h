@@ -65,6 +65,14 @@ struct Budget {
   int eval_every = 0;
   int eval_episodes = 0;
 
+  // optional `plateau: {segment, min_gain, max_stage1}`: after batches.stage1, stage I goes on
+  // in segments of `segment` batches (each with its own warm-up and cool-off) while the best
+  // evaluation return of the last segment beats the best before it by >= min_gain, up to
+  // max_stage1 batches in all. 0 = a fixed stage I.
+  int plateau_segment = 0;
+  double plateau_min_gain = 0.0;
+  int plateau_max_stage1 = 0;
+
   int seeds = 1;  // K independent runs; the best checkpoint across them is returned
   double shaping_k =
       0.0;  // training-only shaping F = gamma*Phi(s') - Phi(s), Phi = k*task Potential

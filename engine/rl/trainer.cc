@@ -1,5 +1,6 @@
 #include "engine/rl/trainer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -172,16 +173,32 @@ class SeedTrainer {
   }
 
   // stages I and III share the loop; stage I updates the observation statistics too.
+  // stage I with a plateau rule: true when the best evaluation of the last `segment`
+  // batches beats the best before them by min_gain and the cap leaves room.
+  bool StillImproving(const std::vector<std::pair<int, double>>& evals, int iter) const {
+    if (b_.plateau_max_stage1 <= iter) return false;
+    double before = -std::numeric_limits<double>::infinity(), recent = before;
+    for (const auto& [at, j] : evals) {
+      double& slot = at > iter - b_.plateau_segment ? recent : before;
+      slot = std::max(slot, j);
+    }
+    return recent - before >= b_.plateau_min_gain;
+  }
+
   void PpoStage(int stage) {
-    const int total = stage == 1 ? b_.stage1_batches : b_.stage3_batches;
+    // stage I may grow by plateau segments, each with its own schedule.
+    int total = stage == 1 ? b_.stage1_batches : b_.stage3_batches;
     const bool monitors = stage == 3;
-    learner_.BeginStage(b_.envs * static_cast<int64_t>(b_.rollout_steps), 1, total);
+    const int64_t rows = b_.envs * static_cast<int64_t>(b_.rollout_steps);
+    learner_.BeginStage(rows, 1, total);
     Score best_score;
     std::unique_ptr<MscPolicy> best;
+    std::vector<std::pair<int, double>> evals;  // (iteration, J) of this stage
 
     // iteration 0: the starting weights are a candidate too.
     io::TrainRow row0 = Row(stage, 0);
     Evaluate(stage, 0, monitors, &best_score, &best, &row0);
+    evals.emplace_back(0, row0.J_eval);
     Log(row0);
     if (ctx_.on_eval) ctx_.on_eval();
 
@@ -204,10 +221,18 @@ class SeedTrainer {
       row.approx_kl = s.approx_kl;
       row.clip_frac = s.clip_frac;
       const bool eval = EvalDue(iter, total);
-      if (eval) Evaluate(stage, iter, monitors, &best_score, &best, &row);
+      if (eval) {
+        Evaluate(stage, iter, monitors, &best_score, &best, &row);
+        evals.emplace_back(iter, row.J_eval);
+      }
       Log(row);
       if (eval && ctx_.on_eval) ctx_.on_eval();
       Tick(stage, iter, total);
+      if (stage == 1 && iter == total && StillImproving(evals, iter)) {
+        const int more = std::min(b_.plateau_segment, b_.plateau_max_stage1 - total);
+        learner_.BeginStage(rows, 1, more);
+        total += more;
+      }
     }
     // carry the best weights forward.
     policy_->CopyWeightsFrom(*best);

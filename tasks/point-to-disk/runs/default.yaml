@@ -9,7 +9,7 @@ designer: auto              # auto | offline | llm
 variant: ga+log             # ga+log | ga | refine-best+log | refine-latest+log | single-chat
 budget: cpu                 # tasks/point-to-disk/budgets/cpu.yaml
 synthesis: {seeds: 0}       # MSC-PPO seeds per design; 0 = the budget's
-# (synthesis.monitor_input: task | observation | privileged, default task = observation here)
+# (synthesis.monitor_input: task | observation | privileged; task = privileged here, the paper)
 generations: 3              # --gen when it is not given
 seed: 1                     # selection, proposals and training derive their streams from it
 ga: {population: 20, offspring: 3, tournament: 5, inspirations: 3, explore: 0.2,

@@ -82,7 +82,7 @@ TEST_CASE("every shipped budget loads and round-trips through its yaml", "[rl][b
 TEST_CASE("budget loading is strict and names file:line:col", "[rl][budget]") {
   CHECK(ErrorOf(SmokeWith("seeds: 1", "seedz: 1")) ==
         "b.yaml:14:1: unknown key 'seedz' (did you mean 'seeds'?); known: rollout, epochs, "
-        "batches, networks, ppo, optimizer, schedule, evaluation, seeds, shaping_k");
+        "batches, networks, ppo, optimizer, schedule, evaluation, seeds, shaping_k, plateau");
   CHECK(ErrorOf(SmokeWith("gamma: 0.99", "gamma: 1.5")) ==
         "b.yaml:10:14: ppo.gamma: 1.5 is outside [0, 1]");
   CHECK(ErrorOf(SmokeWith("envs: 256", "envs: 6.5")) ==
@@ -98,4 +98,21 @@ TEST_CASE("budget loading is strict and names file:line:col", "[rl][budget]") {
   CHECK_THROWS_WITH(
       LoadBudget(lemca::TaskDir("point-to-disk"), "gpu"),
       Catch::Contains("unknown budget 'gpu'") && Catch::Contains("cpu, paper, smoke"));
+}
+
+TEST_CASE("an optional plateau rule loads, round-trips and is checked", "[rl][budget]") {
+  const std::string text =
+      SmokeWith("seeds: ", "plateau: {segment: 10, min_gain: 2.5, max_stage1: 60}\nseeds: ");
+  const Budget b = ParseBudget(text, "b.yaml", "b");
+  CHECK(b.plateau_segment == 10);
+  CHECK(b.plateau_min_gain == 2.5);
+  CHECK(b.plateau_max_stage1 == 60);
+  CHECK(ParseBudget(b.ToYaml(), "again.yaml", "b").ToYaml() == b.ToYaml());
+  // without it stage I is fixed.
+  CHECK(LoadBudget(lemca::TaskDir("point-to-disk"), "smoke").plateau_max_stage1 == 0);
+  CHECK_THAT(ErrorOf(SmokeWith("seeds: ", "plateau: {segment: 10, min_gain: 1, max_stage1: 5}\n"
+                                          "seeds: ")),
+             Catch::Contains("plateau.max_stage1: 5 is below batches.stage1 (30)"));
+  CHECK_THAT(ErrorOf(SmokeWith("seeds: ", "plateau: {segment: 10, min_gain: 1}\nseeds: ")),
+             Catch::Contains("max_stage1"));
 }

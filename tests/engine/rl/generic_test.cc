@@ -2,6 +2,7 @@
 // synthesizer seam only: train a two-mode design, load it back as a Controller, evaluate it
 // with engine/eval; shaping needs the task's potential. Nothing here names a registered task.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -128,6 +129,45 @@ TEST_CASE("msc-ppo synthesizes, loads and evaluates a design of any task", "[rl]
   CHECK(stage2 == 2);
   CHECK(drift >= 2);
   CHECK_THAT(log.config_yaml, Catch::Contains("select: return"));
+}
+
+TEST_CASE("stage I grows by plateau segments only while its evaluation return improves",
+          "[rl][generic][plateau]") {
+  const test::FakeInfo info;
+  const test::FakeEnv env({.potential = true});
+  const fs::path dir = TaskFolder("plateau", "1.0");
+  // stage I: 6 batches, then segments of 3 while the best J of the last 3 gains >= 0.5.
+  std::string text = kBudget;
+  text.replace(text.find("SHAPING"), 7, "1.0");
+  text.replace(text.find("seeds: 1"), 8,
+               "plateau: {segment: 3, min_gain: 0.5, max_stage1: 30}\nseeds: 1");
+  WriteFileAtomic(dir / "budgets" / "tiny.yaml", text);
+  const TaskHandle task{&info, &env, dir};
+  const rl::MscSynthesizer msc;
+  msc.Synthesize(task, TwoMode(info), Tiny(), dir / "run");
+  const io::TrainLog log = io::ReadTrainLog(dir / "run" / "train.h5");
+  std::vector<std::pair<int64_t, double>> evals;
+  int64_t last = 0;
+  for (const io::TrainRow& row : log.rows) {
+    if (row.stage != 1) continue;
+    last = row.iter;
+    if (!std::isnan(row.J_eval)) evals.emplace_back(row.iter, row.J_eval);
+  }
+  REQUIRE(last >= 6);
+  REQUIRE(last <= 30);
+  CHECK((last - 6) % 3 == 0);
+  // the rule, recomputed from the log at every segment end it passed and the one it stopped at.
+  auto gain = [&](int64_t at) {
+    double before = -1e300, recent = -1e300;
+    for (const auto& [it, j] : evals) {
+      if (it > at) break;
+      double& slot = it > at - 3 ? recent : before;
+      slot = std::max(slot, j);
+    }
+    return recent - before;
+  };
+  for (int64_t end = 6; end < last; end += 3) CHECK(gain(end) >= 0.5);
+  if (last < 30) CHECK(gain(last) < 0.5);
 }
 
 TEST_CASE("with the run's target the synthesis records selection by the objective",

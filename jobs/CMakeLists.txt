@@ -7,10 +7,11 @@ foreach(lib lemca_core lemca_design lemca_nn lemca_io lemca_llm lemca_sim lemca_
   endif()
 endforeach()
 
-# the run (config, tree, driver) at the top; scheduler/, search/, stages/, report/ below.
+# the run (config, tree, driver) at the top; scheduler/, search/, stages/, report/, bo/ below.
 file(GLOB LEMCA_JOBS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/scheduler/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/search/*.cc
-     ${CMAKE_CURRENT_SOURCE_DIR}/stages/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cc)
+     ${CMAKE_CURRENT_SOURCE_DIR}/stages/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/bo/*.cc)
 if(LEMCA_JOBS_SOURCES)
   add_library(lemca_jobs STATIC ${LEMCA_JOBS_SOURCES})
   target_link_libraries(lemca_jobs PUBLIC ${LEMCA_LIBS} nlohmann_json::nlohmann_json TBB::tbb)

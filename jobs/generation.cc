@@ -160,6 +160,10 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
   fs.MakeDirs(tree.run());
   const FileLock lock(tree.run() / ".lemca" / "driver.lock", "run " + tree.run().string(),
                       /*wait_s=*/1.0);
+  if (fs.IsFile(tree.run() / "bo.yaml")) {
+    throw Error(tree.run().string() + ": a BO-MSC run (bo.yaml); continue it with `lemca bo --out " +
+                tree.run().string() + " ...`");
+  }
   RunConfig config = ResolveRunConfig(&fs, tree, options.config_file);
   if (!options.executor.empty()) config.executor.kind = options.executor;
   LEMCA_CHECK(config.executor.kind == "local" || config.executor.kind == "slurm",

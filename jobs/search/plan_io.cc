@@ -42,7 +42,7 @@ std::string SavePlan(const GenerationPlan& plan) {
     y += "  - id: " + Quote(e.id) + "\n";
     y += "    objective: " + e.objective + "\n";
     if (!e.seed.empty()) y += "    seed: " + Quote(e.seed) + "\n";
-    if (e.objective != "seed") {
+    if (e.objective != "seed" && e.objective != "bo") {
       y += "    parent: " + CandidateText(e.parent) + "\n";
       y += "    inspirations:";
       if (e.inspirations.empty()) y += " []";
@@ -72,7 +72,9 @@ GenerationPlan ParsePlan(std::string_view text, const std::string& path) {
       RequireSequence(d["inspirations"], path, "inspirations");
       for (const auto& c : d["inspirations"]) e.inspirations.push_back(ReadCandidate(c, path));
     }
-    if (e.objective == "seed" ? e.seed.empty() : !d["parent"]) {
+    if (e.objective == "bo") {
+      // a BO-MSC candidate: made from the round's bo_state.yaml (jobs/bo/bo_run.h).
+    } else if (e.objective == "seed" ? e.seed.empty() : !d["parent"]) {
       FailAt(
           path, d,
           "designs: entry '" + e.id + "' needs " + (e.objective == "seed" ? "a seed" : "a parent"));

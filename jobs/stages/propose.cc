@@ -1,5 +1,6 @@
 // propose: gen 0 copies a seed design; gen g >= 1 asks the designer for an offspring of the
-// planned parent and inspirations (design.yaml + proposal/).
+// planned parent and inspirations (design.yaml + proposal/); a BO-MSC candidate (objective
+// bo) is its template with the values of the round's bo_state.yaml.
 #include <initializer_list>
 
 #include "engine/core/check.h"
@@ -7,6 +8,7 @@
 #include "engine/core/rng.h"
 #include "engine/core/yaml_io.h"
 #include "engine/design/validate.h"
+#include "jobs/bo/bo_run.h"
 #include "jobs/stages/stages.h"
 #include "tasks/task_registry.h"
 
@@ -93,6 +95,10 @@ class Propose : public Stage {
       s.inputs = {fs::path(TaskDir(c.config->task)) / e.seed};
       return s;
     }
+    if (e.objective == "bo") {
+      bo::ProposeCandidate(c, &s.inputs);
+      return s;
+    }
     s.inputs = {c.tree.plan(c.generation)};
     std::vector<Candidate> shown = {e.parent};
     shown.insert(shown.end(), e.inspirations.begin(), e.inspirations.end());
@@ -143,6 +149,7 @@ class Propose : public Stage {
       c.fs->Write(dir / "design.yaml", c.fs->Read(fs::path(TaskDir(c.config->task)) / e.seed));
       return {};
     }
+    if (e.objective == "bo") return bo::WriteCandidate(c);
     LEMCA_CHECK(c.designer != nullptr, "stage propose needs a designer");
     const GenerationPlan plan = LoadPlan(*c.fs, c.tree, c.generation);
     uint64_t k = 0;

@@ -1,10 +1,12 @@
 // select: gen 0 lists the seed designs; gen g >= 1 plans the offspring from the previous
-// population (feasible-first tournaments, or the variant's parent rule).
+// population (feasible-first tournaments, or the variant's parent rule). In a BO-MSC run
+// (jobs/bo/bo_run.h) the optimiser plans each round instead.
 #include <algorithm>
 #include <cctype>
 
 #include "engine/core/check.h"
 #include "engine/core/yaml_io.h"
+#include "jobs/bo/bo_run.h"
 #include "jobs/stages/stages.h"
 #include "tasks/task_registry.h"
 
@@ -27,6 +29,7 @@ class Select : public Stage {
   bool per_design() const override { return false; }
 
   JobSpec Spec(const StageContext& c) const override {
+    if (bo::IsBoRun(*c.fs, c.tree)) return bo::RoundSpec(c);  // BO-MSC: the optimiser plans
     JobSpec s = stage_util::GenerationJob(c, "select");
     s.outputs = {c.tree.plan(c.generation)};
     const RunConfig& rc = *c.config;
@@ -48,6 +51,7 @@ class Select : public Stage {
   }
 
   BodyResult Run(const StageContext& c) const override {
+    if (bo::IsBoRun(*c.fs, c.tree)) return bo::PlanRound(c);
     GenerationPlan plan;
     plan.generation = c.generation;
     plan.variant = c.config->variant;

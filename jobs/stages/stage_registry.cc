@@ -40,7 +40,7 @@ DesignResult LoadDesignResult(const FileSystem& fs, const RunTree& tree, const P
   DesignResult r;
   r.id = entry.id;
   r.generation = generation;
-  if (entry.objective != "seed") {
+  if (entry.objective != "seed" && entry.objective != "bo") {
     r.parent = entry.parent.id;
     r.parent_generation = entry.parent.generation;
   }

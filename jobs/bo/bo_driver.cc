@@ -1,0 +1,197 @@
+// RunBo: the BO-MSC driver. Freezes the run config (target and budget as asked), the BO
+// settings and the template's text; then per round the select job (the optimiser) here and
+// propose -> validate -> synthesize -> evaluate per candidate on the run's executor.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "engine/core/check.h"
+#include "engine/core/yaml_io.h"
+#include "jobs/bo/bo_run.h"
+#include "jobs/generation.h"
+#include "jobs/scheduler/executor.h"
+#include "jobs/scheduler/file_lock.h"
+#include "jobs/scheduler/progress.h"
+#include "tasks/task_registry.h"
+
+namespace lemca::jobs::bo {
+namespace {
+
+fs::path FrozenCopy(const RunTree& tree) { return tree.run() / ".lemca" / "run.frozen.yaml"; }
+
+// the run config: frozen at the first use with the asked target and budget; later uses
+// must ask for the same.
+RunConfig ResolveConfig(FileSystem* fs, const RunTree& tree, const BoOptions& o) {
+  if (fs->IsFile(tree.run_yaml())) {
+    RunConfig frozen = LoadFrozenConfig(*fs, tree);
+    std::string diffs;
+    if (frozen.target != o.target) {
+      diffs += "\n  target: " + FormatNumber(frozen.target) +
+               " (frozen) != " + FormatNumber(o.target) + " (given)";
+    }
+    if (!o.budget.empty() && frozen.budget != o.budget) {
+      diffs += "\n  budget: " + frozen.budget + " (frozen) != " + o.budget + " (given)";
+    }
+    if (!diffs.empty()) {
+      throw Error(tree.run_yaml().string() + ": this BO run was started with other settings:" +
+                  diffs + "\nuse a new --out folder, or give the run's settings to continue it");
+    }
+    if (!fs->IsFile(FrozenCopy(tree))) fs->Write(FrozenCopy(tree), fs->Read(tree.run_yaml()));
+    return frozen;
+  }
+  RunConfig config = LoadRunConfig(o.config_file ? *o.config_file : DefaultConfigFile(tree.run()));
+  config.target = o.target;
+  if (!o.budget.empty()) config.budget = o.budget;
+  config.designer = "offline";  // no designer proposes here; summarize does not run
+  const std::string text = SaveRunConfig(config);
+  ParseRunConfig(text, tree.run_yaml().string());  // the budget file exists, the task knows it
+  fs->Write(FrozenCopy(tree), text);
+  fs->Write(tree.run_yaml(), text);
+  return config;
+}
+
+// bo.yaml and bo_template.yaml: frozen at the first use. More rounds may be asked later;
+// another template or batch size is refused, and so is a template file edited since.
+Template ResolveTemplate(FileSystem* fs, const RunTree& tree, const BoOptions& o,
+                         const RunConfig& config) {
+  const fs::path file = ResolveTemplateFile(config.task, o.template_name);
+  if (fs->IsFile(SettingsFile(tree))) {
+    const BoSettings s = ParseSettings(fs->Read(SettingsFile(tree)), SettingsFile(tree).string());
+    if (s.template_name != o.template_name || s.per_round != o.per_round) {
+      throw Error(SettingsFile(tree).string() + ": this BO run uses template " + s.template_name +
+                  " with " + std::to_string(s.per_round) + " candidates per round; asked for " +
+                  o.template_name + " with " + std::to_string(o.per_round) +
+                  " (use a new --out folder for another template)");
+    }
+    const Template frozen = LoadTemplate(TemplateCopy(tree));
+    if (fs->IsFile(file) && fs->Read(file) != fs->Read(TemplateCopy(tree))) {
+      throw Error(file.string() + ": the template changed since this run started (its copy: " +
+                  TemplateCopy(tree).string() + "); use a new --out folder for the new template");
+    }
+    if (s.rounds != o.rounds) {
+      BoSettings more = s;
+      more.rounds = o.rounds;
+      fs->Write(SettingsFile(tree), SaveSettings(more));
+    }
+    return frozen;
+  }
+  const Template t = LoadTemplate(file);  // a bad template: nothing is frozen
+  if (t.task != config.task) {
+    throw Error(file.string() + ": template is for task '" + t.task + "' but the run is for '" +
+                config.task + "'");
+  }
+  fs->Write(TemplateCopy(tree), fs->Read(file));
+  fs->Write(SettingsFile(tree), SaveSettings({o.template_name, o.rounds, o.per_round}));
+  return t;
+}
+
+std::vector<Job> CandidateJobs(const StageContext& base, const GenerationPlan& plan,
+                               const fs::path& lemca, int threads) {
+  const fs::path run_abs = fs::absolute(base.tree.run());
+  std::vector<Job> jobs;
+  for (const PlanEntry& e : plan.designs) {
+    int prev = -1;
+    for (const char* name : {"propose", "validate", "synthesize", "evaluate"}) {
+      const Stage& stage = GetStage(name);
+      StageContext ctx = base;
+      ctx.design = e.id;
+      Job j;
+      j.spec = stage.Spec(ctx);
+      if (prev >= 0) j.deps = {prev};
+      const Stage* s = &stage;
+      j.body = [s, ctx]() { return s->Run(ctx); };
+      j.heavy = stage.heavy();
+      j.command = {lemca.string()};
+      for (const auto& a : StageArgs(j, run_abs)) j.command.push_back(a);
+      j.env = {{"LEMCA_THREADS", std::to_string(threads)}};
+      j.log = base.tree.logs(base.generation) / (e.id + "." + j.spec.stage + ".log");
+      jobs.push_back(std::move(j));
+      prev = static_cast<int>(jobs.size()) - 1;
+    }
+  }
+  return jobs;
+}
+
+std::string Fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<BoRoundOutcome> RunBo(const BoOptions& o) {
+  LEMCA_CHECK(o.rounds >= 1 && o.per_round >= 1, "lemca bo: --rounds and --per-round must be >= 1");
+  RealFileSystem fs;
+  const RunTree tree(o.run_dir);
+  if (o.config_file) LoadRunConfig(*o.config_file);  // a bad config: no folder made
+  fs.MakeDirs(tree.run());
+  const FileLock lock(tree.run() / ".lemca" / "driver.lock", "run " + tree.run().string(),
+                      /*wait_s=*/1.0);
+  if (fs.IsFile(tree.run_yaml()) && !IsBoRun(fs, tree)) {
+    throw Error(tree.run().string() + ": a GA run (no bo.yaml); give lemca bo a new --out folder");
+  }
+  RunConfig config = ResolveConfig(&fs, tree, o);
+  const Template t = ResolveTemplate(&fs, tree, o, config);
+  if (!o.executor.empty()) config.executor.kind = o.executor;
+  LEMCA_CHECK(config.executor.kind == "local" || config.executor.kind == "slurm",
+              "unknown executor '" + config.executor.kind + "' (local or slurm)");
+  const TaskInfo& task = GetTaskInfo(config.task);
+
+  Progress progress(o.progress);
+  progress.Note("bo run " + tree.run().string() + ": template " + t.name + " (" +
+                std::to_string(t.dims()) + " parameters), " + config.task + " [" +
+                config.cost_structure + "], target J >= " + FormatNumber(config.target) +
+                ", budget " + config.budget + ", rounds 0.." + std::to_string(o.rounds - 1) +
+                " x " + std::to_string(o.per_round) + ", executor " + config.executor.kind);
+  std::vector<BoRoundOutcome> outcomes;
+  std::vector<DesignResult> all;
+  for (int r = 0; r < o.rounds; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    StageContext base;
+    base.tree = tree;
+    base.config = &config;
+    base.task = &task;
+    base.generation = r;
+    base.fs = &fs;
+    base.progress = &progress;
+    const Stage& select = GetStage("select");  // the optimiser on a BO run
+    RunJob(
+        &fs, select.Spec(base), [&]() { return select.Run(base); }, false);
+    const GenerationPlan plan = LoadPlan(fs, tree, r);
+
+    std::unique_ptr<Executor> executor;
+    if (config.executor.kind == "slurm") {
+      executor = std::make_unique<SlurmExecutor>(&fs, config.executor.slurm, tree.logs(r) / "slurm",
+                                                 &progress);
+    } else {
+      executor = std::make_unique<LocalExecutor>(&fs, config.executor.max_parallel, &progress);
+    }
+    const int designs = static_cast<int>(plan.designs.size());
+    progress.BeginGeneration(r, 2 * designs, executor->Parallelism(designs));
+    const std::vector<std::string> errors =
+        executor->Run(CandidateJobs(base, plan, o.lemca_binary, executor->ThreadsPerJob(designs)));
+    if (!errors.empty()) {
+      std::string msg = "bo round " + std::to_string(r) + ": " + std::to_string(errors.size()) +
+                        " job(s) did not finish:";
+      for (const auto& e : errors) msg += "\n  " + e;
+      throw Error(msg + "\nrerun the same command to resume (finished work is kept)");
+    }
+    BoRoundOutcome outcome;
+    outcome.round = r;
+    for (const PlanEntry& e : plan.designs)
+      outcome.designs.push_back(LoadDesignResult(fs, tree, e, r));
+    all.insert(all.end(), outcome.designs.begin(), outcome.designs.end());
+    outcome.wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double best = BestFeasibleCurve(all, config.target).back();
+    progress.Note("bo round " + std::to_string(r) + " (" + Fixed(outcome.wall_s, 1) + " s), " +
+                  std::to_string(all.size()) + " evaluations, best feasible R/step " +
+                  (std::isfinite(best) ? FormatNumber(best) : std::string("none yet")) + ":\n" +
+                  SummaryTable(outcome.designs, config.target));
+    outcomes.push_back(std::move(outcome));
+  }
+  return outcomes;
+}
+
+}  // namespace lemca::jobs::bo

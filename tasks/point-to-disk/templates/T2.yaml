@@ -1,0 +1,31 @@
+# BO-MSC template T2 (paper appendix "BO-MSC", table of templates): 2 modes. The approach
+# mode senses bearing with s_approach sectors and 3 radial band edge(s) d_j; below the
+# innermost edge d1 the inner mode takes over with its own s_inner-sector radar and the
+# edge d1, so each mode's monitor sees its exit. 5 free parameters.
+template: T2
+task: point-to-disk
+rationale: two modes, the approach mode with 3 radial band edge(s)
+parameters:
+  s_approach: {int: [1, 16]}
+  s_inner: {int: [1, 16]}
+  d1: {real: [0.005, 1.0], log: true}
+  d2: {real: [0.005, 1.0], log: true}
+  d3: {real: [0.005, 1.0], log: true}
+ordered: [[d1, d2, d3]]
+design: |
+  task: point-to-disk
+  name: T2
+  rationale: BO-MSC template T2 (3 band edge(s) in the approach mode), parameters set by BayesOpt.
+  modes:
+    approach:
+      sensors:
+        - {type: SectorRadar, sectors: ${s_approach}, bands: [${d1}, ${d2}, ${d3}]}
+    inner:
+      sensors:
+        - {type: SectorRadar, sectors: ${s_inner}, bands: [${d1}]}
+  transitions:
+    - {from: approach, to: inner, when: "r < ${d1}"}
+    - {from: inner, to: approach, when: "r >= ${d1}"}
+  initial:
+    - {mode: inner, when: "r < ${d1}"}
+    - {mode: approach}

@@ -36,9 +36,14 @@ std::vector<Placeholder> FindPlaceholders(const std::string& text) {
   return out;
 }
 
-int LineOf(const Template& t, size_t offset) {
-  return t.design_line +
-         static_cast<int>(std::count(t.design.begin(), t.design.begin() + offset, '\n'));
+// where the character at `offset` of the design text is in the template file (a block
+// scalar keeps its lines; each is indented by the first line's column).
+Mark PlaceMark(const Template& t, size_t offset) {
+  const auto begin = t.design.begin();
+  const int line = static_cast<int>(std::count(begin, begin + offset, '\n'));
+  const size_t eol = offset == 0 ? std::string::npos : t.design.rfind('\n', offset - 1);
+  const int column = static_cast<int>(eol == std::string::npos ? offset : offset - eol - 1);
+  return {t.design_mark.line + line, t.design_mark.column + column};
 }
 
 double RoundSignificant(double v, int digits) {
@@ -50,7 +55,7 @@ double RoundSignificant(double v, int digits) {
 TemplateParam ParseParam(const std::string& name, const YAML::Node& node, const std::string& file) {
   TemplateParam p;
   p.name = name;
-  p.line = MarkOf(node).line;
+  p.mark = MarkOf(node);
   const std::string what = "parameters." + name;
   if (!node.IsMap() || (!node["int"] && !node["real"])) {
     FailAt(file, node,
@@ -194,6 +199,7 @@ Template ParseTemplate(const std::string& text, const std::string& file) {
   RequireMap(root["parameters"], file, "parameters");
   for (const auto& kv : root["parameters"]) {
     t.params.push_back(ParseParam(kv.first.as<std::string>(), kv.second, file));
+    t.params.back().mark = MarkOf(kv.first);  // the name, where a user looks
   }
   if (t.params.empty())
     FailAt(file, root["parameters"], "parameters: a template needs at least one");
@@ -225,12 +231,12 @@ Template ParseTemplate(const std::string& text, const std::string& file) {
   }
   RequireScalar(root["design"], file, "design");
   t.design = root["design"].as<std::string>();
-  t.design_line = ContentMark(root["design"], text).line;
+  t.design_mark = ContentMark(root["design"], text);
   // every placeholder is declared, every parameter is used.
   std::set<std::string> used;
   for (const Placeholder& p : FindPlaceholders(t.design)) {
     if (t.Index(p.name) < 0) {
-      throw Error(Located(file, {LineOf(t, p.begin), 0},
+      throw Error(Located(file, PlaceMark(t, p.begin),
                           "design: ${" + p.name + "} is not a declared parameter"));
     }
     used.insert(p.name);
@@ -238,7 +244,7 @@ Template ParseTemplate(const std::string& text, const std::string& file) {
   for (const TemplateParam& p : t.params) {
     if (!used.count(p.name)) {
       throw Error(Located(
-          file, {p.line, 0},
+          file, p.mark,
           "parameters." + p.name + ": declared but never used as ${" + p.name + "} in design"));
     }
   }

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/yaml_io.h"
+
 namespace lemca::jobs::bo {
 
 struct TemplateParam {
@@ -18,7 +20,7 @@ struct TemplateParam {
   double lo = 0.0;
   double hi = 1.0;
   bool log = false;  // the optimiser searches log(value) (reals with lo > 0 only)
-  int line = 0;      // where it is declared
+  Mark mark;         // where it is declared
 };
 
 // Parameter values by name.
@@ -32,7 +34,7 @@ struct Template {
   std::vector<TemplateParam> params;      // in file order
   std::vector<std::vector<int>> ordered;  // groups of param indices, strictly increasing
   std::string design;                     // the design text with ${name} placeholders
-  int design_line = 0;                    // line of the design text's first line
+  Mark design_mark;  // where the design text's first character is
 
   int dims() const { return static_cast<int>(params.size()); }
   int Index(const std::string& param) const;  // -1 when unknown

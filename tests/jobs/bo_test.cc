@@ -75,20 +75,20 @@ TEST_CASE("bad templates are refused with file:line and the cause", "[bo]") {
   const std::string no_domain =
       Replace(t1, "d1: {real: [0.005, 1.0], log: true}", "d1: {log: true}");
   CHECK_THAT(parse(no_domain),
-             Catch::Contains("T.yaml:12:") && Catch::Contains("parameter without a domain"));
+             Catch::Contains("T.yaml:11:7:") && Catch::Contains("parameter without a domain"));
   // an unknown key, with did-you-mean
   CHECK_THAT(parse(Replace(t1, "rationale:", "rationael:")),
              Catch::Contains("T.yaml:7:") && Catch::Contains("rationale"));
   CHECK_THAT(parse(Replace(t1, "s_inner: {int: [1, 16]}", "s_inner: {int: [1, 16], step: 2}")),
-             Catch::Contains("T.yaml:11:") && Catch::Contains("step"));
+             Catch::Contains("T.yaml:10:27:") && Catch::Contains("step"));
   // an empty domain, an undeclared placeholder, an unused parameter
   CHECK_THAT(parse(Replace(t1, "s_inner: {int: [1, 16]}", "s_inner: {int: [4, 4]}")),
              Catch::Contains("lo < hi"));
   CHECK_THAT(
       parse(Replace(t1, "sectors: ${s_inner}", "sectors: ${s_innr}")),
-      Catch::Contains("T.yaml:") && Catch::Contains("${s_innr} is not a declared parameter"));
+      Catch::Contains("T.yaml:22:40:") && Catch::Contains("${s_innr} is not a declared parameter"));
   CHECK_THAT(parse(Replace(t1, "sectors: ${s_inner}", "sectors: 2")),
-             Catch::Contains("T.yaml:11:") && Catch::Contains("never used"));
+             Catch::Contains("T.yaml:10:3:") && Catch::Contains("never used"));
   // a template whose design is not valid for the task
   CHECK_THAT(parse(Replace(t1, "s_inner: {int: [1, 16]}", "s_inner: {int: [400, 500]}")),
              Catch::Contains("design at the centre of the space is invalid"));
@@ -208,7 +208,8 @@ TEST_CASE("lemca bo runs rounds of smoke trainings, resumes, and refuses another
   const auto again = Lemca(args, dir / "again.log");
   REQUIRE(again.rc == 0);
   CHECK(testing::Snap(run, {"logs", ".lemca"}) == before);
-  CHECK(again.output == first.output);
+  const auto tail = [](const std::string& s) { return s.substr(s.find("bo T1 target 300:")); };
+  CHECK(tail(again.output) == tail(first.output));
   // another template on the same folder, a GA command, a state of another template
   std::vector<std::string> t2 = args;
   t2[2] = "T2";

@@ -10,7 +10,9 @@
 #include "engine/core/diff.h"
 #include "engine/core/hash.h"
 #include "engine/core/yaml_io.h"
+#include "jobs/bo/bo_run.h"
 #include "jobs/generation.h"
+#include "jobs/report/report_util.h"
 #include "jobs/scheduler/command_runner.h"
 #include "jobs/scheduler/job.h"
 #include "jobs/search/selection.h"
@@ -19,45 +21,13 @@
 namespace lemca::jobs {
 namespace {
 
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
-}
-
-std::string Num(double v, const char* format = "%.4g") {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), format, v);
-  return buf;
-}
-
-fs::path ScriptsDir() {
-  if (const char* env = std::getenv("LEMCA_SCRIPTS_DIR"); env && *env) return env;
-  return LEMCA_SCRIPTS_DIR;
-}
-
-int LastGeneration(const FileSystem& fs, const RunTree& tree) {
-  int last = -1;
-  while (fs.IsFile(tree.plan(last + 1))) ++last;
-  return last;
-}
+using report_util::Escape;
+using report_util::kPageHead;
+using report_util::kPageTail;
+using report_util::kStyle;
+using report_util::LastGeneration;
+using report_util::Num;
+using report_util::ScriptsDir;
 
 // a diff with its added and removed lines coloured.
 std::string DiffHtml(const std::string& diff) {
@@ -77,12 +47,6 @@ std::string DiffHtml(const std::string& diff) {
   }
   return html;
 }
-
-const char* kStyle = R"(body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}
-table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #ccc;padding:3px 7px}
-th{background:#eee}pre{background:#f6f6f6;padding:8px;overflow-x:auto;font-size:12px}
-span.a{color:#0a0}span.d{color:#c00}span.h{color:#666}img{max-width:100%}
-.ok{color:#060}.bad{color:#a00}details{margin:.6em 0})";
 
 }  // namespace
 
@@ -153,7 +117,32 @@ fs::path WriteReport(const fs::path& run_dir) {
     if (!slot || RanksBefore(ToCandidate(r), ToCandidate(*slot), target)) slot = &r;
   }
   std::string verdict;
-  if (!cheapest_seed) {
+  const bool bo_run = bo::IsBoRun(fs, tree);
+  if (bo_run) {
+    // a BO-MSC run has no seeds: its rounds are the optimiser's (jobs/bo/bo_run.h).
+    const bo::BoSettings b =
+        bo::ParseSettings(fs.Read(bo::SettingsFile(tree)), bo::SettingsFile(tree).string());
+    verdict = "BO-MSC run of template <b>" + Escape(b.template_name) + "</b> (" +
+              std::to_string(b.per_round) + " candidates per round; generation g is round g). ";
+    int evaluation = 0, found = 0;
+    const DesignResult* best_bo = nullptr;
+    for (const DesignResult& r : results) {
+      if (r.status == "pending") continue;
+      ++evaluation;
+      if (r.status != "ok" || !r.metrics || !Feasible(ToCandidate(r), target)) continue;
+      if (!best_bo || RanksBefore(ToCandidate(r), ToCandidate(*best_bo), target)) {
+        best_bo = &r;
+        found = evaluation;
+      }
+    }
+    verdict +=
+        best_bo
+            ? "The cheapest feasible candidate is <b>" + Escape(best_bo->id) + "</b> (J " +
+                  Num(best_bo->metrics->J_mean) + ", R " + Num(best_bo->metrics->R_per_step) +
+                  " per step), found at evaluation " + std::to_string(found) + " of " +
+                  std::to_string(evaluation) + "."
+            : "No candidate meets the target yet (" + std::to_string(evaluation) + " evaluations).";
+  } else if (!cheapest_seed) {
     verdict = "No seed monolith meets J &ge; " + Num(target) +
               ", so there is no frontier point "
               "at the target to beat.";
@@ -214,8 +203,8 @@ fs::path WriteReport(const fs::path& run_dir) {
 
   // the page.
   std::string h = "<!doctype html><html><head><meta charset=\"utf-8\"><title>lemca run " +
-                  Escape(tree.run().filename().string()) + "</title><style>" + kStyle +
-                  "</style></head><body>\n";
+                  Escape(tree.run().filename().string()) + "</title><style>" + kStyle + "</style>" +
+                  kPageHead + "</head><body>\n";
   h += "<h1>lemca run " + Escape(tree.run().string()) + "</h1>\n";
   h += "<p>Task <b>" + Escape(config.task) + "</b>, cost structure <b>" +
        Escape(config.cost_structure) + "</b>, target J &ge; <b>" + Num(target) + "</b>, " +
@@ -232,7 +221,9 @@ fs::path WriteReport(const fs::path& run_dir) {
                                                    : "<span class=bad>not feasible</span>") +
          ". " + Escape(returned->name) + "</p>\n";
   }
-  h += "<h2>Against the monolith frontier at the target</h2><p>" + verdict + "</p>\n";
+  h += std::string(bo_run ? "<h2>BO-MSC</h2><p>"
+                          : "<h2>Against the monolith frontier at the target</h2><p>") +
+       verdict + "</p>\n";
   h += "<h2>Plots</h2>\n";
   if (!plot_note.empty()) h += "<p class=bad>" + Escape(plot_note) + "</p>\n";
   for (const char* png : {"plane.png", "best.png", "occupancy.png", "genealogy.png"}) {
@@ -273,12 +264,22 @@ fs::path WriteReport(const fs::path& run_dir) {
                Num(100.0 * r.metrics->mode_occupancy[i], "%.1f") + "%";
       }
       h += "<p>J " + Num(r.metrics->J_mean) + " &plusmn; " + Num(r.metrics->J_std, "%.3g") +
-           ", R " + Num(r.metrics->R_per_step) + " per step; occupancy: " + occ + "</p>\n";
+           ", R " + Num(r.metrics->R_per_step) + " per step.</p>\n";
+      // what the rollouts said about the design: the share of steps in each mode (metrics.h5).
+      h += "<details open><summary>rollout feedback: mode occupancy</summary><p>" + occ +
+           "</p></details>\n";
     } else if (!r.reason.empty()) {
       h += "<p class=bad>" + Escape(r.reason) + "</p>\n";
     }
     h += "<details open><summary>design.yaml</summary><pre>" + Escape(yaml) + "</pre></details>\n";
     auto parent = by_key.find({r.parent_generation, r.parent});
+    if (parent == by_key.end() && fs.IsFile(dir / "proposal" / "diff.patch") &&
+        fs.IsFile(dir / "proposal" / "bo.md")) {
+      // a BO-MSC candidate: the diff to its template's centre, and what chose it.
+      h += "<details><summary>diff against the template's centre</summary><pre>" +
+           DiffHtml(fs.Read(dir / "proposal" / "diff.patch")) + "</pre><pre>" +
+           Escape(fs.Read(dir / "proposal" / "bo.md")) + "</pre></details>\n";
+    }
     if (parent != by_key.end()) {
       const fs::path pdir = tree.design(parent->second->generation, parent->second->id);
       const std::string pyaml =
@@ -292,7 +293,8 @@ fs::path WriteReport(const fs::path& run_dir) {
     h += "<h2>Design log after generation " + std::to_string(last) + "</h2><pre>" +
          Escape(fs.Read(tree.design_log(last))) + "</pre>\n";
   }
-  h += "<h2>Run config</h2><pre>" + Escape(fs.Read(tree.run_yaml())) + "</pre>\n</body></html>\n";
+  h += "<h2>Run config</h2><pre>" + Escape(fs.Read(tree.run_yaml())) + "</pre>\n" + kPageTail +
+       "</body></html>\n";
   fs.Write(out / "index.html", h);
   return out;
 }

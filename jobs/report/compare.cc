@@ -1,0 +1,179 @@
+#include "jobs/report/compare.h"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/check.h"
+#include "engine/core/yaml_io.h"
+#include "jobs/bo/bo_run.h"
+#include "jobs/generation.h"
+#include "jobs/report/report.h"
+#include "jobs/report/report_util.h"
+#include "jobs/scheduler/command_runner.h"
+#include "jobs/search/selection.h"
+#include "jobs/stages/stage.h"
+
+namespace lemca::jobs {
+namespace {
+
+using report_util::Escape;
+using report_util::Num;
+
+struct RunSummary {
+  fs::path dir;
+  RunConfig config;
+  std::string kind;                   // "ga" | "bo"
+  std::string label;                  // the variant, or "BO-MSC T1"
+  std::vector<DesignResult> results;  // evaluation order: generation (round), then plan order
+  int generations = 0;
+  const DesignResult* returned = nullptr;
+};
+
+RunSummary Summarize(const FileSystem& fs, const fs::path& dir) {
+  RunSummary s;
+  s.dir = dir;
+  const RunTree tree(dir);
+  s.config = LoadFrozenConfig(fs, tree);
+  const int last = report_util::LastGeneration(fs, tree);
+  s.generations = last + 1;
+  s.results = LoadResults(fs, tree, last);
+  if (bo::IsBoRun(fs, tree)) {
+    s.kind = "bo";
+    const bo::BoSettings b =
+        bo::ParseSettings(fs.Read(bo::SettingsFile(tree)), bo::SettingsFile(tree).string());
+    s.label = "BO-MSC " + b.template_name;
+  } else {
+    s.kind = "ga";
+    s.label = s.config.variant;
+  }
+  for (const DesignResult& r : s.results) {
+    if (r.status != "ok" || !r.metrics) continue;
+    if (!s.returned || RanksBefore(ToCandidate(r), ToCandidate(*s.returned), s.config.target))
+      s.returned = &r;
+  }
+  return s;
+}
+
+// 1/R of the best feasible design after each step (null while none is feasible).
+nlohmann::json Reciprocal(const std::vector<double>& best_r) {
+  nlohmann::json out = nlohmann::json::array();
+  for (double r : best_r)
+    out.push_back(std::isfinite(r) && r > 0 ? nlohmann::json(1.0 / r) : nlohmann::json());
+  return out;
+}
+
+}  // namespace
+
+std::vector<fs::path> ExpandRuns(const fs::path& dir) {
+  if (fs::is_regular_file(dir / "run.yaml")) return {dir};
+  std::vector<fs::path> runs;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_directory() && fs::is_regular_file(e.path() / "run.yaml")) runs.push_back(e.path());
+  }
+  if (ec) throw Error(dir.string() + ": cannot list (" + ec.message() + ")");
+  std::sort(runs.begin(), runs.end());
+  if (runs.empty())
+    throw Error(dir.string() + ": not a run folder and holds no run folders (no run.yaml)");
+  return runs;
+}
+
+fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out) {
+  RealFileSystem fs;
+  std::vector<RunSummary> summaries;
+  for (const fs::path& dir : runs) summaries.push_back(Summarize(fs, dir));
+  LEMCA_CHECK(!summaries.empty(), "lemca report: no runs to compare");
+  for (const RunSummary& s : summaries) {
+    if (s.config.task != summaries.front().config.task) {
+      throw Error("lemca report: runs of different tasks cannot be compared: " +
+                  summaries.front().dir.string() + " is " + summaries.front().config.task + ", " +
+                  s.dir.string() + " is " + s.config.task);
+    }
+  }
+  fs.MakeDirs(out);
+  nlohmann::ordered_json data;
+  data["task"] = summaries.front().config.task;
+  data["runs"] = nlohmann::json::array();
+  for (const RunSummary& s : summaries) {
+    const double target = s.config.target;
+    nlohmann::ordered_json run;
+    run["name"] = s.dir.filename().string();
+    run["kind"] = s.kind;
+    run["label"] = s.label;
+    run["seed"] = s.config.seed;
+    run["target"] = target;
+    // best feasible R after each generation, and after each evaluation.
+    std::vector<double> per_gen(s.generations, std::numeric_limits<double>::infinity());
+    std::vector<DesignResult> done;
+    for (const DesignResult& r : s.results) {
+      if (r.status != "pending") done.push_back(r);
+    }
+    const std::vector<double> per_eval = bo::BestFeasibleCurve(done, target);
+    for (size_t i = 0; i < done.size(); ++i) {
+      for (int g = done[i].generation; g < s.generations; ++g)
+        per_gen[g] = std::min(per_gen[g], per_eval[i]);
+    }
+    run["inv_R_per_generation"] = Reciprocal(per_gen);
+    run["inv_R_per_evaluation"] = Reciprocal(per_eval);
+    data["runs"].push_back(run);
+  }
+  fs.Write(out / "compare.json", data.dump(1) + "\n");
+  std::string plot_note;
+  for (const char* png : {"ablation.png", "bo.png"}) fs.Remove(out / png);
+  const Captured plot =
+      RunAndCapture({"/usr/bin/python3", (report_util::ScriptsDir() / "plot_compare.py").string(),
+                     (out / "compare.json").string(), out.string()});
+  if (!plot.result.ok())
+    plot_note = "plots could not be drawn (" + plot.result.Describe() + "): " + plot.output;
+
+  std::string h =
+      "<!doctype html><html><head><meta charset=\"utf-8\"><title>lemca comparison</title>"
+      "<style>" +
+      std::string(report_util::kStyle) + "</style>" + report_util::kPageHead + "</head><body>\n";
+  h += "<h1>lemca comparison: " + std::to_string(summaries.size()) + " runs of " +
+       Escape(summaries.front().config.task) + "</h1>\n";
+  h += "<h2>Experiment grid</h2><table><tr><th>run</th><th>search</th><th>seed</th><th>target</th>"
+       "<th>cost "
+       "structure</th><th>budget</th><th>designer</th><th>generations</th><th>evaluated</th>"
+       "<th>returned design</th><th>J</th><th>R/step</th><th>feasible</th></tr>\n";
+  for (const RunSummary& s : summaries) {
+    int evaluated = 0;
+    for (const DesignResult& r : s.results) evaluated += r.status == "ok" ? 1 : 0;
+    std::string link = s.dir.filename().string();
+    try {
+      const fs::path report = WriteReport(s.dir) / "index.html";
+      link = "<a href=\"" + Escape(fs::relative(report, out).generic_string()) + "\">" +
+             Escape(link) + "</a>";
+    } catch (const Error& e) {
+      link = Escape(link) + " (no report: " + Escape(e.what()) + ")";
+    }
+    const DesignResult* b = s.returned;
+    h += "<tr><td>" + link + "</td><td>" + Escape(s.label) + "</td><td>" +
+         std::to_string(s.config.seed) + "</td><td>" + Num(s.config.target) + "</td><td>" +
+         Escape(s.config.cost_structure) + "</td><td>" + Escape(s.config.budget) + "</td><td>" +
+         Escape(s.kind == "bo" ? "BayesOpt" : s.config.designer) + "</td><td>" +
+         std::to_string(s.generations) + "</td><td>" + std::to_string(evaluated) + "</td><td>" +
+         (b ? Escape(b->id) : "-") + "</td><td>" + (b ? Num(b->metrics->J_mean) : "") +
+         "</td><td>" + (b ? Num(b->metrics->R_per_step) : "") + "</td><td>" +
+         (b ? (Feasible(ToCandidate(*b), s.config.target) ? "yes" : "no") : "") + "</td></tr>\n";
+  }
+  h += "</table>\n<h2>Curves</h2>\n";
+  if (!plot_note.empty()) h += "<p class=bad>" + Escape(plot_note) + "</p>\n";
+  if (fs.IsFile(out / "ablation.png")) {
+    h += "<h3>Search variants</h3><p>Reciprocal cost 1/R of the best feasible design so far "
+         "against the generation, per variant: each seed faint, the median bold.</p>"
+         "<p><img src=\"ablation.png\" alt=\"ablation curves\"></p>\n";
+  }
+  if (fs.IsFile(out / "bo.png")) {
+    h += "<h3>BO-MSC against the GA</h3><p>Reciprocal cost 1/R of the best feasible design "
+         "against the number of evaluations, per BO-MSC template; the GA runs' best at the same "
+         "number of evaluations as a band (min to max over runs).</p>"
+         "<p><img src=\"bo.png\" alt=\"BO-MSC curves\"></p>\n";
+  }
+  h += std::string(report_util::kPageTail) + "</body></html>\n";
+  fs.Write(out / "index.html", h);
+  return out;
+}
+
+}  // namespace lemca::jobs

@@ -1,0 +1,93 @@
+#!/usr/bin/python3
+"""Plots of a lemca comparison page: reads compare.json, writes PNGs beside it.
+
+ablation.png: 1/R of the best feasible design vs generation per GA variant (seeds faint,
+median bold). bo.png: 1/R of the best feasible vs evaluations per BO-MSC template, the GA
+runs' best as a band. A plot whose runs are absent is not drawn.
+
+usage: /usr/bin/python3 scripts/plot_compare.py OUT/compare.json OUT
+(Debian's python3-matplotlib; lemca report RUN1 RUN2 ... calls this.)
+"""
+import json
+import statistics
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def values(curve):
+    """a curve with None (nothing feasible yet) as NaN, so matplotlib leaves a gap."""
+    return [float("nan") if v is None else v for v in curve]
+
+
+def median(column):
+    known = [v for v in column if v is not None]
+    return statistics.median(known) if known else float("nan")
+
+
+def ablation(runs, out):
+    ga = [r for r in runs if r["kind"] == "ga"]
+    if not ga:
+        return
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    labels = sorted({r["label"] for r in ga})
+    for i, label in enumerate(labels):
+        color = "C%d" % i
+        group = [r["inv_R_per_generation"] for r in ga if r["label"] == label]
+        for curve in group:
+            ax.plot(range(len(curve)), values(curve), color=color, alpha=0.25, lw=1)
+        length = max(len(c) for c in group)
+        med = [median([c[g] for c in group if g < len(c)]) for g in range(length)]
+        ax.plot(range(length), med, color=color, lw=2.4,
+                label="%s (%d seeds)" % (label, len(group)))
+    ax.set_xlabel("generation")
+    ax.set_ylabel("1 / R of the best feasible design")
+    ax.set_title("search variants (target J = %g)" % ga[0]["target"])
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out + "/ablation.png", dpi=110)
+    plt.close(fig)
+
+
+def bo(runs, out):
+    bos = [r for r in runs if r["kind"] == "bo"]
+    if not bos:
+        return
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    ga = [r["inv_R_per_evaluation"] for r in runs if r["kind"] == "ga"]
+    if ga:
+        length = max(len(c) for c in ga)
+        lo, hi = [], []
+        for i in range(length):
+            column = [c[i] for c in ga if i < len(c) and c[i] is not None]
+            lo.append(min(column) if column else float("nan"))
+            hi.append(max(column) if column else float("nan"))
+        ax.fill_between(range(1, length + 1), lo, hi, color="0.6", alpha=0.35, step="post",
+                        label="GA best (%d runs)" % len(ga))
+    for i, r in enumerate(bos):
+        curve = r["inv_R_per_evaluation"]
+        ax.step(range(1, len(curve) + 1), values(curve), where="post", color="C%d" % i, lw=2,
+                label="%s (%s)" % (r["label"], r["name"]))
+    ax.set_xlabel("evaluations")
+    ax.set_ylabel("1 / R of the best feasible design")
+    ax.set_title("BO-MSC (target J = %g)" % bos[0]["target"])
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out + "/bo.png", dpi=110)
+    plt.close(fig)
+
+
+def main():
+    with open(sys.argv[1]) as f:
+        data = json.load(f)
+    ablation(data["runs"], sys.argv[2])
+    bo(data["runs"], sys.argv[2])
+
+
+if __name__ == "__main__":
+    main()

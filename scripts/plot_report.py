@@ -20,8 +20,10 @@ def rank_key(d, target):
 def plane(data, out):
     target = data["target"]
     ok = [d for d in data["designs"] if d["status"] == "ok"]
-    seeds = [d for d in ok if d["generation"] == 0]
-    others = [d for d in ok if d["generation"] > 0]
+    # a BO-MSC run has no seeds: every candidate is coloured by its round.
+    bo = data.get("bo", False)
+    seeds = [] if bo else [d for d in ok if d["generation"] == 0]
+    others = ok if bo else [d for d in ok if d["generation"] > 0]
     fig, ax = plt.subplots(figsize=(7.5, 5))
 #the monolith frontier : seeds that no cheaper seed beats on J.
     frontier, best_j = [], float("-inf")
@@ -32,14 +34,17 @@ def plane(data, out):
     if frontier:
         ax.step([d["R"] for d in frontier], [d["J"] for d in frontier], where="post",
                 color="0.5", lw=1, ls="--", label="monolith frontier")
-    ax.scatter([d["R"] for d in seeds], [d["J"] for d in seeds], marker="s", c="0.45",
-               s=36, label="seeds (gen 0)", zorder=3)
+    if seeds:
+        ax.scatter([d["R"] for d in seeds], [d["J"] for d in seeds], marker="s", c="0.45",
+                   s=36, label="seeds (gen 0)", zorder=3)
     last = max([d["generation"] for d in ok] + [1])
     if others:
+        first = 0 if bo else 1
         sc = ax.scatter([d["R"] for d in others], [d["J"] for d in others],
-                        c=[d["generation"] for d in others], cmap="viridis", vmin=0.5,
+                        c=[d["generation"] for d in others], cmap="viridis", vmin=first - 0.5,
                         vmax=last + 0.5, s=40, edgecolors="k", linewidths=0.4, zorder=4)
-        fig.colorbar(sc, ax=ax, label="generation", ticks=range(1, last + 1))
+        fig.colorbar(sc, ax=ax, label="BO round" if bo else "generation",
+                     ticks=range(first, last + 1))
     ax.axhline(target, color="tab:red", lw=1, label="target J = %g" % target)
     if ok:
         best = min(ok, key=lambda d: rank_key(d, target))

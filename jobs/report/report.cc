@@ -67,6 +67,8 @@ fs::path WriteReport(const fs::path& run_dir) {
   data["task"] = config.task;
   data["cost_structure"] = config.cost_structure;
   data["target"] = target;
+  // a BO-MSC run: round 0 is the optimiser's first candidates, not seed monoliths.
+  data["bo"] = bo::IsBoRun(fs, tree);
   data["designs"] = nlohmann::json::array();
   std::map<std::pair<int, std::string>, const DesignResult*> by_key;
   for (const DesignResult& r : results) {

@@ -155,7 +155,8 @@ RoundState ParseState(const std::string& text, const std::string& file, const Te
 JobSpec RoundSpec(const StageContext& c) {
   JobSpec s = stage_util::GenerationJob(c, "select");
   s.outputs = {c.tree.plan(c.generation), StateFile(c.tree, c.generation)};
-  s.inputs = {TemplateCopy(c.tree), SettingsFile(c.tree)};
+  // the settings by value: more rounds asked later do not redo the earlier ones.
+  s.inputs = {TemplateCopy(c.tree)};
   for (int r = 0; r < c.generation; ++r) {
     s.inputs.push_back(StateFile(c.tree, r));
     s.inputs.push_back(c.tree.plan(r));
@@ -170,7 +171,8 @@ JobSpec RoundSpec(const StageContext& c) {
   s.needs_ok_upstream = false;
   s.config = {{"target", FormatNumber(c.config->target)},
               {"seed", std::to_string(c.config->seed)},
-              {"round", std::to_string(c.generation)}};
+              {"round", std::to_string(c.generation)},
+              {"bo.per_round", std::to_string(RunSettings(c).per_round)}};
   return s;
 }
 

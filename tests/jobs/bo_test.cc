@@ -190,8 +190,17 @@ TEST_CASE("lemca bo runs rounds of smoke trainings, resumes, and refuses another
                                          "--out",
                                          run.string(),
                                          "--quiet"};
+  // one round, then the run is continued to two: round 0 is not redone.
+  std::vector<std::string> one_round = args;
+  one_round[6] = "1";
+  const auto start = Lemca(one_round, dir / "start.log");
+  INFO(start.output);
+  REQUIRE(start.rc == 0);
+  CHECK(!fs::exists(run / "gen_001"));
+  const auto round0 = testing::Snap(run / "gen_000", {"logs", ".lemca"});
   const auto first = Lemca(args, dir / "first.log");
   INFO(first.output);
+  CHECK(testing::Snap(run / "gen_000", {"logs", ".lemca"}) == round0);
   REQUIRE(first.rc == 0);
   CHECK_THAT(first.output, Catch::Contains("evaluations  best feasible R/step"));
   for (const char* f :

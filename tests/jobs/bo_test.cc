@@ -233,6 +233,19 @@ TEST_CASE("lemca bo runs rounds of smoke trainings, resumes, and refuses another
              }),
              Catch::Contains("gen_001/bo_state.yaml:2:") &&
                  Catch::Contains("this state is from template T1"));
+  // a value outside its domain in a state file: the file and line, whoever reads it.
+  std::string edited = Slurp(run / "gen_001" / "bo_state.yaml");
+  const size_t c0 = edited.find("- {id: r001_c0");
+  REQUIRE(c0 != std::string::npos);
+  const size_t d1 = edited.find("d1: ", c0);
+  edited.replace(d1, edited.find('}', d1) - d1, "d1: 5");
+  { std::ofstream(run / "gen_001" / "bo_state.yaml") << edited; }
+  const auto bad =
+      Lemca({"stage", "propose", "--run", run.string(), "--gen", "1", "--design", "r001_c0"},
+            dir / "bad.log");
+  CHECK(bad.rc == 2);
+  CHECK_THAT(bad.output, Catch::Contains("gen_001/bo_state.yaml:") &&
+                             Catch::Contains("d1 = 5 is outside [0.005, 1]"));
   fs::remove_all(dir);
 }
 

@@ -28,6 +28,48 @@ def median(column):
     return statistics.median(known) if known else float("nan")
 
 
+def plane(runs, out):
+    if not any(r["designs"] for r in runs):
+        return
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    seeds = {}
+    for r in runs:
+        if r["kind"] == "ga":
+            for d in r["designs"]:
+                if d["generation"] == 0:
+                    seeds[d["id"]] = d
+    frontier, best_j = [], float("-inf")
+    for d in sorted(seeds.values(), key=lambda d: (d["R"], -d["J"])):
+        if d["J"] > best_j:
+            frontier.append(d)
+            best_j = d["J"]
+    if frontier:
+        ax.step([d["R"] for d in frontier], [d["J"] for d in frontier], where="post",
+                color="0.5", lw=1, ls="--", label="monolith frontier (GA seeds)")
+        ax.scatter([d["R"] for d in seeds.values()], [d["J"] for d in seeds.values()],
+                   marker="s", c="0.45", s=30, zorder=3)
+    labels = sorted({r["label"] for r in runs})
+    for r in runs:
+        color = "C%d" % labels.index(r["label"])
+        ds = [d for d in r["designs"] if r["kind"] == "bo" or d["generation"] > 0]
+        ax.scatter([d["R"] for d in ds], [d["J"] for d in ds], color=color, s=16, alpha=0.5,
+                   label=r["label"] if r is next(x for x in runs if x["label"] == r["label"])
+                   else None)
+        ret = [d for d in r["designs"] if d["id"] == r["returned"]]
+        if ret:
+            ax.scatter([ret[0]["R"]], [ret[0]["J"]], marker="*", s=200, color=color,
+                       edgecolors="k", linewidths=0.6, zorder=5)
+    ax.axhline(runs[0]["target"], color="tab:red", lw=1, label="target J = %g" % runs[0]["target"])
+    ax.set_xlabel("R: resource cost per step")
+    ax.set_ylabel("J: performance")
+    ax.set_title("performance-resource plane (stars: returned designs)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    fig.savefig(out + "/plane.png", dpi=110)
+    plt.close(fig)
+
+
 def ablation(runs, out):
     ga = [r for r in runs if r["kind"] == "ga"]
     if not ga:
@@ -85,6 +127,7 @@ def bo(runs, out):
 def main():
     with open(sys.argv[1]) as f:
         data = json.load(f)
+    plane(data["runs"], sys.argv[2])
     ablation(data["runs"], sys.argv[2])
     bo(data["runs"], sys.argv[2])
 

@@ -116,11 +116,21 @@ fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out)
     }
     run["inv_R_per_generation"] = Reciprocal(per_gen);
     run["inv_R_per_evaluation"] = Reciprocal(per_eval);
+    // every evaluated design on the performance-resource plane.
+    run["designs"] = nlohmann::json::array();
+    for (const DesignResult& r : s.results) {
+      if (r.status != "ok" || !r.metrics) continue;
+      run["designs"].push_back({{"id", r.id},
+                                {"generation", r.generation},
+                                {"J", ToCandidate(r).J},
+                                {"R", r.metrics->R_per_step}});
+    }
+    run["returned"] = s.returned ? s.returned->id : std::string();
     data["runs"].push_back(run);
   }
   fs.Write(out / "compare.json", data.dump(1) + "\n");
   std::string plot_note;
-  for (const char* png : {"ablation.png", "bo.png"}) fs.Remove(out / png);
+  for (const char* png : {"plane.png", "ablation.png", "bo.png"}) fs.Remove(out / png);
   const Captured plot =
       RunAndCapture({"/usr/bin/python3", (report_util::ScriptsDir() / "plot_compare.py").string(),
                      (out / "compare.json").string(), out.string()});
@@ -160,6 +170,12 @@ fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out)
   }
   h += "</table>\n<h2>Curves</h2>\n";
   if (!plot_note.empty()) h += "<p class=bad>" + Escape(plot_note) + "</p>\n";
+  if (fs.IsFile(out / "plane.png")) {
+    h += "<h3>Performance-resource plane</h3><p>Every evaluated design of every run; the GA "
+         "runs' seed monoliths (generation 0) and their frontier in grey, each run's returned "
+         "design as a star.</p><p><img src=\"plane.png\" alt=\"performance-resource "
+         "plane\"></p>\n";
+  }
   if (fs.IsFile(out / "ablation.png")) {
     h += "<h3>Search variants</h3><p>Reciprocal cost 1/R of the best feasible design so far "
          "against the generation, per variant: each seed faint, the median bold.</p>"

@@ -70,7 +70,7 @@ TEST_CASE("lemca ablation runs variants x seeds as runs; the pages render in a b
   // the comparison page and a run's page in the browser: every image loads, no error, and
   // the run's page names the design the run returns.
   std::string dom = RenderedDom(page, dir);
-  CHECK(PageCheck(dom) == "page check: 1 images, missing: [], errors: []");
+  CHECK(PageCheck(dom) == "page check: 2 images, missing: [], errors: []");
   const fs::path run_page = out / "ga+log_s7" / "report" / "index.html";
   REQUIRE(fs::is_regular_file(run_page));
   const auto data = nlohmann::json::parse(Slurp(out / "ga+log_s7" / "report" / "data.json"));

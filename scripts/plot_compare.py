@@ -109,7 +109,9 @@ def bo(runs, out):
             lo.append(min(column) if column else float("nan"))
             hi.append(max(column) if column else float("nan"))
         ax.fill_between(range(1, length + 1), lo, hi, color="0.6", alpha=0.35, step="post",
-                        label="GA best (%d runs)" % len(ga))
+                        label="GA best (%d runs, min to max)" % len(ga))
+        for curve in ga:  # the band's edges (one run: a line)
+            ax.step(range(1, len(curve) + 1), values(curve), where="post", color="0.45", lw=0.8)
     for i, r in enumerate(bos):
         curve = r["inv_R_per_evaluation"]
         ax.step(range(1, len(curve) + 1), values(curve), where="post", color="C%d" % i, lw=2,

@@ -2,19 +2,12 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <chrono>
-#include <cmath>
 #include <limits>
 
 #include "engine/core/check.h"
 #include "engine/core/diff.h"
 #include "engine/core/yaml_io.h"
-#include "jobs/generation.h"
-#include "jobs/scheduler/executor.h"
-#include "jobs/scheduler/file_lock.h"
-#include "jobs/scheduler/progress.h"
 #include "jobs/stages/stages.h"
-#include "tasks/task_registry.h"
 
 namespace lemca::jobs::bo {
 namespace {

@@ -72,9 +72,8 @@ GenerationPlan ParsePlan(std::string_view text, const std::string& path) {
       RequireSequence(d["inspirations"], path, "inspirations");
       for (const auto& c : d["inspirations"]) e.inspirations.push_back(ReadCandidate(c, path));
     }
-    if (e.objective == "bo") {
-      // a BO-MSC candidate: made from the round's bo_state.yaml (jobs/bo/bo_run.h).
-    } else if (e.objective == "seed" ? e.seed.empty() : !d["parent"]) {
+    // a BO-MSC candidate (objective bo) is made from its round's bo_state.yaml instead.
+    if (e.objective != "bo" && (e.objective == "seed" ? e.seed.empty() : !d["parent"])) {
       FailAt(
           path, d,
           "designs: entry '" + e.id + "' needs " + (e.objective == "seed" ? "a seed" : "a parent"));

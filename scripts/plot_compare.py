@@ -16,6 +16,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 
 def values(curve):
@@ -85,6 +86,7 @@ def ablation(runs, out):
         med = [median([c[g] for c in group if g < len(c)]) for g in range(length)]
         ax.plot(range(length), med, color=color, lw=2.4,
                 label="%s (%d seeds)" % (label, len(group)))
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("generation")
     ax.set_ylabel("1 / R of the best feasible design")
     ax.set_title("search variants (target J = %g)" % ga[0]["target"])

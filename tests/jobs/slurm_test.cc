@@ -122,6 +122,44 @@ TEST_CASE("slurm executor: job arrays with afterok give the local results", "[sl
   CHECK(task_logs >= 3);  // the cancelled submission's tasks, then the resumed ones
   fs::remove_all(dir / "slurm_run");
   fs::remove_all(dir / "local_run");
+
+  // BO-MSC goes through the same executors: one round of two candidates on slurm gives the
+  // local numbers.
+  auto bo = [&](const fs::path& run, const char* executor) {
+    return std::vector<std::string>{"bo",
+                                    "--template",
+                                    "T1",
+                                    "--target",
+                                    "300",
+                                    "--rounds",
+                                    "1",
+                                    "--per-round",
+                                    "2",
+                                    "--budget",
+                                    "smoke",
+                                    "--config",
+                                    SmokeConfig().string(),
+                                    "--executor",
+                                    executor,
+                                    "--out",
+                                    run.string(),
+                                    "--quiet"};
+  };
+  const RunResult bo_slurm = Lemca(bo(dir / "bo_slurm", "slurm"), dir / "bo_slurm.log");
+  INFO(bo_slurm.output);
+  REQUIRE(bo_slurm.rc == 0);
+  const RunResult bo_local = Lemca(bo(dir / "bo_local", "local"), dir / "bo_local.log");
+  INFO(bo_local.output);
+  REQUIRE(bo_local.rc == 0);
+  CHECK(fs::exists(RunTree(dir / "bo_slurm").logs(0) / "slurm" / "synthesize.tasks"));
+  for (const char* id : {"r000_c0", "r000_c1"}) {
+    const auto on_slurm = io::ReadMetrics(RunTree(dir / "bo_slurm").design(0, id) / "metrics.h5");
+    const auto on_local = io::ReadMetrics(RunTree(dir / "bo_local").design(0, id) / "metrics.h5");
+    CHECK(on_slurm.J_mean == on_local.J_mean);
+    CHECK(on_slurm.R_per_step_mean == on_local.R_per_step_mean);
+  }
+  fs::remove_all(dir / "bo_slurm");
+  fs::remove_all(dir / "bo_local");
 }
 
 }  // namespace lemca::jobs

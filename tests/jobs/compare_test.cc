@@ -40,7 +40,7 @@ std::string PageCheck(const std::string& dom) {
   return std::regex_search(dom, m, line) ? m[1].str() : "(no page check: scripts did not run)";
 }
 
-TEST_CASE("lemca ablation runs variants x seeds as runs; the pages render in a browser",
+TEST_CASE("lemca ablation runs variants x seeds as runs, and the pages render in a browser",
           "[ablation][e2e][browser]") {
   const fs::path dir = ScratchDir("ablation");
   // a tiny experiment: one seed design, one offspring per generation, two variants.

@@ -11,6 +11,7 @@
 
 #include "engine/core/check.h"
 #include "engine/core/environment_error.h"
+#include "engine/core/temp_files.h"
 
 namespace lemca {
 namespace {
@@ -38,6 +39,7 @@ void PublishAtomic(const std::filesystem::path& path,
   std::filesystem::create_directories(parent, ec);
   if (ec) throw EnvironmentError(path.string(), ec.value(), "cannot create its folder");
   const auto tmp = TempPathFor(path);
+  const TempFileGuard guard(tmp);  // removed if a stopping signal arrives while it exists
   try {
     write(tmp);
     FsyncPath(tmp, false);

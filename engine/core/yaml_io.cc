@@ -389,6 +389,13 @@ bool ReadBool(const YAML::Node& node, const std::string& file, std::string_view 
   FailAt(file, node, Prefix(what) + "expected true or false, got " + got);
 }
 
+bool IsKeyName(std::string_view key) {
+  if (key.empty() || key.size() > 64) return false;
+  return std::all_of(key.begin(), key.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
+  });
+}
+
 void CheckKeys(const YAML::Node& node, const std::string& file,
                const std::vector<std::string>& required, const std::vector<std::string>& optional,
                std::string_view what) {
@@ -398,6 +405,13 @@ void CheckKeys(const YAML::Node& node, const std::string& file,
   for (const auto& entry : node) {
     const std::string key = entry.first.as<std::string>();
     if (std::find(known.begin(), known.end(), key) == known.end()) {
+      // a key that is no key name is some other file's content (a secret's first line, a
+      // symlinked file): it is described, never quoted.
+      if (!IsKeyName(key)) {
+        FailAt(file, entry.first,
+               Prefix(what) + "unknown key (not shown: " + std::to_string(key.size()) +
+                   " characters that are not a key name); known: " + text::Join(known));
+      }
       FailAt(file, entry.first, Prefix(what) + UnknownName("key", key, known));
     }
   }

@@ -88,9 +88,13 @@ int64_t ReadInt(const YAML::Node& node, const std::string& file, std::string_vie
 std::string ReadString(const YAML::Node& node, const std::string& file, std::string_view what);
 bool ReadBool(const YAML::Node& node, const std::string& file, std::string_view what);
 
+// A key name: 1..64 letters, digits, '_', '-' or '.'.
+bool IsKeyName(std::string_view key);
+
 // Requires `node` to be a mapping whose keys are all in `required` or `optional` and that has
 // every `required` key. Throws at the first unknown key (with did-you-mean) or missing key.
-// A non-empty `what` prefixes the message.
+// An unknown key that is no key name is described by its length, never quoted (the file may
+// be a secret reached through a symlink). A non-empty `what` prefixes the message.
 void CheckKeys(const YAML::Node& node, const std::string& file,
                const std::vector<std::string>& required, const std::vector<std::string>& optional,
                std::string_view what = "");

@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cctype>
 
 #include "engine/core/check.h"
@@ -21,6 +22,20 @@ class DesignParser {
     const YAML::Node root = ParseYaml(text_, path_);
     if (root.IsNull()) throw Error(path_ + ": empty design file");
     RequireMap(root, path_, "design");
+    // a mapping that shares no key with a design is another file (a config, a secret behind
+    // a symlink): say so without quoting any of it.
+    const std::vector<std::string> keys = {"task",      "name",        "modes",
+                                           "rationale", "transitions", "initial"};
+    bool any_known = false;
+    for (const auto& entry : root) {
+      const std::string key = entry.first.Scalar();
+      any_known = any_known || std::find(keys.begin(), keys.end(), key) != keys.end();
+    }
+    if (!any_known) {
+      FailAt(path_, root,
+             "not a design file: no top-level key is task, name, modes, rationale, "
+             "transitions or initial (its content is not shown)");
+    }
     CheckKeys(root, path_, {"task", "name", "modes"}, {"rationale", "transitions", "initial"});
 
     Design d;

@@ -24,12 +24,42 @@ void PutNet(io::Checkpoint* c, const std::string& key, const nn::Mlp& net) {
   c->int_lists[io::ckpt::LayerSizes(key)] = LayerSizes(net);
 }
 
+// "8-16-16-2 (452 parameters)".
+std::string ShapeText(const std::vector<int64_t>& sizes, size_t params) {
+  std::string text;
+  for (size_t i = 0; i < sizes.size(); ++i) text += (i ? "-" : "") + std::to_string(sizes[i]);
+  return text + " (" + std::to_string(params) + " parameters)";
+}
+
 void GetNet(const io::Checkpoint& c, const std::string& key, nn::Mlp* net) {
   const auto& sizes = c.IntList(io::ckpt::LayerSizes(key));
   const auto& params = c.Buffer(key);
-  if (sizes != LayerSizes(*net) || static_cast<int64_t>(params.size()) != net->num_params()) {
-    throw Error(Source(c) + ": " + key + " has " + std::to_string(params.size()) +
-                " parameters, the budget's network needs " + std::to_string(net->num_params()));
+  // say what differs: the layer sizes (which layer), or the parameter count of equal layers.
+  const std::vector<int64_t> want = LayerSizes(*net);
+  if (sizes != want) {
+    std::string which;
+    if (sizes.size() != want.size()) {
+      which = std::to_string(sizes.size()) + " layer sizes where this network has " +
+              std::to_string(want.size());
+    } else {
+      for (size_t i = 0; i < sizes.size(); ++i) {
+        if (sizes[i] == want[i]) continue;
+        const std::string name = i == 0                  ? "input"
+                                 : i + 1 == sizes.size() ? "output"
+                                                         : "hidden layer " + std::to_string(i);
+        which += (which.empty() ? "" : ", ") + name + " " + std::to_string(sizes[i]) + " vs " +
+                 std::to_string(want[i]);
+      }
+    }
+    throw Error(Source(c) + ": " + key + " has layer sizes " + ShapeText(sizes, params.size()) +
+                ", the network of this budget and design is " +
+                ShapeText(want, static_cast<size_t>(net->num_params())) + " (" + which + ")");
+  }
+  if (static_cast<int64_t>(params.size()) != net->num_params()) {
+    throw Error(Source(c) + ": " + key + " holds " + std::to_string(params.size()) +
+                " values, its layer sizes need " +
+                ShapeText(sizes, static_cast<size_t>(net->num_params())) +
+                " (a damaged checkpoint)");
   }
   std::copy(params.begin(), params.end(), net->params().begin());
 }

@@ -1,6 +1,5 @@
 // lemca: the command-line entry point (SPEC §12). Errors go to stderr with exit code 2.
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -8,6 +7,7 @@
 
 #include "engine/core/check.h"
 #include "engine/core/mujoco_errors.h"
+#include "engine/core/temp_files.h"
 #include "jobs/cli/command.h"
 
 namespace lemca::cli {
@@ -21,6 +21,7 @@ std::vector<CommandEntry>& Commands() {
 
 int main(int argc, char** argv) {
   lemca::InstallMujocoErrorHandlers();
+  lemca::RemoveTempFilesOnSignal();  // a stopped command leaves no .tmp files
   CLI::App app{"lemca: synthesize resource-efficient mode-switching controllers"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("lemca ") + lemca::CodeVersion());

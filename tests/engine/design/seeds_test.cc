@@ -125,6 +125,54 @@ TEST_CASE("cli: lemca validate accepts every seed and rejects a broken design", 
   REQUIRE(missing.err == (dir / "none.yaml").string() + ": no such file\n");
 }
 
+TEST_CASE("cli: a design that is another file's content is refused without quoting it",
+          "[seeds][cli][secrets]") {
+  const fs::path dir = fs::temp_directory_path() / "lemca_design_cli_secrets";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "run");
+  // design.yaml symlinked to secret files: a shadow line, a key: value pair, an env line.
+  const std::vector<std::pair<std::string, std::string>> secrets = {
+      {"root:$6$hunter2SALT$SecretHash:19000:0:99999:7:::\n", "root:$6$hunter2"},
+      {"password: hunter2-secret\n", "hunter2"},
+      {"api_token: sk-live-0123456789\nmore: x\n", "sk-live"},
+      {"AWS_SECRET=abc123SECRET\n", "abc123SECRET"}};
+  for (size_t i = 0; i < secrets.size(); ++i) {
+    const auto& [content, secret] = secrets[i];
+    INFO(content);
+    const fs::path target = dir / ("secret" + std::to_string(i));
+    std::ofstream(target) << content;
+    const fs::path link = dir / "run" / ("design" + std::to_string(i) + ".yaml");
+    fs::create_symlink(target, link);
+    const Run r = Lemca("validate " + link.string());
+    CHECK(r.code == 2);
+    CHECK(r.err.rfind(link.string() + ":1:1: ", 0) == 0);  // the file, line and column
+    CHECK(r.err.find(secret) == std::string::npos);
+    CHECK(r.err.find("password") == std::string::npos);
+    CHECK(r.err.find("api_token") == std::string::npos);
+  }
+  // binary and non-utf-8 content: the cause and the byte, not the bytes around it.
+  const fs::path binary = dir / "binary.yaml";
+  std::ofstream(binary, std::ios::binary) << std::string(
+      "SECRETKEY\x01\x02\x7f"
+      "ELF",
+      15);
+  const Run b = Lemca("validate " + binary.string());
+  CHECK(b.code == 2);
+  CHECK(b.err == binary.string() + ":1:10: not a text file: control character 0x01\n");
+  const fs::path latin = dir / "latin1.yaml";
+  std::ofstream(latin, std::ios::binary) << "task: SECRET\xe9\xff\n";
+  const Run l = Lemca("validate " + latin.string());
+  CHECK(l.code == 2);
+  CHECK(l.err == latin.string() + ":1:13: invalid UTF-8 (byte 0xe9)\n");
+  // a design with a typo still hears which key: a key name is quoted.
+  const fs::path typo = dir / "typo.yaml";
+  std::ofstream(typo) << "task: point-to-disk\nname: n\nmodez: {a: {sensors: []}}\n";
+  const Run t = Lemca("validate " + typo.string());
+  CHECK(t.code == 2);
+  CHECK_THAT(t.err, Catch::Contains(":3:1: unknown key 'modez' (did you mean 'modes'?)"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("cli: lemca cost prints every mode's per-step cost in mode order", "[seeds][cli]") {
   for (const fs::path& file : SeedFiles()) {
     INFO(file.string());

@@ -1,6 +1,8 @@
 // The lemca synthesize / evaluate / oracle commands (SPEC §12): exact JSON keys on stdout,
 // errors on stderr with exit code 2.
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <catch2/catch.hpp>
@@ -8,6 +10,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 
 #include "engine/core/atomic_file.h"
 
@@ -153,5 +156,43 @@ TEST_CASE(
   REQUIRE(Lemca("synthesize " + other + " --out " + out.string() + " --budget smoke --quiet", err)
               .code == 0);
   CHECK_FALSE(fs::exists(out / "metrics.h5"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a stopped lemca synthesize leaves no temp file and exits non-zero",
+          "[rl][cli][signals]") {
+  REQUIRE(fs::exists(fs::path(LEMCA_BINARY_DIR) / "lemca"));
+  const fs::path dir = fs::temp_directory_path() / "lemca_rl_cli_sigterm";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string lemca = std::string(LEMCA_BINARY_DIR) + "/lemca";
+  const std::string design =
+      (fs::path(LEMCA_SOURCE_DIR) / "tasks/point-to-disk/seeds/sector7.yaml").string();
+  // stopped at several points of the smoke training (train.h5 is rewritten at each eval).
+  for (int delay_ms : {600, 1000, 1400}) {
+    INFO("SIGTERM after " << delay_ms << " ms");
+    const fs::path out = dir / ("run_" + std::to_string(delay_ms));
+    const pid_t pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      const std::string log = (dir / "child.log").string();
+      std::freopen(log.c_str(), "a", stderr);
+      ::execl(lemca.c_str(), lemca.c_str(), "synthesize", design.c_str(), "--out", out.c_str(),
+              "--budget", "smoke", "--quiet", static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    REQUIRE(::kill(pid, SIGTERM) == 0);
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    // stopped by the signal (not a clean 0), and nothing half-written left behind.
+    CHECK_FALSE((WIFEXITED(status) && WEXITSTATUS(status) == 0));
+    CHECK(WIFSIGNALED(status));
+    if (fs::exists(out)) {
+      for (const auto& e : fs::recursive_directory_iterator(out)) {
+        CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+      }
+    }
+  }
   fs::remove_all(dir);
 }

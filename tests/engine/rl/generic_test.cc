@@ -11,6 +11,8 @@
 #include "engine/design/validate.h"
 #include "engine/eval/evaluate.h"
 #include "engine/io/artifacts.h"
+#include "engine/io/checkpoint.h"
+#include "engine/rl/msc_checkpoint.h"
 #include "engine/rl/msc_synthesizer.h"
 #include "tests/engine/sim/fake_task.h"
 
@@ -182,6 +184,41 @@ TEST_CASE("with the run's target the synthesis records selection by the objectiv
   msc.Synthesize(task, TwoMode(info), o, dir / "run");
   const io::TrainLog log = io::ReadTrainLog(dir / "run" / "train.h5");
   CHECK_THAT(log.config_yaml, Catch::Contains("select: objective (J_target 5)"));
+}
+
+TEST_CASE("a checkpoint whose network does not fit says which layer differs", "[rl][generic]") {
+  const test::FakeInfo info;
+  const test::FakeEnv env({.potential = true});
+  const fs::path dir = TaskFolder("shapes", "1.0");
+  const TaskHandle task{&info, &env, dir};
+  const rl::MscSynthesizer msc;
+  msc.Synthesize(task, TwoMode(info), Tiny(), dir / "run");
+  const io::Checkpoint good = io::ReadCheckpoint(dir / "run" / "checkpoint.h5");
+  const std::string actor = io::ckpt::ActorParams("far");
+  const std::vector<int64_t> sizes = good.IntList(io::ckpt::LayerSizes(actor));
+  REQUIRE(sizes.size() == 3);  // in, one hidden layer of 16, out
+  REQUIRE(sizes[1] == 16);
+  REQUIRE_NOTHROW(rl::FromCheckpoint(good, info));
+
+  // other layer sizes with as many parameters: the message names the layer, not two
+  // equal counts ("has 1540 parameters, the budget's network needs 1540").
+  io::Checkpoint reshaped = good;
+  reshaped.int_lists[io::ckpt::LayerSizes(actor)][1] = 17;
+  const std::string n = std::to_string(good.Buffer(actor).size());
+  const std::string shape = std::to_string(sizes[0]) + "-16-" + std::to_string(sizes[2]);
+  const std::string other = std::to_string(sizes[0]) + "-17-" + std::to_string(sizes[2]);
+  CHECK_THROWS_WITH(rl::FromCheckpoint(reshaped, info),
+                    Catch::Contains(actor + " has layer sizes " + other + " (" + n +
+                                    " parameters), the network of this budget and design is " +
+                                    shape + " (" + n + " parameters) (hidden layer 1 17 vs 16)"));
+  // the same sizes with a value missing: a damaged checkpoint, said so.
+  io::Checkpoint truncated = good;
+  truncated.buffers[actor].pop_back();
+  CHECK_THROWS_WITH(
+      rl::FromCheckpoint(truncated, info),
+      Catch::Contains(actor + " holds " + std::to_string(good.Buffer(actor).size() - 1) +
+                      " values, its layer sizes need " + shape + " (" + n +
+                      " parameters) (a damaged checkpoint)"));
 }
 
 TEST_CASE("shaping needs the task's potential, a missing checkpoint is named", "[rl][generic]") {

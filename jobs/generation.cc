@@ -1,8 +1,10 @@
 #include "jobs/generation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <set>
 
 #include "engine/core/check.h"
 #include "engine/core/yaml_io.h"
@@ -11,6 +13,7 @@
 #include "jobs/scheduler/progress.h"
 #include "jobs/search/designer.h"
 #include "jobs/search/llm_usage.h"
+#include "jobs/search/selection.h"
 #include "jobs/stages/stage.h"
 #include "tasks/task_registry.h"
 
@@ -26,6 +29,8 @@ std::string Fixed(double v, int decimals) {
 std::string Pad(const std::string& s, size_t width) {
   return s.size() >= width ? s + " " : s + std::string(width - s.size(), ' ');
 }
+
+size_t MetricWidth(const std::string& name) { return std::max<size_t>(13, name.size() + 2); }
 
 // the jobs of one generation after select: four per design, then summarize and survive.
 std::vector<Job> BuildJobs(const StageContext& base, const GenerationPlan& plan,
@@ -138,17 +143,37 @@ RunConfig ResolveRunConfig(FileSystem* fs, const RunTree& tree,
 }
 
 std::string SummaryTable(const std::vector<DesignResult>& designs, double target) {
-  std::string t = Pad("id", 22) + Pad("parent", 22) + Pad("J", 10) + Pad("R/step", 11) +
-                  Pad("feasible", 10) + "status\n";
+  // J is what selection ranks and the target is on (ToCandidate: clutter-nav's inv_cpt90,
+  // else the mean return); the task's own metrics follow by name.
+  std::set<std::string> metric_names;
+  for (const DesignResult& r : designs) {
+    if (r.status != "ok" || !r.metrics) continue;
+    for (const auto& [name, value] : r.metrics->task_metrics) metric_names.insert(name);
+  }
+  std::string t = Pad("id", 22) + Pad("parent", 22) + Pad("J", 10);
+  for (const std::string& name : metric_names) t += Pad(name, MetricWidth(name));
+  t += Pad("R/step", 11) + Pad("feasible", 10) + "status\n";
   for (const DesignResult& r : designs) {
     const bool ok = r.status == "ok" && r.metrics;
     const bool feasible = ok && Feasible(ToCandidate(r), target);
     std::string status = r.status;
     if (!r.reason.empty()) status += ": " + r.reason.substr(0, r.reason.find('\n')).substr(0, 80);
     t += Pad(r.id, 22) + Pad(r.parent.empty() ? "-" : r.parent, 22) +
-         Pad(ok ? Fixed(r.metrics->J_mean, 1) : "-", 10) +
-         Pad(ok ? Fixed(r.metrics->R_per_step, 5) : "-", 11) +
+         Pad(ok ? Fixed(ToCandidate(r).J, 1) : "-", 10);
+    for (const std::string& name : metric_names) {
+      std::string cell = "-";
+      if (ok) {
+        const auto it = r.metrics->task_metrics.find(name);
+        if (it != r.metrics->task_metrics.end()) cell = Fixed(it->second, 3);
+      }
+      t += Pad(cell, MetricWidth(name));
+    }
+    t += Pad(ok ? Fixed(r.metrics->R_per_step, 5) : "-", 11) +
          Pad(ok ? (feasible ? "yes" : "no") : "-", 10) + status + "\n";
+  }
+  if (metric_names.count("inv_cpt90")) {
+    t += "J is inv_cpt90 (1/cpt90, what the target is on); feasible also needs success_rate >= " +
+         FormatNumber(kSuccessConstraint) + "\n";
   }
   return t;
 }

@@ -145,6 +145,43 @@ def genealogy(data, out):
     plt.close(fig)
 
 
+def sweep(data, out):
+    """The dense monolith sweep in (1/cpt90, R per step), its frontier, the run's designs."""
+    sw = data["sweep"]
+    by_id = {r["id"]: r for r in sw["rows"]}
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    ok = [r for r in sw["rows"] if r["success_rate"] >= sw["success_bar"]]
+    low = [r for r in sw["rows"] if r["success_rate"] < sw["success_bar"]]
+    ax.scatter([r["inv_cpt90"] for r in low], [r["R"] for r in low], s=10, c="0.8",
+               label="sweep, success < %g" % sw["success_bar"], zorder=2)
+    ax.scatter([r["inv_cpt90"] for r in ok], [r["R"] for r in ok], s=12, c="0.35",
+               label="sweep, success >= %g (%d of %d)" % (sw["success_bar"], len(ok),
+                                                          len(sw["rows"])), zorder=2)
+    front = [by_id[i] for i in sw["frontier"]]
+    if front:
+        ax.step([r["inv_cpt90"] for r in front], [r["R"] for r in front], where="pre",
+                color="k", lw=1.2, label="Pareto frontier", zorder=3)
+    designs = sw["designs"]
+    if designs:
+        last = max([d["generation"] for d in designs] + [1])
+        sc = ax.scatter([d["inv_cpt90"] for d in designs], [d["R"] for d in designs],
+                        c=[d["generation"] for d in designs], cmap="viridis", vmin=-0.5,
+                        vmax=last + 0.5, s=46, marker="D", edgecolors="k", linewidths=0.5,
+                        zorder=4, label="designs of this run")
+        fig.colorbar(sc, ax=ax, label="generation", ticks=range(0, last + 1))
+    ax.axvline(sw["target"], color="tab:red", lw=1, label="target 1/cpt90 = %g" % sw["target"])
+    # 1/cpt90 spans 1 (a collision every step) to 1000 (the cap: no collision in 90 %).
+    ax.set_xscale("log")
+    ax.set_xlabel("1/cpt90 (higher is safer; 1000 = no collision in >= 90 % of episodes)")
+    ax.set_ylabel("R: resource cost per step")
+    ax.set_title("dense monolith sweep: %s" % sw["dir"].rstrip("/").split("/")[-1])
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    fig.savefig(out + "/sweep.png", dpi=110)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
@@ -155,6 +192,8 @@ def main():
     best_per_generation(data, out)
     occupancy(data, out)
     genealogy(data, out)
+    if "sweep" in data:
+        sweep(data, out)
 
 
 if __name__ == "__main__":

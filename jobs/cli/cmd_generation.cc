@@ -62,8 +62,13 @@ const Registrar kGeneration(
           }
         }
         if (best) {
+          // J as selection sees it (clutter-nav: inv_cpt90), then the task's metrics by name.
           std::cout << "best: " << best->id << " (gen " << best->generation << ") J "
-                    << best->metrics->J_mean << " R/step " << best->metrics->R_per_step
+                    << jobs::ToCandidate(*best).J;
+          for (const auto& [name, value] : best->metrics->task_metrics) {
+            std::cout << " " << name << " " << value;
+          }
+          std::cout << " R/step " << best->metrics->R_per_step
                     << (jobs::Feasible(jobs::ToCandidate(*best), config.target) ? " feasible"
                                                                                 : " infeasible")
                     << "\n";

@@ -1,14 +1,21 @@
-// lemca sweep SWEEP_FILE --out DIR [--episodes N] [--seed S] [--target T ...]: evaluates
-// every clutter-nav monolith configuration of a sweep file (tasks/clutter-nav/sweeps/
-// monolith768.csv is the paper's grid) into DIR: rows/row_<i>.yaml, sweep.h5 (archive-shaped)
-// and frontier.yaml. Rerunning resumes: finished rows are kept. Local only (no Slurm arrays).
+// lemca sweep SWEEP_FILE --out DIR [--episodes N] [--seed S] [--target T ...]
+//   [--executor local|slurm] [--config RUN_CONFIG] [--row I]: evaluates every clutter-nav
+// monolith configuration of a sweep file (tasks/clutter-nav/sweeps/monolith768.csv is the
+// paper's grid) into DIR: rows/row_<i>.yaml, sweep.h5 (archive-shaped) and frontier.yaml.
+// Rerunning resumes: finished rows are kept. On Slurm the rows not done go out as one job
+// array (jobs/sweep.h), with the executor.slurm settings of --config; --row I is one task.
+#include <tbb/global_control.h>
+
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <string>
 
+#include "engine/core/check.h"
 #include "jobs/cli/command.h"
-#include "tasks/clutter-nav/clutter_nav_sweep.h"
+#include "jobs/run_config.h"
+#include "jobs/sweep.h"
 
 namespace lemca::cli {
 namespace {
@@ -19,7 +26,22 @@ struct SweepArgs {
   int episodes = 1000;
   uint64_t seed = 1;
   std::vector<double> targets = {30, 40, 50};
+  std::string executor = "local";
+  std::string config;
+  int row = -1;
+  bool quiet = false;
 };
+
+// LEMCA_THREADS (an array task's cpus_per_task) caps this process's TBB threads.
+std::unique_ptr<tbb::global_control> ThreadLimit() {
+  const char* env = std::getenv("LEMCA_THREADS");
+  if (!env || !*env) return nullptr;
+  const int n = std::atoi(env);
+  if (n < 1)
+    throw Error(std::string("LEMCA_THREADS must be a positive integer, got '") + env + "'");
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               static_cast<size_t>(n));
+}
 
 const Registrar kSweep(
     "sweep", "evaluate a grid of clutter-nav monolith configurations (resumable)",
@@ -33,15 +55,34 @@ const Registrar kSweep(
       sub->add_option("--episodes", a->episodes, "episodes per configuration (default 1000)");
       sub->add_option("--seed", a->seed, "seed of the worlds and planners (default 1)");
       sub->add_option("--target", a->targets, "1/cpt90 targets of frontier.yaml (30 40 50)");
+      sub->add_option("--executor", a->executor, "where rows run: local (default) or slurm")
+          ->check(CLI::IsMember({"local", "slurm"}));
+      sub->add_option("--config", a->config,
+                      "run config whose executor.slurm settings the array uses "
+                      "(e.g. tasks/clutter-nav/runs/default.yaml)");
+      sub->add_option("--row", a->row, "evaluate only row I (what one slurm array task runs)");
+      sub->add_flag("--quiet", a->quiet, "no progress lines");
       return [a]() {
-        nav::SweepOptions options;
-        options.episodes = a->episodes;
-        options.seed = a->seed;
-        options.targets = a->targets;
-        options.on_row = [](int index, double wall_s) {
-          std::cerr << "sweep: row " << index << " done in " << wall_s << " s\n";
-        };
-        const auto rows = nav::RunSweep(a->file, AbsoluteFolder(a->out), options);
+        const auto threads = ThreadLimit();
+        const std::string out = AbsoluteFolder(a->out);
+        jobs::SweepRunOptions options;
+        options.sweep.episodes = a->episodes;
+        options.sweep.seed = a->seed;
+        options.sweep.targets = a->targets;
+        if (!a->quiet) {
+          options.sweep.on_row = [](int index, double wall_s) {
+            std::cerr << "sweep: row " << index << " done in " << wall_s << " s\n";
+          };
+        }
+        if (a->row >= 0) {
+          jobs::RunSweepRowJob(a->file, out, a->row, options.sweep);
+          return 0;
+        }
+        options.executor = a->executor;
+        if (!a->config.empty()) options.slurm = jobs::LoadRunConfig(a->config).executor.slurm;
+        options.lemca_binary = std::filesystem::read_symlink("/proc/self/exe");
+        options.progress = !a->quiet;
+        const auto rows = jobs::RunSweepJobs(a->file, out, options);
         std::cout << a->out << ": " << rows.size() << " rows, frontier.yaml, sweep.h5\n";
         return 0;
       };

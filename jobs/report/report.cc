@@ -13,6 +13,7 @@
 #include "jobs/bo/bo_run.h"
 #include "jobs/generation.h"
 #include "jobs/report/report_util.h"
+#include "jobs/report/sweep_section.h"
 #include "jobs/scheduler/command_runner.h"
 #include "jobs/scheduler/job.h"
 #include "jobs/search/selection.h"
@@ -50,7 +51,7 @@ std::string DiffHtml(const std::string& diff) {
 
 }  // namespace
 
-fs::path WriteReport(const fs::path& run_dir) {
+fs::path WriteReport(const fs::path& run_dir, const fs::path& sweep_dir) {
   RealFileSystem fs;
   const RunTree tree(run_dir);
   const RunConfig config = LoadFrozenConfig(fs, tree);
@@ -176,6 +177,10 @@ fs::path WriteReport(const fs::path& run_dir) {
                                            : std::numeric_limits<double>::quiet_NaN()},
         {"beaten", cheapest_offspring && cheapest_offspring->metrics->R_per_step < seed_r}};
   }
+  const std::optional<fs::path> sweep = FindSweep(run_dir, sweep_dir);
+  const std::optional<SweepSection> sweep_section =
+      sweep ? std::optional(MakeSweepSection(*sweep, results, target)) : std::nullopt;
+  if (sweep_section) data["sweep"] = sweep_section->data;
   // a report of the same run state is not redrawn (a rerun of a finished run does nothing):
   // data.json carries a hash of everything the page shows.
   std::string shown = fs.Read(tree.run_yaml());
@@ -191,6 +196,7 @@ fs::path WriteReport(const fs::path& run_dir) {
   for (const char* png : {"plane.png", "best.png", "occupancy.png", "genealogy.png"}) {
     current = current && fs.IsFile(out / png);
   }
+  current = current && (!sweep_section || fs.IsFile(out / "sweep.png"));
   if (current) return out;
   fs.Write(out / "data.json", data_text);
 
@@ -232,6 +238,7 @@ fs::path WriteReport(const fs::path& run_dir) {
     if (fs.IsFile(out / png))
       h += std::string("<p><img src=\"") + png + "\" alt=\"" + png + "\"></p>\n";
   }
+  if (sweep_section) h += sweep_section->html;
   h += "<h2>Best design per generation</h2><table><tr><th>generation</th><th>design</th><th>J</th>"
        "<th>R/step</th><th>feasible</th></tr>\n";
   for (int g = 0; g <= last; ++g) {

@@ -9,7 +9,9 @@
 namespace lemca::jobs {
 
 // Writes the report of the run at `run_dir` and returns the report folder. Without
-// matplotlib the page is still written, with a note where the plots would be.
-std::filesystem::path WriteReport(const std::filesystem::path& run_dir);
+// matplotlib the page is still written, with a note where the plots would be. A clutter-nav
+// sweep (`sweep_dir`, else <run>/sweep when it exists) adds its section (sweep_section.h).
+std::filesystem::path WriteReport(const std::filesystem::path& run_dir,
+                                  const std::filesystem::path& sweep_dir = {});
 
 }  // namespace lemca::jobs

@@ -22,9 +22,10 @@ Outcome ParseOutcome(const std::string& name) {
 }  // namespace
 
 std::string JobSpec::Label() const {
-  std::string label = "gen " + std::to_string(generation);
-  if (!design.empty()) label += " " + design;
-  return label + " " + stage;
+  // generation -1: a job outside a run (a sweep row: "grid_3 sweep").
+  std::string label = generation >= 0 ? "gen " + std::to_string(generation) + " " : "";
+  if (!design.empty()) label += design + " ";
+  return label + stage;
 }
 
 const char* OutcomeName(Outcome outcome) {

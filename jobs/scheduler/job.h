@@ -26,8 +26,8 @@ struct DigestedInput {
 };
 
 struct JobSpec {
-  std::string stage;  // "synthesize"
-  int generation = 0;
+  std::string stage;                    // "synthesize"
+  int generation = 0;                   // -1: not part of a run (a sweep row)
   std::string design;                   // "" for a generation-level stage
   fs::path record;                      // <dir>/.lemca/<stage>.json
   std::vector<fs::path> inputs;         // files hashed by contents (a missing one hashes as such)
@@ -50,7 +50,7 @@ struct JobSpec {
   std::vector<std::pair<std::string, fs::path>> roots;
   bool needs_ok_upstream = true;  // skip (outcome skipped) when an upstream job did not succeed
 
-  // "gen 1 g001_o0 synthesize" / "gen 1 select".
+  // "gen 1 g001_o0 synthesize" / "gen 1 select" / "grid_3 sweep".
   std::string Label() const;
 };
 

@@ -176,41 +176,87 @@ std::vector<int> ParetoFrontier(const std::vector<SweepRow>& rows) {
   return frontier;
 }
 
+std::filesystem::path SweepRowFile(const std::filesystem::path& out_dir, int index) {
+  return out_dir / "rows" / fmt::format("row_{}.yaml", index);
+}
+
+std::string ConfigurationText(const Configuration& c) {
+  return fmt::format("R0={} max_range={} fov={:.17g} n_samples={} n_iters={} horizon={} period={}",
+                     Cell(c.r0), Cell(c.max_range), c.fov, c.n_samples, c.n_iters, Cell(c.horizon),
+                     c.period);
+}
+
+std::vector<int> PendingRows(const std::vector<Configuration>& configs,
+                             const std::filesystem::path& out_dir, const SweepOptions& options) {
+  std::vector<int> pending;
+  for (int i = 0; i < static_cast<int>(configs.size()); ++i) {
+    SweepRow row;
+    if (!ReadDone(SweepRowFile(out_dir, i), configs[i], options.episodes, &row)) {
+      pending.push_back(i);
+    }
+  }
+  return pending;
+}
+
+bool RunSweepRow(const std::vector<Configuration>& configs, int index,
+                 const std::filesystem::path& out_dir, const SweepOptions& options) {
+  if (options.episodes < 1) throw Error("sweep: episodes must be >= 1");
+  if (index < 0 || index >= static_cast<int>(configs.size())) {
+    throw Error(fmt::format("sweep: row {} does not exist (the file has rows 0..{})", index,
+                            static_cast<int>(configs.size()) - 1));
+  }
+  const std::filesystem::path row_file = SweepRowFile(out_dir, index);
+  SweepRow row;
+  if (ReadDone(row_file, configs[index], options.episodes, &row)) return false;
+  const TaskInfo& info = GetTaskInfo("clutter-nav");
+  const ClutterNavEnv task;
+  Design design = MonolithDesign(configs[index], fmt::format("grid_{}", index));
+  ApplyDefaults(&design, info);
+  planners::MppiController controller(task, design, planners::DesignSettings(info, design),
+                                      options.seed);
+  NavEvalOptions eval_options;
+  eval_options.episodes = options.episodes;
+  eval_options.seed = options.seed;
+  eval_options.track = 0;
+  const NavEvaluation eval = EvaluateNav(task, info, design, &controller, eval_options);
+  row.index = index;
+  row.config = configs[index];
+  row.cost = ConfigurationCost(configs[index]);
+  row.success_rate = eval.metrics.success_rate;
+  row.cpt90 = eval.metrics.cpt90;
+  row.inv_cpt90 = eval.metrics.inv_cpt90;
+  row.episodes = eval.metrics.episodes;
+  row.wall_s = eval.wall_s;
+  WriteFileAtomic(row_file, RowText(row));
+  if (options.on_row) options.on_row(index, row.wall_s);
+  return true;
+}
+
 std::vector<SweepRow> RunSweep(const std::filesystem::path& sweep_file,
                                const std::filesystem::path& out_dir, const SweepOptions& options) {
   if (options.episodes < 1) throw Error("sweep: episodes must be >= 1");
   const std::vector<Configuration> configs = ReadSweepFile(sweep_file);
-  const TaskInfo& info = GetTaskInfo("clutter-nav");
-  const ClutterNavEnv task;
-  std::filesystem::create_directories(out_dir / "rows");
+  for (int i : PendingRows(configs, out_dir, options)) RunSweepRow(configs, i, out_dir, options);
+  return WriteSweepTable(configs, out_dir, options);
+}
+
+std::vector<SweepRow> WriteSweepTable(const std::vector<Configuration>& configs,
+                                      const std::filesystem::path& out_dir,
+                                      const SweepOptions& options) {
   std::vector<SweepRow> rows;
+  std::vector<int> missing;
   for (int i = 0; i < static_cast<int>(configs.size()); ++i) {
-    const std::filesystem::path row_file = out_dir / "rows" / fmt::format("row_{}.yaml", i);
     SweepRow row;
-    if (ReadDone(row_file, configs[i], options.episodes, &row)) {
+    if (ReadDone(SweepRowFile(out_dir, i), configs[i], options.episodes, &row)) {
       rows.push_back(row);
-      continue;
+    } else {
+      missing.push_back(i);
     }
-    Design design = MonolithDesign(configs[i], fmt::format("grid_{}", i));
-    ApplyDefaults(&design, info);
-    planners::MppiController controller(task, design, planners::DesignSettings(info, design),
-                                        options.seed);
-    NavEvalOptions eval_options;
-    eval_options.episodes = options.episodes;
-    eval_options.seed = options.seed;
-    eval_options.track = 0;
-    const NavEvaluation eval = EvaluateNav(task, info, design, &controller, eval_options);
-    row.index = i;
-    row.config = configs[i];
-    row.cost = ConfigurationCost(configs[i]);
-    row.success_rate = eval.metrics.success_rate;
-    row.cpt90 = eval.metrics.cpt90;
-    row.inv_cpt90 = eval.metrics.inv_cpt90;
-    row.episodes = eval.metrics.episodes;
-    row.wall_s = eval.wall_s;
-    WriteFileAtomic(row_file, RowText(row));
-    rows.push_back(row);
-    if (options.on_row) options.on_row(i, row.wall_s);
+  }
+  if (!missing.empty()) {
+    throw Error(fmt::format("{}: {} of {} rows are not evaluated (first: row {}, {})",
+                            out_dir.string(), missing.size(), configs.size(), missing.front(),
+                            SweepRowFile(out_dir, missing.front()).string()));
   }
 
   // the archive-shaped table, feasible at the first target.

@@ -50,6 +50,27 @@ std::vector<Configuration> ReadSweepFile(const std::filesystem::path& path);
 // The sweep file text of a list of configurations (what monolith768.csv holds).
 std::string SweepFileText(const std::vector<Configuration>& configs);
 
+// rows/row_<index>.yaml under `out_dir`.
+std::filesystem::path SweepRowFile(const std::filesystem::path& out_dir, int index);
+
+// One line naming every parameter of a configuration (what a row's job fingerprints).
+std::string ConfigurationText(const Configuration& config);
+
+// Indices of the rows whose result file is missing or names another configuration or count.
+std::vector<int> PendingRows(const std::vector<Configuration>& configs,
+                             const std::filesystem::path& out_dir, const SweepOptions& options);
+
+// Evaluates row `index` into its row file unless it is done; returns whether it ran. This is
+// what one Slurm array task of `lemca sweep --executor slurm` does (`lemca sweep --row I`).
+bool RunSweepRow(const std::vector<Configuration>& configs, int index,
+                 const std::filesystem::path& out_dir, const SweepOptions& options);
+
+// Writes sweep.h5 and frontier.yaml from the row files; throws naming the first row that is
+// not evaluated. Returns all rows.
+std::vector<SweepRow> WriteSweepTable(const std::vector<Configuration>& configs,
+                                      const std::filesystem::path& out_dir,
+                                      const SweepOptions& options);
+
 // Evaluates every row not done yet, then writes sweep.h5 and frontier.yaml. Returns all rows.
 std::vector<SweepRow> RunSweep(const std::filesystem::path& sweep_file,
                                const std::filesystem::path& out_dir, const SweepOptions& options);

@@ -42,10 +42,13 @@ std::string LastLine(const fs::path& log) {
 }
 
 // squeue's view of some jobs: id -> state, for those still pending or running.
-std::map<std::string, std::string> Queue(const std::vector<std::string>& ids, bool* ok) {
+// `last_error` keeps squeue's output when it failed (for the message after repeated failures).
+std::map<std::string, std::string> Queue(const std::vector<std::string>& ids, bool* ok,
+                                         std::string* last_error = nullptr) {
   std::map<std::string, std::string> states;
   const Captured c = RunAndCapture({"squeue", "-h", "-r", "-j", Join(ids, ","), "-o", "%i %T"});
   *ok = c.result.ok() || c.output.find("Invalid job id") != std::string::npos;
+  if (!*ok && last_error) *last_error = c.result.Describe() + ": " + text::Trim(c.output);
   if (!c.result.ok()) return states;
   std::istringstream lines(c.output);
   std::string id, state;
@@ -245,11 +248,13 @@ std::vector<std::string> SlurmExecutor::Run(std::vector<Job> jobs) {
   // wait, relaying each running task's latest log line.
   std::map<const Job*, bool> seen;
   int failures = 0;
+  std::string squeue_error;
   while (true) {
     bool ok = false;
-    const auto states = Queue(ids, &ok);
-    if (!ok && ++failures >= 5)
-      throw Error("squeue keeps failing; is slurm (SLURM_CONF) reachable?");
+    const auto states = Queue(ids, &ok, &squeue_error);
+    if (!ok && ++failures >= 5) {
+      throw Error("squeue keeps failing (" + squeue_error + "); is slurm (SLURM_CONF) reachable?");
+    }
     if (ok) failures = 0;
     for (auto& [job, log] : log_of) {
       if (!progress_ || !fs_->IsFile(log)) continue;

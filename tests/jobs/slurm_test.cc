@@ -39,9 +39,68 @@ struct LocalSlurm {
   std::string script_;
 };
 
+// `lemca sweep --executor slurm` against the running local slurm: one array task per row not
+// done, the local executor's table, a lost row is the only task of the next array.
+void CheckSweepOnSlurm(const fs::path& dir) {
+  // three cheap monolith rows (few samples, one iteration), three episodes each.
+  WriteFileAtomic(dir / "s.csv",
+                  "R0,max_range,fov,n_samples,n_iters,horizon,period\n"
+                  "2,10,1.0471975511965976,256,1,2,10\n"
+                  "8,10,6.283185307179586,256,1,2,8\n"
+                  "10,15,6.283185307179586,256,1,2,10\n");
+  auto sweep = [&](const fs::path& out, const char* executor) {
+    return std::vector<std::string>{"sweep",      (dir / "s.csv").string(),
+                                    "--out",      out.string(),
+                                    "--episodes", "3",
+                                    "--executor", executor,
+                                    "--quiet"};
+  };
+  const RunResult on_slurm = Lemca(sweep(dir / "slurm_out", "slurm"), dir / "slurm_out.log");
+  INFO(on_slurm.output);
+  REQUIRE(on_slurm.rc == 0);
+  const fs::path logs = dir / "slurm_out" / "logs" / "slurm";
+  const std::string tasks = Slurp(logs / "sweep.tasks");
+  CHECK(std::count(tasks.begin(), tasks.end(), '\n') == 3);
+  CHECK(tasks.find("'sweep' '" + (dir / "s.csv").string() + "' '--out'") != std::string::npos);
+  CHECK(tasks.find("'--row' '2'") != std::string::npos);
+  const RunResult local = Lemca(sweep(dir / "local_out", "local"), dir / "local_out.log");
+  INFO(local.output);
+  REQUIRE(local.rc == 0);
+
+  // the same table whichever executor ran the rows.
+  const auto a = io::ReadArchive(dir / "slurm_out" / "sweep.h5");
+  const auto b = io::ReadArchive(dir / "local_out" / "sweep.h5");
+  REQUIRE(a.size() == 3);
+  REQUIRE(b.size() == 3);
+  for (size_t i = 0; i < a.size(); ++i) {
+    INFO(a[i].design_id);
+    CHECK(a[i].design_id == b[i].design_id);
+    CHECK(a[i].R_per_step == b[i].R_per_step);
+    CHECK(a[i].extra.at("success_rate") == b[i].extra.at("success_rate"));
+    CHECK(a[i].extra.at("inv_cpt90") == b[i].extra.at("inv_cpt90"));
+  }
+  CHECK(Slurp(dir / "slurm_out" / "frontier.yaml") == Slurp(dir / "local_out" / "frontier.yaml"));
+
+  // a lost row is the only task of the next array; the others are kept as they are.
+  const std::string row0 = Slurp(dir / "slurm_out" / "rows" / "row_0.yaml");
+  fs::remove(dir / "slurm_out" / "rows" / "row_1.yaml");
+  const RunResult resumed = Lemca(sweep(dir / "slurm_out", "slurm"), dir / "resumed.log");
+  INFO(resumed.output);
+  REQUIRE(resumed.rc == 0);
+  const std::string again = Slurp(logs / "sweep.tasks");
+  CHECK(std::count(again.begin(), again.end(), '\n') == 1);
+  CHECK(again.find("'--row' '1'\n") != std::string::npos);
+  CHECK(Slurp(dir / "slurm_out" / "rows" / "row_0.yaml") == row0);
+  CHECK(io::ReadArchive(dir / "slurm_out" / "sweep.h5")[1].extra.at("inv_cpt90") ==
+        b[1].extra.at("inv_cpt90"));
+  fs::remove_all(dir / "slurm_out");
+  fs::remove_all(dir / "local_out");
+}
+
 }  // namespace
 
-TEST_CASE("slurm executor: job arrays with afterok give the local results", "[slurm][e2e]") {
+TEST_CASE("slurm executor: job arrays with afterok give the local results, also for bo and a sweep",
+          "[slurm][e2e]") {
   // CI runs as root with every package installed: a missing one fails, naming it.
   if (::geteuid() != 0) FAIL("the slurm test starts slurmctld and munged and must run as root");
   if (!fs::exists("/usr/sbin/slurmctld")) FAIL("no /usr/sbin/slurmctld: install slurm-wlm");
@@ -163,71 +222,9 @@ TEST_CASE("slurm executor: job arrays with afterok give the local results", "[sl
   }
   fs::remove_all(dir / "bo_slurm");
   fs::remove_all(dir / "bo_local");
-}
 
-TEST_CASE("lemca sweep on slurm: one array task per row not done, the local table",
-          "[slurm][e2e][sweep]") {
-  if (::geteuid() != 0) FAIL("the slurm test starts slurmctld and munged and must run as root");
-  if (!fs::exists("/usr/sbin/slurmctld")) FAIL("no /usr/sbin/slurmctld: install slurm-wlm");
-  if (!fs::exists("/usr/sbin/munged")) FAIL("no /usr/sbin/munged: install munge");
-  REQUIRE(fs::exists(LemcaBinary()));
-  const fs::path dir = ScratchDir("slurm_sweep");
-  LocalSlurm slurm(dir / "slurm");
-  INFO(Slurp(dir / "slurm_up.log"));
-  REQUIRE(slurm.up_);
-  // three cheap monolith rows (few samples, one iteration), three episodes each.
-  WriteFileAtomic(dir / "s.csv",
-                  "R0,max_range,fov,n_samples,n_iters,horizon,period\n"
-                  "2,10,1.0471975511965976,256,1,2,10\n"
-                  "8,10,6.283185307179586,256,1,2,8\n"
-                  "10,15,6.283185307179586,256,1,2,10\n");
-  auto sweep = [&](const fs::path& out, const char* executor) {
-    return std::vector<std::string>{"sweep",      (dir / "s.csv").string(),
-                                    "--out",      out.string(),
-                                    "--episodes", "3",
-                                    "--executor", executor,
-                                    "--quiet"};
-  };
-  const RunResult on_slurm = Lemca(sweep(dir / "slurm_out", "slurm"), dir / "slurm_out.log");
-  INFO(on_slurm.output);
-  REQUIRE(on_slurm.rc == 0);
-  const fs::path logs = dir / "slurm_out" / "logs" / "slurm";
-  const std::string tasks = Slurp(logs / "sweep.tasks");
-  CHECK(std::count(tasks.begin(), tasks.end(), '\n') == 3);
-  CHECK(tasks.find("'sweep' '" + (dir / "s.csv").string() + "' '--out'") != std::string::npos);
-  CHECK(tasks.find("'--row' '2'") != std::string::npos);
-  const RunResult local = Lemca(sweep(dir / "local_out", "local"), dir / "local_out.log");
-  INFO(local.output);
-  REQUIRE(local.rc == 0);
-
-  // the same table whichever executor ran the rows.
-  const auto a = io::ReadArchive(dir / "slurm_out" / "sweep.h5");
-  const auto b = io::ReadArchive(dir / "local_out" / "sweep.h5");
-  REQUIRE(a.size() == 3);
-  REQUIRE(b.size() == 3);
-  for (size_t i = 0; i < a.size(); ++i) {
-    INFO(a[i].design_id);
-    CHECK(a[i].design_id == b[i].design_id);
-    CHECK(a[i].R_per_step == b[i].R_per_step);
-    CHECK(a[i].extra.at("success_rate") == b[i].extra.at("success_rate"));
-    CHECK(a[i].extra.at("inv_cpt90") == b[i].extra.at("inv_cpt90"));
-  }
-  CHECK(Slurp(dir / "slurm_out" / "frontier.yaml") == Slurp(dir / "local_out" / "frontier.yaml"));
-
-  // a lost row is the only task of the next array; the others are kept as they are.
-  const std::string row0 = Slurp(dir / "slurm_out" / "rows" / "row_0.yaml");
-  fs::remove(dir / "slurm_out" / "rows" / "row_1.yaml");
-  const RunResult resumed = Lemca(sweep(dir / "slurm_out", "slurm"), dir / "resumed.log");
-  INFO(resumed.output);
-  REQUIRE(resumed.rc == 0);
-  const std::string again = Slurp(logs / "sweep.tasks");
-  CHECK(std::count(again.begin(), again.end(), '\n') == 1);
-  CHECK(again.find("'--row' '1'\n") != std::string::npos);
-  CHECK(Slurp(dir / "slurm_out" / "rows" / "row_0.yaml") == row0);
-  CHECK(io::ReadArchive(dir / "slurm_out" / "sweep.h5")[1].extra.at("inv_cpt90") ==
-        b[1].extra.at("inv_cpt90"));
-  fs::remove_all(dir / "slurm_out");
-  fs::remove_all(dir / "local_out");
+  // the sweep goes through the same executor (one slurm per test binary: ports are fixed).
+  CheckSweepOnSlurm(dir);
 }
 
 }  // namespace lemca::jobs

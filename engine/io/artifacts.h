@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "engine/io/checkpoint.h"
+#include "engine/io/feedback.h"
 #include "engine/io/h5.h"
 
 namespace lemca::io {
@@ -52,6 +53,9 @@ struct MetricsSummary {
   // beside the standard ones: clutter-nav's success_rate and inv_cpt90.
   std::map<std::string, double> task_metrics;
   std::vector<SeedMetrics> per_seed;
+  // the rollout-derived /feedback group (feedback.h); nullopt when not computed, and when
+  // read from a metrics.h5 written before the group existed.
+  std::optional<Feedback> feedback;
 };
 
 void WriteMetrics(const std::filesystem::path& path, const MetricsSummary& metrics);
@@ -67,6 +71,8 @@ struct RolloutsInfo {
   int64_t action_dim = 0;      // A
   int64_t privileged_dim = 0;  // P
   int64_t obs_width = 0;       // O: the design's zero-padded observation width
+  std::vector<std::string> variable_names;  // (V) the task's predicate variables; may be empty
+  bool learned_switching = false;           // the controller chose the modes (not δ)
 };
 
 // One episode of T steps; row t is the step taken from observation t. Flat row-major buffers.
@@ -79,6 +85,12 @@ struct EpisodeRecord {
   std::vector<float> costs;         // (T) per-step resource cost of the visited mode
   std::vector<float> privileged;    // (T, P)
   std::vector<float> observations;  // (T, O), empty when not kept
+  // (T, V) the predicate variables of the state step t starts from; empty when not recorded
+  // (files written before they were).
+  std::vector<float> variables;
+  // (T) δ(σ_t, s_{t+1}): the mode the design's transitions choose on step t, -1 on the
+  // episode's last step (no transition); empty when not recorded.
+  std::vector<int32_t> delta_modes;
   bool terminated = false;          // ended by the task (not by the horizon)
   bool truncated = false;           // ended by the horizon
   double episode_return = 0;        // sum of rewards

@@ -1,4 +1,5 @@
-// metrics.h5: /summary attributes and /summary/mode_occupancy (SPEC §7), /per_seed table.
+// metrics.h5: /summary attributes and /summary/mode_occupancy (SPEC §7), /per_seed table,
+// /feedback (feedback.cc) when computed.
 #include "engine/core/check.h"
 #include "engine/io/artifacts.h"
 #include "engine/io/table.h"
@@ -60,6 +61,7 @@ void WriteMetrics(const std::filesystem::path& path, const MetricsSummary& m) {
         .AddDoubles("R_per_step_mean", r_mean)
         .AddInts("best_iter", best_iter);
     h5::WriteTable(root, "/per_seed", table, {.title = "per-seed metrics"});
+    if (m.feedback) WriteFeedbackGroup(root, *m.feedback);
   });
 }
 
@@ -97,6 +99,7 @@ MetricsSummary ReadMetrics(const std::filesystem::path& path) {
                           table.Doubles("J_std")[r], table.Doubles("R_per_step_mean")[r],
                           table.Ints("best_iter")[r]});
   }
+  m.feedback = ReadFeedbackGroup(file);
   return m;
 }
 

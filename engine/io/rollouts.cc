@@ -40,10 +40,19 @@ void WriteEpisode(h5::Group& root, const RolloutsInfo& info, const EpisodeRecord
   CheckSize(where, "privileged", e.privileged.size(), t, info.privileged_dim);
   if (!e.observations.empty())
     CheckSize(where, "observations", e.observations.size(), t, info.obs_width);
+  const int64_t num_vars = static_cast<int64_t>(info.variable_names.size());
+  if (!e.variables.empty()) CheckSize(where, "variables", e.variables.size(), t, num_vars);
+  if (!e.delta_modes.empty()) CheckSize(where, "delta_modes", e.delta_modes.size(), t, 1);
   const int64_t num_modes = static_cast<int64_t>(info.mode_names.size());
   for (int32_t m : e.modes) {
     if (m < 0 || m >= num_modes) {
       throw Error(where + ": mode index " + std::to_string(m) + " outside [0, " +
+                  std::to_string(num_modes) + ")");
+    }
+  }
+  for (int32_t m : e.delta_modes) {
+    if (m < -1 || m >= num_modes) {
+      throw Error(where + ": delta mode " + std::to_string(m) + " outside [-1, " +
                   std::to_string(num_modes) + ")");
     }
   }
@@ -60,6 +69,8 @@ void WriteEpisode(h5::Group& root, const RolloutsInfo& info, const EpisodeRecord
   g.Write("costs", e.costs, {t});
   g.Write("privileged", e.privileged, {t, info.privileged_dim});
   if (!e.observations.empty()) g.Write("observations", e.observations, {t, info.obs_width});
+  if (!e.variables.empty()) g.Write("variables", e.variables, {t, num_vars});
+  if (!e.delta_modes.empty()) g.Write("delta_modes", e.delta_modes, {t});
   // minari's per-step flags: only the last step can end the episode.
   std::vector<bool> terminations(static_cast<size_t>(t), false);
   std::vector<bool> truncations(static_cast<size_t>(t), false);
@@ -75,7 +86,8 @@ int64_t RolloutsBytes(const RolloutsInfo& info, const std::vector<EpisodeRecord>
   for (const EpisodeRecord& e : episodes) {
     const int64_t floats = info.action_dim + 1 + 1 + info.privileged_dim;  // actions rewards
     bytes += e.steps() * (4 * floats + 4 + 2);  // + costs privileged, modes, two flags
-    bytes += 4 * static_cast<int64_t>(e.observations.size());
+    bytes += 4 * static_cast<int64_t>(e.observations.size() + e.variables.size() +
+                                      e.delta_modes.size());
   }
   return bytes;
 }
@@ -126,6 +138,8 @@ void WriteRollouts(const std::filesystem::path& path, const RolloutsInfo& info,
     root.SetInt("action_dim", info.action_dim);
     root.SetInt("privileged_dim", info.privileged_dim);
     root.SetInt("obs_width", info.obs_width);
+    if (!info.variable_names.empty()) root.SetStrings("variable_names", info.variable_names);
+    root.SetInt("learned_switching", info.learned_switching ? 1 : 0);
     for (const EpisodeRecord& e : episodes) WriteEpisode(root, info, e);
   });
 }
@@ -139,6 +153,10 @@ RolloutsReader::RolloutsReader(const std::filesystem::path& path)
   info_.action_dim = file_.GetInt("action_dim");
   info_.privileged_dim = file_.GetInt("privileged_dim");
   info_.obs_width = file_.GetInt("obs_width");
+  // files written before the per-step variables were recorded lack these two.
+  if (file_.HasAttr("variable_names")) info_.variable_names = file_.GetStrings("variable_names");
+  if (file_.HasAttr("learned_switching"))
+    info_.learned_switching = file_.GetInt("learned_switching") != 0;
 
   // the episode groups, by index; their number must match the root attribute.
   for (const std::string& child : file_.Children()) {
@@ -177,6 +195,9 @@ EpisodeRecord RolloutsReader::Read(int64_t index) const {
   e.costs = g.Read<float>("costs", {t});
   e.privileged = g.Read<float>("privileged", {t, info_.privileged_dim});
   if (g.Has("observations")) e.observations = g.Read<float>("observations", {t, info_.obs_width});
+  const int64_t num_vars = static_cast<int64_t>(info_.variable_names.size());
+  if (g.Has("variables")) e.variables = g.Read<float>("variables", {t, num_vars});
+  if (g.Has("delta_modes")) e.delta_modes = g.Read<int32_t>("delta_modes", {t});
   const std::vector<bool> terminations = g.ReadBools("terminations", {t});
   const std::vector<bool> truncations = g.ReadBools("truncations", {t});
   e.terminated = t > 0 && terminations.back();

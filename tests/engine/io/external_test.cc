@@ -57,6 +57,21 @@ void WriteSamples(const TempDir& dir) {
   m.mode_occupancy = {0.125, 0.875};
   m.task_metrics = {{"success_rate", 0.85}, {"inv_cpt90", 0.0123}};
   m.per_seed = {{0, 430.0, 11.0, 0.08, 120}, {1, 432.5, 14.0, 0.0808, 96}};
+  Feedback f;
+  f.variable_names = {"dist", "speed"};
+  f.learned_switching = true;
+  f.episodes = 1000;
+  f.steps_to_first_reward_mean = 37.5;
+  f.never_rewarded_fraction = 0.125;
+  f.modes.resize(2);
+  f.modes[0] = {.name = "approach", .steps = 625, .occupancy = 0.125, .dwell_mean = 31.25,
+                .switches_per_episode = 1.0, .reward_rate = 0.0, .cost_share = 1.0,
+                .reward_lost = 3, .delta_disagreement = 0.0625,
+                .quantiles = {0.5, 0.25, 0.75, 0.5, 1.5, 1.0}};
+  f.modes[1] = {.name = "inside", .steps = 4375, .occupancy = 0.875, .dwell_mean = 4375.0 / 1000,
+                .reward_rate = 1.0, .cost_share = 0.0,
+                .quantiles = {0.0, 0.0, 0.125, 0.0625, 0.25, 0.125}};
+  m.feedback = f;
   WriteMetrics(dir / "metrics.h5", m);
 
   RolloutsInfo info;
@@ -138,6 +153,22 @@ with h5py.File(d + "/metrics.h5", "r") as f:
     ps = f["/per_seed"][:]
     assert ps.dtype.names == ("seed", "J_mean", "J_std", "R_per_step_mean", "best_iter"), ps.dtype
     assert ps["J_mean"].tolist() == [430.0, 432.5] and ps["best_iter"].tolist() == [120, 96]
+    fb = f["/feedback"]
+    assert list(fb.attrs["mode_names"]) == ["approach", "inside"]
+    assert list(fb.attrs["variable_names"]) == ["dist", "speed"]
+    assert fb.attrs["learned_switching"] == 1
+    ep = fb["episodes"].attrs
+    assert ep["count"] == 1000 and ep["steps_to_first_reward_mean"] == 37.5
+    assert ep["never_rewarded_fraction"] == 0.125
+    a = fb["modes/approach"].attrs
+    assert a["index"] == 0 and a["steps"] == 625 and a["dwell_mean"] == 31.25
+    assert a["reward_rate"] == 0.0 and a["cost_share"] == 1.0 and a["reward_lost"] == 3
+    assert a["delta_disagreement"] == 0.0625 and a["switches_per_episode"] == 1.0
+    q = fb["modes/approach/variable_quantiles"]
+    assert q.shape == (3, 2) and q.dtype == np.float64
+    assert q.attrs["quantiles"].tolist() == [0.1, 0.5, 0.9]
+    assert q[:, 0].tolist() == [0.5, 0.75, 1.5]  # dist: q10 q50 q90
+    assert fb["modes/inside"].attrs["occupancy"] == 0.875
     try:
         import pandas as pd
         df = pd.DataFrame(f["/per_seed"][:])

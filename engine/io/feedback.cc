@@ -1,0 +1,108 @@
+// metrics.h5 /feedback: per-mode groups of scalar attributes plus a (3, V) quantile dataset,
+// and /feedback/episodes scalars (artifacts/README.md).
+#include "engine/io/feedback.h"
+
+#include "engine/core/check.h"
+#include "engine/io/artifacts.h"
+
+namespace lemca::io {
+namespace {
+
+constexpr int kQuantileRows = 3;
+
+}  // namespace
+
+double ModeFeedback::Quantile(int q, int v) const {
+  const size_t width = quantiles.size() / kQuantileRows;
+  return quantiles.at(static_cast<size_t>(q) * width + static_cast<size_t>(v));
+}
+
+const ModeFeedback* Feedback::Mode(const std::string& name) const {
+  for (const ModeFeedback& m : modes) {
+    if (m.name == name) return &m;
+  }
+  return nullptr;
+}
+
+int Feedback::VariableIndex(const std::string& name) const {
+  for (size_t v = 0; v < variable_names.size(); ++v) {
+    if (variable_names[v] == name) return static_cast<int>(v);
+  }
+  return -1;
+}
+
+void WriteFeedbackGroup(h5::Group& root, const Feedback& f) {
+  const int64_t num_vars = static_cast<int64_t>(f.variable_names.size());
+  h5::Group g = root.CreateGroup("/feedback");
+  std::vector<std::string> names;
+  for (const ModeFeedback& m : f.modes) names.push_back(m.name);
+  g.SetStrings("mode_names", names);
+  g.SetStrings("variable_names", f.variable_names);
+  g.SetInt("learned_switching", f.learned_switching ? 1 : 0);
+
+  h5::Group episodes = g.CreateGroup("episodes");
+  episodes.SetInt("count", f.episodes);
+  episodes.SetDouble("steps_to_first_reward_mean", f.steps_to_first_reward_mean);
+  episodes.SetDouble("never_rewarded_fraction", f.never_rewarded_fraction);
+
+  for (size_t i = 0; i < f.modes.size(); ++i) {
+    const ModeFeedback& m = f.modes[i];
+    h5::Group mode = g.CreateGroup("modes/" + m.name);
+    mode.SetInt("index", static_cast<int64_t>(i));
+    mode.SetInt("steps", m.steps);
+    mode.SetDouble("occupancy", m.occupancy);
+    mode.SetDouble("dwell_mean", m.dwell_mean);
+    mode.SetDouble("switches_per_episode", m.switches_per_episode);
+    mode.SetDouble("reward_rate", m.reward_rate);
+    mode.SetDouble("cost_share", m.cost_share);
+    mode.SetInt("reward_lost", m.reward_lost);
+    mode.SetDouble("delta_disagreement", m.delta_disagreement);
+    if (!m.has_quantiles()) continue;
+    if (static_cast<int64_t>(m.quantiles.size()) != kQuantileRows * num_vars) {
+      throw Error(root.file() + ": feedback of mode '" + m.name + "' has " +
+                  std::to_string(m.quantiles.size()) + " quantiles, expected 3 x " +
+                  std::to_string(num_vars));
+    }
+    h5::Dataset q = mode.Write("variable_quantiles", m.quantiles, {kQuantileRows, num_vars});
+    q.SetDoubles("quantiles", {std::begin(kFeedbackQuantiles), std::end(kFeedbackQuantiles)});
+  }
+}
+
+std::optional<Feedback> ReadFeedbackGroup(const h5::File& file) {
+  if (!file.Has("/feedback")) return std::nullopt;
+  const h5::Group g = file.OpenGroup("/feedback");
+  Feedback f;
+  f.variable_names = g.GetStrings("variable_names");
+  f.learned_switching = g.GetInt("learned_switching") != 0;
+  const h5::Group episodes = g.OpenGroup("episodes");
+  f.episodes = episodes.GetInt("count");
+  f.steps_to_first_reward_mean = episodes.GetDouble("steps_to_first_reward_mean");
+  f.never_rewarded_fraction = episodes.GetDouble("never_rewarded_fraction");
+
+  // modes in the order of the mode_names attribute (HDF5 lists children by name).
+  const int64_t num_vars = static_cast<int64_t>(f.variable_names.size());
+  for (const std::string& name : g.GetStrings("mode_names")) {
+    const h5::Group mode = g.OpenGroup("modes/" + name);
+    ModeFeedback m;
+    m.name = name;
+    m.steps = mode.GetInt("steps");
+    m.occupancy = mode.GetDouble("occupancy");
+    m.dwell_mean = mode.GetDouble("dwell_mean");
+    m.switches_per_episode = mode.GetDouble("switches_per_episode");
+    m.reward_rate = mode.GetDouble("reward_rate");
+    m.cost_share = mode.GetDouble("cost_share");
+    m.reward_lost = mode.GetInt("reward_lost");
+    m.delta_disagreement = mode.GetDouble("delta_disagreement");
+    if (mode.Has("variable_quantiles")) {
+      m.quantiles = mode.Read<double>("variable_quantiles", {kQuantileRows, num_vars});
+    }
+    f.modes.push_back(std::move(m));
+  }
+  return f;
+}
+
+std::optional<Feedback> ReadFeedback(const std::filesystem::path& path) {
+  return ReadFeedbackGroup(h5::File::Open(path, kMetricsFormat));
+}
+
+}  // namespace lemca::io

@@ -57,6 +57,7 @@ EpisodeStats RunEpisodes(BatchEnv* env, Controller* controller, const char* wher
   const int E = env->num_envs(), W = env->obs_dim(), A = env->act_dim(), P = env->priv_dim(),
             N = env->num_modes();
   const int M = static_cast<int>(env->episode_metric_names().size());
+  const int V = env->num_vars();
   env->Reset();
   controller->Reset(*env, nullptr);
 
@@ -75,7 +76,9 @@ EpisodeStats RunEpisodes(BatchEnv* env, Controller* controller, const char* wher
       ep.seed = recording->seed;
       ep.actions.reserve(static_cast<size_t>(env->horizon()) * A);
       ep.privileged.reserve(static_cast<size_t>(env->horizon()) * P);
+      ep.variables.reserve(static_cast<size_t>(env->horizon()) * V);
     }
+    recording->learned_switching = controller->switches_modes();
   }
 
   std::vector<float> actions(static_cast<size_t>(E) * A);
@@ -85,6 +88,7 @@ EpisodeStats RunEpisodes(BatchEnv* env, Controller* controller, const char* wher
   for (int t = 0; t < env->horizon() && remaining > 0; ++t) {
     const auto raw = env->obs();
     const auto priv = env->priv();
+    const auto vars = env->vars();
     std::copy(env->modes().begin(), env->modes().end(), modes.begin());
     for (float v : raw) {
       if (!std::isfinite(v)) throw Error(std::string("NaN in ") + where + " (observation)");
@@ -102,6 +106,7 @@ EpisodeStats RunEpisodes(BatchEnv* env, Controller* controller, const char* wher
         ep.actions.insert(ep.actions.end(), actions.begin() + e * A, actions.begin() + (e + 1) * A);
         ep.privileged.insert(ep.privileged.end(), priv.begin() + e * P, priv.begin() + (e + 1) * P);
         ep.modes.push_back(modes[e]);
+        for (int v = 0; v < V; ++v) ep.variables.push_back(static_cast<float>(vars[e * V + v]));
         if (e < recording->keep_observations) {
           ep.observations.insert(ep.observations.end(), raw.begin() + e * W,
                                  raw.begin() + (e + 1) * W);
@@ -116,6 +121,7 @@ EpisodeStats RunEpisodes(BatchEnv* env, Controller* controller, const char* wher
     const auto term = env->terminated();
     const auto trunc = env->truncated();
     const auto final_metrics = env->final_metrics();
+    const auto delta = env->delta_modes();
     std::fill(ended.begin(), ended.end(), 0);
     for (int e = 0; e < E; ++e) {
       if (!active[e]) continue;
@@ -127,6 +133,7 @@ EpisodeStats RunEpisodes(BatchEnv* env, Controller* controller, const char* wher
         auto& ep = recording->episodes[e];
         ep.rewards.push_back(rewards[e]);
         ep.costs.push_back(costs[e]);
+        ep.delta_modes.push_back(delta[e]);
       }
       if (term[e] || trunc[e]) {
         active[e] = 0;

@@ -37,7 +37,8 @@ struct EpisodeRecording {
   int keep_observations = 0;                // episodes (by env index) whose observations are kept
   int64_t first_index = 0;                  // /episode_<first_index + env>
   int64_t seed = 0;                         // recorded in each episode
-  std::vector<io::EpisodeRecord> episodes;  // filled, one per env
+  std::vector<io::EpisodeRecord> episodes;  // filled, one per env (variables, δ modes too)
+  bool learned_switching = false;           // filled: the controller chose the modes
 };
 
 // Resets `env` and `controller` and runs one episode per environment. Throws lemca::Error

@@ -8,6 +8,7 @@
 #include "engine/core/yaml_io.h"
 #include "engine/design/limits.h"
 #include "engine/eval/episodes.h"
+#include "engine/eval/feedback.h"
 #include "engine/io/artifacts.h"
 #include "engine/sim/batch_env.h"
 
@@ -77,7 +78,9 @@ EvaluationResult Evaluate(const TaskHandle& task, LoadedController* loaded, cons
     rinfo.privileged_dim = env.priv_dim();
     rinfo.obs_width = env.obs_dim();
     rinfo.mode_names = env.mode_names();
+    rinfo.learned_switching = rec.learned_switching;
   }
+  for (const VariableSpec& v : info.variables()) rinfo.variable_names.push_back(v.name);
 
   EvaluationResult result;
   result.J_mean = stats.J_mean();
@@ -120,6 +123,7 @@ EvaluationResult Evaluate(const TaskHandle& task, LoadedController* loaded, cons
     sm.best_iter = s.best_iter;
     m.per_seed.push_back(sm);
   }
+  m.feedback = ComputeFeedback(rinfo, episodes);
   io::WriteMetrics(dir / "metrics.h5", m);
   return result;
 }

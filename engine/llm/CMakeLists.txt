@@ -9,7 +9,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LEMCA_CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 target_include_directories(lemca_llm PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(lemca_llm PUBLIC lemca_core CURL::libcurl nlohmann_json::nlohmann_json
+target_link_libraries(lemca_llm PUBLIC lemca_core lemca_io CURL::libcurl nlohmann_json::nlohmann_json
                       PkgConfig::LEMCA_CPP_HTTPLIB)
 
 # the checkout's prompts/ folder is the default template folder (LEMCA_PROMPTS_DIR overrides).

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "engine/core/text.h"
+#include "engine/llm/feedback_table.h"
 
 namespace lemca {
 namespace {
@@ -28,6 +29,7 @@ std::map<std::string, std::string> DesignVars(const PromptDesign& d) {
       {"design_name", OrNone(d.name, "(unnamed)")},
       {"design_yaml", text::TrimRight(d.yaml)},
       {"design_metrics", OrNone(d.metrics, "(not evaluated)")},
+      {"design_feedback", OrNone(d.feedback, kFeedbackNotRecorded)},
   };
 }
 

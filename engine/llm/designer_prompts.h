@@ -26,6 +26,8 @@ struct PromptDesign {
   std::string name;     // the design's name
   std::string yaml;     // the design file
   std::string metrics;  // FormatMetrics(...) or any text the stage prefers
+  // FormatFeedback(...) (feedback_table.h); "" shows kFeedbackNotRecorded.
+  std::string feedback;
 };
 
 // What the system prompt describes: the task, its cost model and the target.

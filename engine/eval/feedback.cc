@@ -19,12 +19,15 @@ struct ModeTally {
 
 }  // namespace
 
-double SortedQuantile(const std::vector<float>& sorted, double q) {
-  if (sorted.empty()) return std::nan("");
-  const double h = q * static_cast<double>(sorted.size() - 1);
+double Quantile(std::vector<float>* values, double q) {
+  if (values->empty()) return std::nan("");
+  const double h = q * static_cast<double>(values->size() - 1);
   const size_t lo = static_cast<size_t>(std::floor(h));
-  const size_t hi = std::min(lo + 1, sorted.size() - 1);
-  const double a = sorted[lo], b = sorted[hi];
+  // the order statistics lo and lo + 1 (the smallest of those above lo), in linear time.
+  std::nth_element(values->begin(), values->begin() + lo, values->end());
+  const double a = (*values)[lo];
+  const double b =
+      lo + 1 < values->size() ? *std::min_element(values->begin() + lo + 1, values->end()) : a;
   return a + (h - static_cast<double>(lo)) * (b - a);
 }
 
@@ -101,9 +104,8 @@ io::Feedback ComputeFeedback(const io::RolloutsInfo& info,
     if (have_vars) {
       mf.quantiles.assign(3 * num_vars, 0.0);
       for (size_t v = 0; v < num_vars; ++v) {
-        std::sort(k.values[v].begin(), k.values[v].end());
         for (int q = 0; q < 3; ++q) {
-          mf.quantiles[q * num_vars + v] = SortedQuantile(k.values[v], io::kFeedbackQuantiles[q]);
+          mf.quantiles[q * num_vars + v] = Quantile(&k.values[v], io::kFeedbackQuantiles[q]);
         }
       }
     }

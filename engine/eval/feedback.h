@@ -33,8 +33,8 @@ io::Feedback ComputeFeedback(const io::RolloutsInfo& info,
 // ComputeFeedback of every episode of a rollouts.h5.
 io::Feedback FeedbackFromRollouts(const std::filesystem::path& rollouts_h5);
 
-// The q-quantile (q in [0, 1]) of ascending `sorted` values by linear interpolation between
-// order statistics (numpy's default); NaN for no values.
-double SortedQuantile(const std::vector<float>& sorted, double q);
+// The q-quantile (q in [0, 1]) of `values` by linear interpolation between order statistics
+// (numpy's default), in linear time; NaN for no values. Reorders `values`.
+double Quantile(std::vector<float>* values, double q);
 
 }  // namespace lemca::eval

@@ -27,6 +27,7 @@ DesignMetrics ReadDesignMetrics(const fs::path& metrics_h5) {
   m.mode_occupancy = s.mode_occupancy;
   m.J_oracle_ratio = s.J_oracle_ratio;
   m.task_metrics = s.task_metrics;
+  m.feedback = s.feedback;
   return m;
 }
 
@@ -46,6 +47,24 @@ std::string MetricsDigest(const fs::path& metrics_h5) {
   }
   if (m.J_oracle_ratio) add("J_oracle_ratio", *m.J_oracle_ratio);
   for (const auto& [name, value] : m.task_metrics) add(name, value);
+  // the feedback the designers read (an older file without it digests as before).
+  if (m.feedback) {
+    const io::Feedback& f = *m.feedback;
+    add("feedback:steps_to_first_reward", f.steps_to_first_reward_mean);
+    add("feedback:never_rewarded", f.never_rewarded_fraction);
+    for (const io::ModeFeedback& mode : f.modes) {
+      const std::string k = "feedback:" + mode.name + ":";
+      add(k + "dwell_mean", mode.dwell_mean);
+      add(k + "switches_per_episode", mode.switches_per_episode);
+      add(k + "reward_rate", mode.reward_rate);
+      add(k + "cost_share", mode.cost_share);
+      add(k + "reward_lost", static_cast<double>(mode.reward_lost));
+      add(k + "delta_disagreement", mode.delta_disagreement);
+      for (size_t i = 0; i < mode.quantiles.size(); ++i) {
+        add(k + "quantile:" + std::to_string(i), mode.quantiles[i]);
+      }
+    }
+  }
   return d;
 }
 

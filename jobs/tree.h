@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/io/feedback.h"
 #include "jobs/scheduler/file_system.h"
 
 namespace lemca::jobs {
@@ -52,6 +53,7 @@ struct DesignMetrics {
   std::vector<double> mode_occupancy;  // fraction of steps per mode
   std::optional<double> J_oracle_ratio;
   std::map<std::string, double> task_metrics;  // clutter-nav: success_rate, inv_cpt90
+  std::optional<io::Feedback> feedback;        // /feedback; nullopt in older files
 };
 
 // Reads metrics.h5 (engine/io); throws lemca::Error naming the file when it is not one.

@@ -16,6 +16,7 @@
 #include "engine/design/validate.h"
 #include "engine/llm/chat_protocol.h"
 #include "engine/llm/designer_prompts.h"
+#include "engine/llm/feedback_table.h"
 #include "engine/llm/refine.h"
 #include "engine/llm/reply.h"
 #include "jobs/search/llm_usage.h"
@@ -55,7 +56,8 @@ std::string MetricsText(const DesignMetrics& m, bool feasible) {
 }
 
 PromptDesign PromptOf(const DesignerInput& in) {
-  return {in.id, in.design.name, in.yaml, MetricsText(in.metrics, in.feasible)};
+  return {in.id, in.design.name, in.yaml, MetricsText(in.metrics, in.feasible),
+          FormatFeedback(in.metrics.feedback)};
 }
 
 TaskBrief BriefOf(const TaskInfo& task, const RunConfig& config) {
@@ -201,7 +203,8 @@ std::string StatusText(const DesignResult& r) {
 }
 
 size_t TurnChars(const ChatTurn& t) {
-  return t.user.size() + t.reply.size() + t.design.metrics.size() + t.status.size();
+  return t.user.size() + t.reply.size() + t.design.metrics.size() + t.design.feedback.size() +
+         t.status.size();
 }
 
 // single-chat: the earlier exchanges of the run (exchange.json of each offspring in
@@ -228,8 +231,10 @@ std::vector<ChatTurn> ChatHistory(const ProposalContext& c) {
     t.reply = j["reply"].get<std::string>();
     t.design.id = r.id;
     t.design.name = r.name;
-    if (r.metrics)
+    if (r.metrics) {
       t.design.metrics = MetricsText(*r.metrics, Feasible(ToCandidate(r), c.config->target));
+      t.design.feedback = FormatFeedback(r.metrics->feedback);
+    }
     t.status = StatusText(r);
     turns.push_back(std::move(t));
   }

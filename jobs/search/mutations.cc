@@ -10,6 +10,7 @@
 #include "engine/core/check.h"
 #include "engine/core/spellcheck.h"
 #include "engine/core/yaml_io.h"
+#include "jobs/search/feedback_moves.h"
 #include "jobs/search/mutation_params.h"
 
 namespace lemca::jobs {
@@ -169,10 +170,17 @@ std::string Perturb(Design* d, const MutationContext& c) {
   return "perturb: mode '" + d->modes[mi].name + "' " + what;
 }
 
-// a threshold on an interpretable variable: a (scaled) hint from the task card, or a draw
-// over the variable's range (log-uniform for distance-like variables that start at 0).
-void DrawSplit(const MutationContext& c, std::string* var, std::string* lhs, std::string* op,
-               double* t) {
+// a threshold on an interpretable variable for splitting `mode`: a quantile of the variable
+// measured in the mode, a (scaled) hint from the task card, or a draw over the variable's
+// range (log-uniform for distance-like variables that start at 0). `source` says which.
+void DrawSplit(const MutationContext& c, const std::string& mode, std::string* var,
+               std::string* lhs, std::string* op, double* t, std::string* source) {
+  if (detail::MeasuredMode(c, mode) && c.rng->Uniform() < detail::kMeasuredShare &&
+      detail::MeasuredSplit(c, mode, var, op, t, source)) {
+    *lhs = *var;
+    return;
+  }
+  source->clear();
   const auto hints = ThresholdHints(*c.task);
   if (!hints.empty() && c.rng->Uniform() < 0.7) {
     const ThresholdHint& h = hints[c.rng->Below(hints.size())];
@@ -253,9 +261,9 @@ std::string Split(Design* d, const MutationContext& c) {
   if (c.task->variables().empty()) return "";
   const int mi = PickMode(*d, c.rng, true);
   if (mi < 0) return "";
-  std::string var, lhs, op;
+  std::string var, lhs, op, source;
   double t = 0.0;
-  DrawSplit(c, &var, &lhs, &op, &t);
+  DrawSplit(c, d->modes[mi].name, &var, &lhs, &op, &t, &source);
   const std::string cond = lhs + " " + op + " " + FormatNumber(t);
   const std::string exit = lhs + " " + Negate(op) + " " + FormatNumber(t);
   const Mode parent_mode = d->modes[mi];
@@ -303,8 +311,9 @@ std::string Split(Design* d, const MutationContext& c) {
   d->initial = initial;
   d->modes.insert(d->modes.begin() + mi + 1, fresh);
 
-  std::string desc = "split: mode '" + parent_mode.name + "' at " + cond + "; new mode '" +
-                     fresh.name + "' is " + sensing;
+  std::string desc = "split: mode '" + parent_mode.name + "' at " + cond +
+                     (source.empty() ? "" : " (" + source + ")") + "; new mode '" + fresh.name +
+                     "' is " + sensing;
   // make the switch observable: a distance-like threshold (its variable starts at 0 or
   // above) becomes an edge of the outer mode's list parameters (band edges) whose domain
   // covers it.
@@ -366,22 +375,31 @@ std::string Threshold(Design* d, const MutationContext& c) {
   struct Site {
     std::string* text;
     Literal literal;
+    std::string mode;  // where the condition is read: the transition's source, the rule's mode
   };
   std::vector<Site> sites;
   for (Transition& tr : d->transitions) {
     for (const Literal& l : FindLiterals(tr.when)) {
-      if (l.value != 0.0) sites.push_back({&tr.when, l});
+      if (l.value != 0.0) sites.push_back({&tr.when, l, tr.from});
     }
   }
   for (InitialRule& rule : d->initial) {
     for (const Literal& l : FindLiterals(rule.when)) {
-      if (l.value != 0.0) sites.push_back({&rule.when, l});
+      if (l.value != 0.0) sites.push_back({&rule.when, l, rule.mode});
     }
   }
   if (sites.empty()) return "";
   const Site site = sites[c.rng->Below(sites.size())];
   const double old = site.literal.value;
-  const double next = RoundSignificant(old * std::exp(c.rng->Normal(0.0, 0.35)));
+  // a measured quantile of the variable in the mode, else a log-normal step.
+  double next = old;
+  std::string source;
+  if (!(detail::MeasuredMode(c, site.mode) && c.rng->Uniform() < detail::kMeasuredShare &&
+        detail::MeasuredThreshold(c, site.mode, *site.text, site.literal.offset, old, &next,
+                                  &source))) {
+    source.clear();
+    next = RoundSignificant(old * std::exp(c.rng->Normal(0.0, 0.35)));
+  }
   if (next == old) return "";
   const std::string next_text = FormatNumber(next);
   // usually every occurrence moves together (complementary conditions stay complementary).
@@ -412,7 +430,7 @@ std::string Threshold(Design* d, const MutationContext& c) {
     }
   }
   return "threshold: " + FormatNumber(old) + " -> " + next_text +
-         (all ? " (every use)" : " (one use)");
+         (source.empty() ? "" : " (" + source + ")") + (all ? " (every use)" : " (one use)");
 }
 
 std::string Swap(Design* d, const MutationContext& c) {
@@ -527,9 +545,10 @@ std::string Sensor(Design* d, const MutationContext& c) {
 
 const std::vector<MutationOp>& MutationOps() {
   static const std::vector<MutationOp> ops = {
-      {"perturb", Perturb},     {"split", Split}, {"merge", Merge},
-      {"threshold", Threshold}, {"swap", Swap},   {"crossover", Crossover},
-      {"history", History},     {"bands", Bands}, {"sensor", Sensor},
+      {"perturb", Perturb},         {"split", Split}, {"merge", Merge},
+      {"threshold", Threshold},     {"swap", Swap},   {"crossover", Crossover},
+      {"history", History},         {"bands", Bands}, {"sensor", Sensor},
+      {"cheapen", detail::Cheapen},
   };
   return ops;
 }
@@ -543,8 +562,9 @@ const MutationOp& FindMutation(std::string_view name) {
   throw Error(UnknownName("mutation", name, names));
 }
 
-std::vector<double> MutationWeights(const Design& parent, bool explore, bool has_donors) {
-  // perturb split merge threshold swap crossover history bands sensor
+std::vector<double> MutationWeights(const Design& parent, bool explore, bool has_donors,
+                                    bool can_cheapen) {
+  // perturb split merge threshold swap crossover history bands sensor (cheapen)
   std::vector<double> w;
   if (parent.modes.size() <= 1) {
     w = explore ? std::vector<double>{0.15, 0.35, 0, 0, 0, 0.15, 0.05, 0.1, 0.2}
@@ -554,6 +574,7 @@ std::vector<double> MutationWeights(const Design& parent, bool explore, bool has
                 : std::vector<double>{0.25, 0.1, 0.07, 0.2, 0.06, 0.1, 0.06, 0.08, 0.08};
   }
   if (!has_donors) w[5] = 0.0;
+  w.push_back(can_cheapen ? 0.2 : 0.0);
   return w;
 }
 

@@ -12,6 +12,7 @@
 #include "engine/core/rng.h"
 #include "engine/design/design.h"
 #include "engine/design/task_info.h"
+#include "engine/io/feedback.h"
 
 namespace lemca::jobs {
 
@@ -23,6 +24,9 @@ struct MutationContext {
   // sensing (it does not), 0: either (explore).
   int direction = 0;
   Rng* rng = nullptr;
+  // the parent's measured feedback (metrics.h5 /feedback), null when not recorded: splits and
+  // threshold moves then draw from its quantiles, and "cheapen" can apply (feedback_moves.h).
+  const io::Feedback* feedback = nullptr;
 };
 
 using MutationFn = std::string (*)(Design* design, const MutationContext& context);
@@ -32,16 +36,18 @@ struct MutationOp {
   MutationFn apply;
 };
 
-// perturb split merge threshold swap crossover history bands sensor, in that order.
+// perturb split merge threshold swap crossover history bands sensor cheapen, in that order.
 const std::vector<MutationOp>& MutationOps();
 const MutationOp& FindMutation(std::string_view name);
 
 // Draw weights over MutationOps() for a parent: a one-mode parent favours split; explore
-// favours structural changes.
-std::vector<double> MutationWeights(const Design& parent, bool explore, bool has_donors);
+// favours structural changes; cheapen only when `can_cheapen` (its feedback names a mode).
+std::vector<double> MutationWeights(const Design& parent, bool explore, bool has_donors,
+                                    bool can_cheapen = false);
 
 // Thresholds a task's variable docs suggest: "inside the disk when r < 0.01" gives
-// {r, "<", 0.01}. Splits try these (scaled) before random thresholds.
+// {r, "<", 0.01}. Splits try the mode's measured quantiles first (when its feedback has
+// them), then these (scaled), then random thresholds.
 struct ThresholdHint {
   std::string variable;
   std::string op;  // "<" or ">"

@@ -6,6 +6,7 @@
 #include "engine/design/design_yaml.h"
 #include "engine/design/validate.h"
 #include "jobs/search/design_log.h"
+#include "jobs/search/feedback_moves.h"
 #include "jobs/search/mutation_params.h"
 #include "jobs/search/mutations.h"
 #include "tasks/task_registry.h"
@@ -43,6 +44,7 @@ Proposal OfflineDesigner::Propose(const ProposalContext& c) {
   mc.direction = explore ? 0 : (c.parent.feasible ? -1 : 1);
   mc.rng = c.rng;
   for (const DesignerInput& insp : c.inspirations) mc.donors.push_back(&insp.design);
+  if (c.parent.metrics.feedback) mc.feedback = &*c.parent.metrics.feedback;
   const auto lookup = [](std::string_view name) -> const TaskInfo& { return GetTaskInfo(name); };
 
   std::string log = "# offline proposal " + c.offspring_id + "\n\nparent: " + c.parent.id +
@@ -54,7 +56,7 @@ Proposal OfflineDesigner::Propose(const ProposalContext& c) {
                                         : "any") +
                     "\ninspirations:";
   for (const DesignerInput& insp : c.inspirations) log += " " + insp.id;
-  log += "\n\n";
+  log += "\nfeedback: " + std::string(mc.feedback ? "measured" : "not recorded") + "\n\n";
 
   // an offspring must be a new controller: not the parent, an inspiration or an archived one.
   std::vector<const DesignerInput*> known = {&c.parent};
@@ -70,7 +72,9 @@ Proposal OfflineDesigner::Propose(const ProposalContext& c) {
     std::vector<std::string> changes, names;
     for (int k = 0; k < count; ++k) {
       for (int draw = 0; draw < 8; ++draw) {
-        const auto weights = MutationWeights(d, explore, !mc.donors.empty());
+        // cheapen where the parent's feedback names a mode and cheaper is not unwanted.
+        const bool cheapen = mc.direction <= 0 && detail::CheapenTarget(d, mc) >= 0;
+        const auto weights = MutationWeights(d, explore, !mc.donors.empty(), cheapen);
         const MutationOp& op = MutationOps()[detail::PickWeighted(weights, c.rng)];
         const std::string change = op.apply(&d, mc);
         if (change.empty()) continue;

@@ -22,7 +22,7 @@ class OfflineDesigner : public Designer {
   static constexpr int kMaxAttempts = 24;
 
   std::string_view kind() const override { return "offline"; }
-  std::string Fingerprint() const override { return "offline-designer-v2"; }
+  std::string Fingerprint() const override { return "offline-designer-v3"; }
   bool UsesArchive() const override { return true; }
   // Writes proposal/operators.md (every attempt and why a rejected one failed); the propose
   // stage adds proposal/diff.patch.

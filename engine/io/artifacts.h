@@ -71,8 +71,10 @@ struct RolloutsInfo {
   int64_t action_dim = 0;      // A
   int64_t privileged_dim = 0;  // P
   int64_t obs_width = 0;       // O: the design's zero-padded observation width
-  std::vector<std::string> variable_names;  // (V) the task's predicate variables; may be empty
-  bool learned_switching = false;           // the controller chose the modes (not δ)
+  // (V) the task's predicate variables (the columns of EpisodeRecord::variables); may be empty
+  std::vector<std::string> variable_names;
+  // the controller chose the next modes (learned monitors), not δ
+  bool learned_switching = false;
 };
 
 // One episode of T steps; row t is the step taken from observation t. Flat row-major buffers.
@@ -91,10 +93,10 @@ struct EpisodeRecord {
   // (T) δ(σ_t, s_{t+1}): the mode the design's transitions choose on step t, -1 on the
   // episode's last step (no transition); empty when not recorded.
   std::vector<int32_t> delta_modes;
-  bool terminated = false;          // ended by the task (not by the horizon)
-  bool truncated = false;           // ended by the horizon
-  double episode_return = 0;        // sum of rewards
-  double total_cost = 0;            // sum of costs
+  bool terminated = false;    // ended by the task (not by the horizon)
+  bool truncated = false;     // ended by the horizon
+  double episode_return = 0;  // sum of rewards
+  double total_cost = 0;      // sum of costs
 
   int64_t steps() const { return static_cast<int64_t>(rewards.size()); }
 };

@@ -86,8 +86,8 @@ int64_t RolloutsBytes(const RolloutsInfo& info, const std::vector<EpisodeRecord>
   for (const EpisodeRecord& e : episodes) {
     const int64_t floats = info.action_dim + 1 + 1 + info.privileged_dim;  // actions rewards
     bytes += e.steps() * (4 * floats + 4 + 2);  // + costs privileged, modes, two flags
-    bytes += 4 * static_cast<int64_t>(e.observations.size() + e.variables.size() +
-                                      e.delta_modes.size());
+    bytes +=
+        4 * static_cast<int64_t>(e.observations.size() + e.variables.size() + e.delta_modes.size());
   }
   return bytes;
 }

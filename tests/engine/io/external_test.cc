@@ -64,12 +64,22 @@ void WriteSamples(const TempDir& dir) {
   f.steps_to_first_reward_mean = 37.5;
   f.never_rewarded_fraction = 0.125;
   f.modes.resize(2);
-  f.modes[0] = {.name = "approach", .steps = 625, .occupancy = 0.125, .dwell_mean = 31.25,
-                .switches_per_episode = 1.0, .reward_rate = 0.0, .cost_share = 1.0,
-                .reward_lost = 3, .delta_disagreement = 0.0625,
+  f.modes[0] = {.name = "approach",
+                .steps = 625,
+                .occupancy = 0.125,
+                .dwell_mean = 31.25,
+                .switches_per_episode = 1.0,
+                .reward_rate = 0.0,
+                .cost_share = 1.0,
+                .reward_lost = 3,
+                .delta_disagreement = 0.0625,
                 .quantiles = {0.5, 0.25, 0.75, 0.5, 1.5, 1.0}};
-  f.modes[1] = {.name = "inside", .steps = 4375, .occupancy = 0.875, .dwell_mean = 4375.0 / 1000,
-                .reward_rate = 1.0, .cost_share = 0.0,
+  f.modes[1] = {.name = "inside",
+                .steps = 4375,
+                .occupancy = 0.875,
+                .dwell_mean = 4375.0 / 1000,
+                .reward_rate = 1.0,
+                .cost_share = 0.0,
                 .quantiles = {0.0, 0.0, 0.125, 0.0625, 0.25, 0.125}};
   m.feedback = f;
   WriteMetrics(dir / "metrics.h5", m);

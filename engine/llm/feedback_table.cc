@@ -30,15 +30,16 @@ std::string FormatFeedback(const std::optional<io::Feedback>& feedback) {
   // one row per mode; a column of 10/50/90 % quantiles per predicate variable.
   out +=
       "| mode | occupancy | dwell (steps) | switches out / episode | reward / step | "
-      "cost share | reward lost here | differs from δ |";
+      "cost share | reward lost here / episode | differs from δ |";
   for (const std::string& v : f.variable_names) out += " " + v + " q10 / q50 / q90 |";
   out += "\n|---|---|---|---|---|---|---|---|";
   for (size_t v = 0; v < f.variable_names.size(); ++v) out += "---|";
   out += "\n";
+  const double episodes = f.episodes > 0 ? static_cast<double>(f.episodes) : 1.0;
   for (const io::ModeFeedback& m : f.modes) {
     out += "| " + m.name + " | " + Percent(m.occupancy) + " | " + Num(m.dwell_mean) + " | " +
            Num(m.switches_per_episode) + " | " + Num(m.reward_rate) + " | " +
-           Percent(m.cost_share) + " | " + std::to_string(m.reward_lost) + " | " +
+           Percent(m.cost_share) + " | " + Num(double(m.reward_lost) / episodes) + " | " +
            Percent(m.delta_disagreement) + " |";
     for (size_t v = 0; v < f.variable_names.size(); ++v) {
       if (!m.has_quantiles()) {

@@ -53,10 +53,10 @@ TEST_CASE("the feedback table has one row per mode, '-' where undefined", "[llm]
         "- episodes that never got a reward: 12.5 %\n"
         "\n"
         "| mode | occupancy | dwell (steps) | switches out / episode | reward / step | cost share "
-        "| reward lost here | differs from δ | r q10 / q50 / q90 |\n"
+        "| reward lost here / episode | differs from δ | r q10 / q50 / q90 |\n"
         "|---|---|---|---|---|---|---|---|---|\n"
-        "| approach | 12.5 % | 31.2 | 1 | 0 | 100 % | 3 | 6.25 % | 0.05 / 0.4 / 1.1 |\n"
-        "| inside | 87.5 % | 438 | 0 | 0.988 | 0 % | 12 | 0 % | 0.001 / 0.004 / 0.0095 |\n"
+        "| approach | 12.5 % | 31.2 | 1 | 0 | 100 % | 0.003 | 6.25 % | 0.05 / 0.4 / 1.1 |\n"
+        "| inside | 87.5 % | 438 | 0 | 0.988 | 0 % | 0.012 | 0 % | 0.001 / 0.004 / 0.0095 |\n"
         "| brake | 0 % | - | 0 | - | 0 % | 0 | - | - |\n");
   CHECK(FormatFeedback(std::nullopt) == "feedback: not recorded");
 }

@@ -225,6 +225,7 @@ TEST_CASE("offline proposals with feedback are reproducible and use it", "[fast]
   for (uint64_t k = 0; k < 30; ++k) {
     const Proposal p = propose(k);
     CHECK(propose(k).yaml == p.yaml);  // the same stream, the same offspring
+    CHECK(ValidateDesignText(p.yaml, "offspring.yaml", Lookup).ok());
     cheapened += p.rationale.find("- cheapen: mode 'inside'") != std::string::npos;
     measured += p.rationale.find("(the measured q") != std::string::npos;
   }

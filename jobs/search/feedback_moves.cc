@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <set>
 #include <vector>
 
 #include "engine/core/yaml_io.h"
@@ -56,19 +57,26 @@ bool MeasuredSplit(const MutationContext& c, const std::string& mode, std::strin
                    std::string* op, double* t, std::string* source) {
   const io::ModeFeedback* m = MeasuredMode(c, mode);
   if (m == nullptr) return false;
-  // the task's variables with a spread in this mode.
+  // the task's variables with a spread in this mode; those the task card names in a hint
+  // weigh 6, distance-like ones (range from 0) 2, the others 1.
+  std::set<std::string> hinted;
+  for (const ThresholdHint& h : ThresholdHints(*c.task)) hinted.insert(h.variable);
   std::vector<const VariableSpec*> usable;
   std::vector<int> columns;
+  std::vector<double> weights;
   for (const VariableSpec& v : c.task->variables()) {
     const int i = c.feedback->VariableIndex(v.name);
     if (i < 0 || !(m->Quantile(0, i) < m->Quantile(2, i))) continue;
     usable.push_back(&v);
     columns.push_back(i);
+    weights.push_back(hinted.count(v.name) ? 6.0 : v.lo >= 0.0 ? 2.0 : 1.0);
   }
   if (usable.empty()) return false;
-  const size_t pick = c.rng->Below(usable.size());
+  const size_t pick = static_cast<size_t>(PickWeighted(weights, c.rng));
   const VariableSpec& v = *usable[pick];
-  const int q = static_cast<int>(c.rng->Below(3));
+  // distance-like: the near side (q10, q50) 4 times in 5.
+  const int q =
+      v.lo >= 0.0 ? PickWeighted({0.4, 0.4, 0.2}, c.rng) : static_cast<int>(c.rng->Below(3));
   const double value = RoundSignificant(m->Quantile(q, columns[pick]));
   const std::string side = q == 0                                  ? "<"
                            : q == 2                                ? ">"

@@ -20,9 +20,11 @@ inline constexpr double kMeasuredShare = 0.7;
 // The feedback of `mode` when it was entered and has quantiles, else null.
 const io::ModeFeedback* MeasuredMode(const MutationContext& c, const std::string& mode);
 
-// A split threshold of mode `mode` from its measured quantiles: a variable whose q10 < q90,
-// then q10 with "<", q50 with "<" (distance-like variables, lo >= 0) or either side, or q90
-// with ">". False (nothing drawn) without feedback, quantiles or a usable spread.
+// A split threshold of mode `mode` from its measured quantiles: a variable whose q10 < q90
+// (weights: 6 when a task-card hint names it, 2 distance-like, lo >= 0, else 1), then q10
+// with "<", q50 with "<" (distance-like) or either side, or q90 with ">" (distance-like:
+// q10, q50, q90 with probabilities 0.4, 0.4, 0.2; else uniform). False (nothing drawn)
+// without feedback, quantiles or a usable spread.
 bool MeasuredSplit(const MutationContext& c, const std::string& mode, std::string* var,
                    std::string* op, double* t, std::string* source);
 

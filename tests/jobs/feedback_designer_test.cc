@@ -291,6 +291,66 @@ TEST_CASE("the llm prompt shows the feedback table, or says it was not recorded"
   fs::remove_all(run);
 }
 
+// two modes, the inner one entered below r <= 0.02 and blind (1) or a one-sector detector of
+// that edge (2) there; else 0 (as in offline_designer_test.cc).
+int InsideKind(const Design& d) {
+  if (d.modes.size() != 2) return 0;
+  for (const Transition& t : d.transitions) {
+    const int to = d.ModeIndex(t.to);
+    if (to < 0 || t.when.rfind("r < ", 0) != 0 || std::stod(t.when.substr(4)) > 0.02) continue;
+    const Mode& inner = d.modes[to];
+    if (inner.sensors.empty()) return 1;
+    if (inner.sensors.size() == 1 && inner.sensors[0].type == "SectorRadar" &&
+        inner.sensors[0].numbers.at("sectors") == 1) {
+      return 2;
+    }
+  }
+  return 0;
+}
+
+TEST_CASE(
+    "with a monolith's measured feedback the designer still finds sense-little-inside "
+    "designs",
+    "[fast]") {
+  const fs::path dir = Scratch("offline_feedback_inside");
+  OfflineDesigner designer;
+  RunConfig config = Config();
+  config.designer = "offline";
+  DesignerInput parent;
+  parent.id = "sector10_sigma0.2";
+  parent.yaml = ReadFile(fs::path(TaskDir("point-to-disk")) / "seeds" / "sector10_sigma0.2.yaml");
+  parent.design = Parse(parent.yaml);
+  parent.feasible = true;
+  // r as measured for the smoke sector3 monolith (lemca feedback): mostly inside the disk.
+  io::Feedback f = MonolithFeedback();
+  f.modes[0].quantiles[2] = 0.00342;
+  f.modes[0].quantiles[6] = 0.00855;
+  f.modes[0].quantiles[10] = 0.492;
+  int inside[2] = {0, 0};  // without, with feedback
+  const int trials = 60;
+  for (int with = 0; with < 2; ++with) {
+    parent.metrics.feedback.reset();
+    if (with) parent.metrics.feedback = f;
+    for (int k = 0; k < trials; ++k) {
+      Rng rng(21, static_cast<uint64_t>(k));
+      ProposalContext c;
+      c.task = &P2d();
+      c.config = &config;
+      c.offspring_id = "g001_o0";
+      c.parent = parent;
+      c.objective = "improve";
+      c.rng = &rng;
+      c.proposal_dir = dir;
+      inside[with] += InsideKind(ParseDesign(designer.Propose(c).yaml, "x")) > 0;
+    }
+  }
+  WARN("sense-little-inside two-mode proposals of "
+       << trials << " from sector10_sigma0.2: " << inside[0] << " without feedback, " << inside[1]
+       << " with it");
+  CHECK(inside[1] >= trials / 5);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("lemca feedback recomputes the table from rollouts.h5", "[fast]") {
   const fs::path dir = Scratch("feedback_cli");
   io::RolloutsInfo info;

@@ -11,7 +11,7 @@ CONFIG_FLAG := $(if $(CONFIG),--config $(CONFIG),)
 DESIGN_FLAG := $(if $(D),--design $(D),)
 EXECUTOR_FLAG := $(if $(EXECUTOR),--executor $(EXECUTOR),)
 
-.PHONY: deps build test bench generation stage report format clean
+.PHONY: deps build test bench generation grid stage report format clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -30,6 +30,10 @@ bench: build
 
 generation: build
 	$(LEMCA) generation --run $(RUN_DIR) --gen $(G) $(EXECUTOR_FLAG) $(CONFIG_FLAG)
+
+# the paper's point-to-disk experiment grid (6 cells, 8 generations each): scripts/run_grid.sh.
+grid: build
+	LEMCA=$(LEMCA) bash scripts/run_grid.sh $(if $(filter command line,$(origin G)),$(G),8) $(EXECUTOR)
 
 stage: build
 	$(LEMCA) stage $(S) --run $(RUN_DIR) --gen $(G) $(DESIGN_FLAG)

@@ -15,6 +15,13 @@ target_link_libraries(lemca_test_main PUBLIC Catch2::Catch2 lemca_core)
 
 foreach(folder ${LEMCA_MODULES})
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  # ctest splits test names on ";": refuse such a name at configure time, naming the file.
+  foreach(source ${test_sources})
+    file(STRINGS ${source} bad_names REGEX "TEST_CASE\\(\"[^\"]*;")
+    if(bad_names)
+      message(FATAL_ERROR "${source}: a test name contains ';' (ctest cannot run it): ${bad_names}")
+    endif()
+  endforeach()
   if(test_sources)
     string(REPLACE "/" "_" test_name "test_${folder}")
     add_executable(${test_name} ${test_sources} $<TARGET_OBJECTS:lemca_test_main>)

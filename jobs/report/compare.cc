@@ -28,6 +28,7 @@ struct RunSummary {
   std::vector<DesignResult> results;  // evaluation order: generation (round), then plan order
   int generations = 0;
   const DesignResult* returned = nullptr;
+  const DesignResult* cheapest_seed = nullptr;  // the monolith frontier at the target (GA runs)
 };
 
 RunSummary Summarize(const FileSystem& fs, const fs::path& dir) {
@@ -51,8 +52,23 @@ RunSummary Summarize(const FileSystem& fs, const fs::path& dir) {
     if (r.status != "ok" || !r.metrics) continue;
     if (!s.returned || RanksBefore(ToCandidate(r), ToCandidate(*s.returned), s.config.target))
       s.returned = &r;
+    const bool seed = s.kind == "ga" && r.generation == 0;
+    if (seed && Feasible(ToCandidate(r), s.config.target) &&
+        (!s.cheapest_seed || r.metrics->R_per_step < s.cheapest_seed->metrics->R_per_step))
+      s.cheapest_seed = &r;
   }
   return s;
+}
+
+// the returned design's R over the cheapest feasible seed monolith's (the paper's grid table:
+// below 0.8 is the paper's >= 20 % saving); empty when either is missing or infeasible.
+std::string RatioCell(const RunSummary& s) {
+  if (!s.returned || !s.cheapest_seed || !Feasible(ToCandidate(*s.returned), s.config.target))
+    return "";
+  const double seed_r = s.cheapest_seed->metrics->R_per_step;
+  if (!(seed_r > 0)) return "";
+  return Num(s.returned->metrics->R_per_step / seed_r, "%.3f") + " (vs " +
+         Escape(s.cheapest_seed->id) + ")";
 }
 
 // 1/R of the best feasible design after each step (null while none is feasible).
@@ -146,7 +162,8 @@ fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out)
   h += "<h2>Experiment grid</h2><table><tr><th>run</th><th>search</th><th>seed</th><th>target</th>"
        "<th>cost "
        "structure</th><th>budget</th><th>designer</th><th>generations</th><th>evaluated</th>"
-       "<th>returned design</th><th>J</th><th>R/step</th><th>feasible</th></tr>\n";
+       "<th>returned design</th><th>J</th><th>R/step</th><th>feasible</th>"
+       "<th>R / R<sub>monolith</sub></th></tr>\n";
   for (const RunSummary& s : summaries) {
     int evaluated = 0;
     for (const DesignResult& r : s.results) evaluated += r.status == "ok" ? 1 : 0;
@@ -166,7 +183,8 @@ fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out)
          std::to_string(s.generations) + "</td><td>" + std::to_string(evaluated) + "</td><td>" +
          (b ? Escape(b->id) : "-") + "</td><td>" + (b ? Num(b->metrics->J_mean) : "") +
          "</td><td>" + (b ? Num(b->metrics->R_per_step) : "") + "</td><td>" +
-         (b ? (Feasible(ToCandidate(*b), s.config.target) ? "yes" : "no") : "") + "</td></tr>\n";
+         (b ? (Feasible(ToCandidate(*b), s.config.target) ? "yes" : "no") : "") + "</td><td>" +
+         RatioCell(s) + "</td></tr>\n";
   }
   h += "</table>\n<h2>Curves</h2>\n";
   if (!plot_note.empty()) h += "<p class=bad>" + Escape(plot_note) + "</p>\n";

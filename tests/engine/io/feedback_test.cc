@@ -98,7 +98,7 @@ TEST_CASE("a metrics.h5 without the feedback group reads as not recorded", "[io]
   CHECK_FALSE(ReadMetrics(path).feedback.has_value());
 }
 
-TEST_CASE("feedback without variables keeps no quantiles; bad widths are refused",
+TEST_CASE("feedback without variables keeps no quantiles, and bad widths are refused",
           "[io][feedback]") {
   TempDir dir("feedbackvars");
   const auto path = dir / "metrics.h5";

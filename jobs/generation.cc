@@ -142,6 +142,14 @@ RunConfig ResolveRunConfig(FileSystem* fs, const RunTree& tree,
   return config;
 }
 
+std::unique_ptr<Executor> MakeExecutor(FileSystem* fs, const ExecutorParams& params,
+                                       const fs::path& slurm_logs, Progress* progress) {
+  if (params.kind == "slurm") {
+    return std::make_unique<SlurmExecutor>(fs, params.slurm, slurm_logs, progress);
+  }
+  return std::make_unique<LocalExecutor>(fs, params.max_parallel, progress);
+}
+
 std::string SummaryTable(const std::vector<DesignResult>& designs, double target) {
   // J is what selection ranks and the target is on (ToCandidate: clutter-nav's inv_cpt90,
   // else the mean return); the task's own metrics follow by name.
@@ -222,13 +230,8 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
         &fs, select.Spec(base), [&]() { return select.Run(base); }, false);
     const GenerationPlan plan = LoadPlan(fs, tree, g);
 
-    std::unique_ptr<Executor> executor;
-    if (config.executor.kind == "slurm") {
-      executor = std::make_unique<SlurmExecutor>(&fs, config.executor.slurm, tree.logs(g) / "slurm",
-                                                 &progress);
-    } else {
-      executor = std::make_unique<LocalExecutor>(&fs, config.executor.max_parallel, &progress);
-    }
+    const std::unique_ptr<Executor> executor =
+        MakeExecutor(&fs, config.executor, tree.logs(g) / "slurm", &progress);
     const int designs = static_cast<int>(plan.designs.size());
     progress.BeginGeneration(g, 2 * designs, executor->Parallelism(designs));
     std::vector<Job> jobs =

@@ -6,11 +6,14 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "jobs/scheduler/executor.h"
 #include "jobs/scheduler/file_system.h"
+#include "jobs/scheduler/progress.h"
 #include "jobs/run_config.h"
 #include "jobs/tree.h"
 
@@ -46,6 +49,12 @@ struct GenerationOutcome {
 // Runs generations 0..G as needed; returns every generation's outcome (done ones included).
 // Throws lemca::Error listing the jobs that errored.
 std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options);
+
+// The executor a run's config asks for: Slurm job arrays (logs under `slurm_logs`) or local
+// children.
+std::unique_ptr<Executor> MakeExecutor(FileSystem* fs, const ExecutorParams& params,
+                                       const std::filesystem::path& slurm_logs,
+                                       Progress* progress);
 
 // The summary table of a generation: id, parent, J, R, feasible, status.
 std::string SummaryTable(const std::vector<DesignResult>& designs, double target);

@@ -160,13 +160,8 @@ std::vector<BoRoundOutcome> RunBo(const BoOptions& o) {
         &fs, select.Spec(base), [&]() { return select.Run(base); }, false);
     const GenerationPlan plan = LoadPlan(fs, tree, r);
 
-    std::unique_ptr<Executor> executor;
-    if (config.executor.kind == "slurm") {
-      executor = std::make_unique<SlurmExecutor>(&fs, config.executor.slurm, tree.logs(r) / "slurm",
-                                                 &progress);
-    } else {
-      executor = std::make_unique<LocalExecutor>(&fs, config.executor.max_parallel, &progress);
-    }
+    const std::unique_ptr<Executor> executor =
+        MakeExecutor(&fs, config.executor, tree.logs(r) / "slurm", &progress);
     const int designs = static_cast<int>(plan.designs.size());
     progress.BeginGeneration(r, 2 * designs, executor->Parallelism(designs));
     const std::vector<std::string> errors =

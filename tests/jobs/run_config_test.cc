@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <set>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
@@ -146,6 +147,35 @@ TEST_CASE("the clutter-nav run configs parse and rank designs on 1/cpt90", "[fas
   CHECK_FALSE(Feasible(c, 50.0));
   r.metrics->task_metrics["success_rate"] = 0.7;
   CHECK_FALSE(Feasible(ToCandidate(r), 30.0));
+}
+
+TEST_CASE("every run config a task ships loads, the experiment grids included", "[fast]") {
+  std::set<std::pair<std::string, double>> grid;  // (cost structure, target) of point-to-disk
+  std::set<double> nav_targets;
+  int configs = 0;
+  for (const char* task : {"point-to-disk", "clutter-nav"}) {
+    for (const auto& e : fs::recursive_directory_iterator(fs::path(TaskDir(task)) / "runs")) {
+      if (e.path().extension() != ".yaml") continue;
+      INFO(e.path().string());
+      const RunConfig c = LoadRunConfig(e.path());
+      ++configs;
+      CHECK(c.task == task);
+      if (e.path().parent_path().filename() == "grid") {
+        CHECK(c.generations == 8);
+        grid.insert({c.cost_structure, c.target});
+      }
+      if (std::string(task) == "clutter-nav") nav_targets.insert(c.target);
+    }
+  }
+  CHECK(configs >= 10);
+  // the paper's grid: both cost structures x J_target 200, 300, 450.
+  CHECK(grid == std::set<std::pair<std::string, double>>{{"CheapGPS", 200},
+                                                          {"CheapGPS", 300},
+                                                          {"CheapGPS", 450},
+                                                          {"CostlyGPS", 200},
+                                                          {"CostlyGPS", 300},
+                                                          {"CostlyGPS", 450}});
+  CHECK(nav_targets == std::set<double>{30, 40, 50});
 }
 
 }  // namespace lemca::jobs

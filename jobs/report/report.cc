@@ -10,6 +10,7 @@
 #include "engine/core/diff.h"
 #include "engine/core/hash.h"
 #include "engine/core/yaml_io.h"
+#include "engine/llm/feedback_table.h"
 #include "jobs/bo/bo_run.h"
 #include "jobs/generation.h"
 #include "jobs/report/report_util.h"
@@ -274,9 +275,10 @@ fs::path WriteReport(const fs::path& run_dir, const fs::path& sweep_dir) {
       }
       h += "<p>J " + Num(r.metrics->J_mean) + " &plusmn; " + Num(r.metrics->J_std, "%.3g") +
            ", R " + Num(r.metrics->R_per_step) + " per step.</p>\n";
-      // what the rollouts said about the design: the share of steps in each mode (metrics.h5).
-      h += "<details open><summary>rollout feedback: mode occupancy</summary><p>" + occ +
-           "</p></details>\n";
+      // what the rollouts said about the design: the share of steps in each mode, and the
+      // feedback table the designers read (metrics.h5 /feedback; older files: not recorded).
+      h += "<details open><summary>rollout feedback</summary><p>mode occupancy: " + occ +
+           "</p><pre>" + Escape(FormatFeedback(r.metrics->feedback)) + "</pre></details>\n";
     } else if (!r.reason.empty()) {
       h += "<p class=bad>" + Escape(r.reason) + "</p>\n";
     }

@@ -191,6 +191,9 @@ TEST_CASE("a smoke run writes the SPEC tree and reruns and single stages and the
     CHECK(html.find(png) != std::string::npos);
   }
   CHECK(html.find("diff against parent") != std::string::npos);
+  // each evaluated design shows the designers' feedback table (metrics.h5 /feedback).
+  CHECK(html.find("rollout feedback") != std::string::npos);
+  CHECK(html.find("steps to the first reward") != std::string::npos);
   // the verdict names the cheapest seed that meets the target (what an offspring must beat).
   CHECK(html.find("Against the monolith frontier at the target") != std::string::npos);
   const auto data = nlohmann::json::parse(Slurp(run / "report" / "data.json"));

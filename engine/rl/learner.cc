@@ -244,8 +244,7 @@ UpdateStats Learner::UpdateMonitors(const MonitorData& data, const std::vector<i
   const int in = policy_->monitor_in_dim();
   LEMCA_CHECK(data.rows() == 0 || (data.in_dim == in && data.num_modes == nm),
               "monitor data does not match the policy");
-  const std::vector<int32_t>& labelled = sample;
-  const int rows = static_cast<int>(labelled.size());
+  const int rows = static_cast<int>(sample.size());
   if (rows == 0) return stats;
   const int m = std::min(budget_.minibatch, rows);
   const int mbs = NumMinibatches(rows, m);
@@ -258,7 +257,7 @@ UpdateStats Learner::UpdateMonitors(const MonitorData& data, const std::vector<i
     Permutation(rows, rng, &perm);
     for (int mb = 0; mb < mbs; ++mb) {
       const auto idx = Slice(perm, mb, m);
-      for (int i = 0; i < m; ++i) mb_modes[i] = data.modes[labelled[idx[i]]];
+      for (int i = 0; i < m; ++i) mb_modes[i] = data.modes[sample[idx[i]]];
       GroupByMode(mb_modes.data(), m, nm, &groups);
       const float norm = 1.0f / m;
       double mb_loss = 0.0;
@@ -269,7 +268,7 @@ UpdateStats Learner::UpdateMonitors(const MonitorData& data, const std::vector<i
         x.resize(static_cast<size_t>(n) * in);
         y.resize(static_cast<size_t>(n) * nm);
         for (int j = 0; j < n; ++j) {
-          const size_t r = labelled[idx[g[j]]];
+          const size_t r = sample[idx[g[j]]];
           std::copy_n(data.x.data() + r * in, in, x.data() + static_cast<size_t>(j) * in);
           std::copy_n(data.targets.data() + r * nm, nm, y.data() + static_cast<size_t>(j) * nm);
         }

@@ -141,7 +141,7 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
 
     SeedSummary s;
     s.seed = static_cast<int64_t>(seed);
-    s.J_mean = r.best_J;
+    s.J_mean = r.best_score.J;
     s.J_std = r.best_stats.J_std();
     s.R_per_step_mean = r.best_stats.R_per_step_mean();
     s.best_iter = r.best_iter;
@@ -151,11 +151,11 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
       best_score = r.best_score;
       best = std::move(r.best);
       result.best_seed = static_cast<int>(seed);
-      result.best_J = r.best_J;
+      result.best_J = r.best_score.J;
       meta.seed = static_cast<int64_t>(seed);
       meta.stage = r.best_stage;
       meta.iteration = r.best_iter;
-      meta.J_eval = r.best_J;
+      meta.J_eval = r.best_score.J;
     }
   }
 

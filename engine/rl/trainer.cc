@@ -7,6 +7,7 @@
 #include "engine/core/check.h"
 #include "engine/rl/label_smoothing.h"
 #include "engine/rl/learner.h"
+#include "engine/rl/monitor_data.h"
 #include "engine/rl/msc_controller.h"
 #include "engine/rl/rollout.h"
 #include "engine/sim/batch_env.h"
@@ -149,12 +150,10 @@ class SeedTrainer {
       *best = std::make_unique<MscPolicy>(*policy_);
       if (stage == 1) delta_occupancy_ = occupancy;
       if (stage == 3) {
-        result_.best_J = score.J;
         result_.best_score = score;
         result_.best_stats = stats;
         result_.best_stage = 3;
         result_.best_iter = iter;
-        result_.occ_drift = eval_env_.num_modes() > 1 ? row->occ_drift : 0.0;
       }
       if (ctx_.on_best) ctx_.on_best(**best, stage, iter, score);
     }
@@ -280,7 +279,6 @@ class SeedTrainer {
       const UpdateStats s = learner_.UpdateMonitors(data, sample, &update_rng_);
       CheckFinite(s, 2, iter);
       result_.monitor_acc = q.accuracy;
-      result_.switching = q;
 
       io::TrainRow row = Row(2, iter);
       FillBatch(batch_, &row);

@@ -25,7 +25,6 @@
 #include "engine/eval/episodes.h"
 #include "engine/io/artifacts.h"
 #include "engine/rl/budget.h"
-#include "engine/rl/monitor_data.h"
 #include "engine/rl/policy.h"
 #include "engine/rl/progress.h"
 #include "engine/rl/selection.h"
@@ -56,14 +55,11 @@ struct TrainContext {
 struct SeedResult {
   uint64_t seed = 0;
   std::unique_ptr<MscPolicy> best;  // the deployable controller (stage III best)
-  double best_J = 0.0;              // its evaluation return
-  Score best_score;                 // its J and R
+  Score best_score;                 // its evaluation return J and cost R
   eval::EpisodeStats best_stats;
   int best_stage = 3;
   int best_iter = 0;
   double monitor_acc = 0.0;  // last stage-II batch, before its update (-1: no monitors)
-  SwitchQuality switching;   // ditto, per transition
-  double occ_drift = 0.0;    // of the kept checkpoint (train.h5 occ_drift); 0 for one mode
   int64_t env_steps = 0;
 };
 

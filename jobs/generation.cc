@@ -150,6 +150,29 @@ std::unique_ptr<Executor> MakeExecutor(FileSystem* fs, const ExecutorParams& par
   return std::make_unique<LocalExecutor>(fs, params.max_parallel, progress);
 }
 
+PlanRun RunPlan(const StageContext& base,
+                const std::function<std::vector<Job>(const GenerationPlan&, int threads)>& build) {
+  LEMCA_CHECK(base.progress != nullptr, "RunPlan needs the driver's progress");
+  const int g = base.generation;
+  const Stage& select = GetStage("select");
+  RunJob(
+      base.fs, select.Spec(base), [&]() { return select.Run(base); }, false);
+  PlanRun out;
+  out.plan = LoadPlan(*base.fs, base.tree, g);
+  const std::unique_ptr<Executor> executor =
+      MakeExecutor(base.fs, base.config->executor, base.tree.logs(g) / "slurm", base.progress);
+  const int designs = static_cast<int>(out.plan.designs.size());
+  base.progress->BeginGeneration(g, 2 * designs, executor->Parallelism(designs));
+  out.errors = executor->Run(build(out.plan, executor->ThreadsPerJob(designs)));
+  return out;
+}
+
+std::string UnfinishedJobs(const std::string& what, const std::vector<std::string>& errors) {
+  std::string msg = what + ": " + std::to_string(errors.size()) + " job(s) did not finish:";
+  for (const auto& e : errors) msg += "\n  " + e;
+  return msg;
+}
+
 std::string SummaryTable(const std::vector<DesignResult>& designs, double target) {
   // J is what selection ranks and the target is on (ToCandidate: clutter-nav's inv_cpt90,
   // else the mean return); the task's own metrics follow by name.
@@ -194,7 +217,8 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
   const FileLock lock(tree.run() / ".lemca" / "driver.lock", "run " + tree.run().string(),
                       /*wait_s=*/1.0);
   if (fs.IsFile(tree.run() / "bo.yaml")) {
-    throw Error(tree.run().string() + ": a BO-MSC run (bo.yaml); continue it with `lemca bo --out " +
+    throw Error(tree.run().string() +
+                ": a BO-MSC run (bo.yaml); continue it with `lemca bo --out " +
                 tree.run().string() + " ...`");
   }
   RunConfig config = ResolveRunConfig(&fs, tree, options.config_file);
@@ -225,27 +249,18 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
     base.progress = &progress;
 
     // select runs here: the plan names the designs every later job is about.
-    const Stage& select = GetStage("select");
-    RunJob(
-        &fs, select.Spec(base), [&]() { return select.Run(base); }, false);
-    const GenerationPlan plan = LoadPlan(fs, tree, g);
-
-    const std::unique_ptr<Executor> executor =
-        MakeExecutor(&fs, config.executor, tree.logs(g) / "slurm", &progress);
-    const int designs = static_cast<int>(plan.designs.size());
-    progress.BeginGeneration(g, 2 * designs, executor->Parallelism(designs));
-    std::vector<Job> jobs =
-        BuildJobs(base, plan, options.lemca_binary, executor->ThreadsPerJob(designs));
-    const std::vector<std::string> errors = executor->Run(std::move(jobs));
+    const PlanRun done = RunPlan(base, [&](const GenerationPlan& plan, int threads) {
+      return BuildJobs(base, plan, options.lemca_binary, threads);
+    });
+    const GenerationPlan& plan = done.plan;
+    const std::vector<std::string>& errors = done.errors;
     // what the designer's calls cost, also when some job stopped (a budget stop says so).
     const bool llm = designer->kind() == "llm";
     WriteUsageTotals(tree, g, llm);
     if (!errors.empty()) {
-      std::string msg = "generation " + std::to_string(g) + ": " + std::to_string(errors.size()) +
-                        " job(s) did not finish:";
+      std::string msg = UnfinishedJobs("generation " + std::to_string(g), errors);
       bool budget = false;
       for (const auto& e : errors) {
-        msg += "\n  " + e;
         budget = budget || e.find("llm usage budget reached") != std::string::npos;
       }
       if (budget) {

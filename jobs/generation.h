@@ -6,15 +6,17 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "jobs/run_config.h"
 #include "jobs/scheduler/executor.h"
 #include "jobs/scheduler/file_system.h"
 #include "jobs/scheduler/progress.h"
-#include "jobs/run_config.h"
+#include "jobs/stages/stage.h"
 #include "jobs/tree.h"
 
 namespace lemca::jobs {
@@ -53,8 +55,20 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options);
 // The executor a run's config asks for: Slurm job arrays (logs under `slurm_logs`) or local
 // children.
 std::unique_ptr<Executor> MakeExecutor(FileSystem* fs, const ExecutorParams& params,
-                                       const std::filesystem::path& slurm_logs,
-                                       Progress* progress);
+                                       const std::filesystem::path& slurm_logs, Progress* progress);
+
+// One generation's (or BO round's) work on the run's executor: the select stage here, then
+// the jobs `build` makes for the plan it wrote (given the threads each job may use), counted
+// as two jobs per design in `base.progress`. Returns the plan and the jobs that did not finish.
+struct PlanRun {
+  GenerationPlan plan;
+  std::vector<std::string> errors;
+};
+PlanRun RunPlan(const StageContext& base,
+                const std::function<std::vector<Job>(const GenerationPlan&, int threads)>& build);
+
+// "<what>: N job(s) did not finish:" and one line a job.
+std::string UnfinishedJobs(const std::string& what, const std::vector<std::string>& errors);
 
 // The summary table of a generation: id, parent, J, R, feasible, status.
 std::string SummaryTable(const std::vector<DesignResult>& designs, double target);

@@ -155,22 +155,14 @@ std::vector<BoRoundOutcome> RunBo(const BoOptions& o) {
     base.generation = r;
     base.fs = &fs;
     base.progress = &progress;
-    const Stage& select = GetStage("select");  // the optimiser on a BO run
-    RunJob(
-        &fs, select.Spec(base), [&]() { return select.Run(base); }, false);
-    const GenerationPlan plan = LoadPlan(fs, tree, r);
-
-    const std::unique_ptr<Executor> executor =
-        MakeExecutor(&fs, config.executor, tree.logs(r) / "slurm", &progress);
-    const int designs = static_cast<int>(plan.designs.size());
-    progress.BeginGeneration(r, 2 * designs, executor->Parallelism(designs));
-    const std::vector<std::string> errors =
-        executor->Run(CandidateJobs(base, plan, o.lemca_binary, executor->ThreadsPerJob(designs)));
-    if (!errors.empty()) {
-      std::string msg = "bo round " + std::to_string(r) + ": " + std::to_string(errors.size()) +
-                        " job(s) did not finish:";
-      for (const auto& e : errors) msg += "\n  " + e;
-      throw Error(msg + "\nrerun the same command to resume (finished work is kept)");
+    // select is the optimiser on a BO run: its plan names the round's candidates.
+    const PlanRun done = RunPlan(base, [&](const GenerationPlan& plan, int threads) {
+      return CandidateJobs(base, plan, o.lemca_binary, threads);
+    });
+    const GenerationPlan& plan = done.plan;
+    if (!done.errors.empty()) {
+      throw Error(UnfinishedJobs("bo round " + std::to_string(r), done.errors) +
+                  "\nrerun the same command to resume (finished work is kept)");
     }
     BoRoundOutcome outcome;
     outcome.round = r;

@@ -23,6 +23,13 @@ void Resize(std::vector<T>* v, size_t n) {
   v->assign(n, T{});
 }
 
+// for the buffers every step writes whole: keeps the old bytes instead of zero-filling them
+// (a wide RayScan design's raw_obs is E x S x W = 1024 x 32 x 5760 floats, 755 MB a batch).
+template <typename T>
+void ResizeForOverwrite(std::vector<T>* v, size_t n) {
+  v->resize(n);
+}
+
 }  // namespace
 
 RolloutCollector::RolloutCollector(const TaskEnv& task, const TaskInfo& info, const Design& design,
@@ -70,15 +77,15 @@ void RolloutCollector::Collect(const MscPolicy& policy, int steps, const Rollout
   r.raw_dim = W;
   r.act_dim = A;
   r.priv_dim = P;
-  Resize(&r.obs, SE * D);
-  Resize(&r.raw_obs, SE * W);
+  ResizeForOverwrite(&r.obs, SE * D);
+  ResizeForOverwrite(&r.raw_obs, SE * W);
   Resize(&r.modes, SE);
-  Resize(&r.priv, SE * P);
-  Resize(&r.raw_priv, SE * P);
+  ResizeForOverwrite(&r.priv, SE * P);
+  ResizeForOverwrite(&r.raw_priv, SE * P);
   const bool mpriv = policy.privileged_monitors();
   Resize(&r.monitor_priv, mpriv ? SE * P : 0);
-  Resize(&r.u, SE * A);
-  Resize(&r.actions, SE * A);
+  ResizeForOverwrite(&r.u, SE * A);
+  ResizeForOverwrite(&r.actions, SE * A);
   const bool mact = policy.has_monitors() && !mpriv;
   Resize(&r.monitor_actions, mact ? SE * A : 0);
   Resize(&r.logp, SE);

@@ -71,7 +71,7 @@ TEST_CASE("the paper budget is the paper's hyperparameter table", "[rl][budget]"
 
 TEST_CASE("every shipped budget loads and round-trips through its yaml", "[rl][budget]") {
   const auto names = lemca::rl::BudgetNames(lemca::TaskDir("point-to-disk"));
-  CHECK(names == std::vector<std::string>{"cpu", "cpu_plateau", "paper", "smoke"});
+  CHECK(names == std::vector<std::string>{"cpu", "paper", "smoke"});
   for (const auto& name : names) {
     const Budget b = LoadBudget(lemca::TaskDir("point-to-disk"), name);
     const Budget c = ParseBudget(b.ToYaml(), "copy", name);
@@ -97,7 +97,7 @@ TEST_CASE("budget loading is strict and names file:line:col", "[rl][budget]") {
   CHECK_THAT(ErrorOf("rollout: [1, 2"), Catch::StartsWith("b.yaml:"));
   CHECK_THROWS_WITH(
       LoadBudget(lemca::TaskDir("point-to-disk"), "gpu"),
-      Catch::Contains("unknown budget 'gpu'") && Catch::Contains("cpu, cpu_plateau, paper, smoke"));
+      Catch::Contains("unknown budget 'gpu'") && Catch::Contains("cpu, paper, smoke"));
 }
 
 TEST_CASE("an optional plateau rule loads, round-trips and is checked", "[rl][budget]") {

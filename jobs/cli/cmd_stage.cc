@@ -1,8 +1,6 @@
 // lemca stage NAME --run DIR --gen G [--design ID]: reruns one stage from its artifacts,
 // even when its fingerprint says it is done (--if-stale: only when it is not). A
 // per-design stage without --design runs for every design of the generation.
-#include <tbb/global_control.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdlib>
@@ -13,6 +11,7 @@
 #include "engine/core/check.h"
 #include "engine/core/spellcheck.h"
 #include "jobs/cli/command.h"
+#include "jobs/cli/thread_limit.h"
 #include "jobs/generation.h"
 #include "jobs/scheduler/file_lock.h"
 #include "jobs/search/designer.h"
@@ -32,17 +31,6 @@ struct StageArgs {
   bool quiet = false;
   bool as_job = false;  // run by a generation's executor, which holds the driver lock
 };
-
-// LEMCA_THREADS (set by the executors) caps this process's TBB threads.
-std::unique_ptr<tbb::global_control> ThreadLimit() {
-  const char* env = std::getenv("LEMCA_THREADS");
-  if (!env || !*env) return nullptr;
-  const int n = std::atoi(env);
-  if (n < 1)
-    throw Error(std::string("LEMCA_THREADS must be a positive integer, got '") + env + "'");
-  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                               static_cast<size_t>(n));
-}
 
 int RunStage(const StageArgs& a) {
   const auto threads = ThreadLimit();

@@ -4,8 +4,6 @@
 // paper's grid) into DIR: rows/row_<i>.yaml, sweep.h5 (archive-shaped) and frontier.yaml.
 // Rerunning resumes: finished rows are kept. On Slurm the rows not done go out as one job
 // array (jobs/sweep.h), with the executor.slurm settings of --config; --row I is one task.
-#include <tbb/global_control.h>
-
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <iostream>
@@ -14,6 +12,7 @@
 
 #include "engine/core/check.h"
 #include "jobs/cli/command.h"
+#include "jobs/cli/thread_limit.h"
 #include "jobs/run_config.h"
 #include "jobs/sweep.h"
 
@@ -31,17 +30,6 @@ struct SweepArgs {
   int row = -1;
   bool quiet = false;
 };
-
-// LEMCA_THREADS (an array task's cpus_per_task) caps this process's TBB threads.
-std::unique_ptr<tbb::global_control> ThreadLimit() {
-  const char* env = std::getenv("LEMCA_THREADS");
-  if (!env || !*env) return nullptr;
-  const int n = std::atoi(env);
-  if (n < 1)
-    throw Error(std::string("LEMCA_THREADS must be a positive integer, got '") + env + "'");
-  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                               static_cast<size_t>(n));
-}
 
 const Registrar kSweep(
     "sweep", "evaluate a grid of clutter-nav monolith configurations (resumable)",

@@ -157,4 +157,28 @@ TEST_CASE("a run survives being moved, damaged outputs, a full disk and careless
   fs::remove_all(logs);
 }
 
+TEST_CASE("lemca stage and lemca sweep refuse a LEMCA_THREADS that is not a positive integer",
+          "[e2e][faults]") {
+  const fs::path dir = ScratchDir("bad_threads");
+  const std::string sweep =
+      (SourceDir() / "tasks" / "clutter-nav" / "sweeps" / "monolith768.csv").string();
+  for (const char* bad : {"0", "-3", "two"}) {
+    ::setenv("LEMCA_THREADS", bad, 1);
+    const RunResult stage =
+        Lemca({"stage", "select", "--run", (dir / "run").string(), "--gen", "0"}, dir / "s.log");
+    const RunResult rows =
+        Lemca({"sweep", sweep, "--out", (dir / "sweep").string(), "--row", "0", "--quiet"},
+              dir / "w.log");
+    ::unsetenv("LEMCA_THREADS");
+    const std::string message =
+        std::string("LEMCA_THREADS must be a positive integer, got '") + bad + "'";
+    CHECK(stage.rc != 0);
+    CHECK_THAT(stage.output, Catch::Contains(message));
+    CHECK(rows.rc != 0);
+    CHECK_THAT(rows.output, Catch::Contains(message));
+    CHECK(!fs::exists(dir / "sweep" / "rows"));
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace lemca::jobs

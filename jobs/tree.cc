@@ -63,6 +63,9 @@ std::string MetricsDigest(const fs::path& metrics_h5) {
       for (size_t i = 0; i < mode.quantiles.size(); ++i) {
         add(k + "quantile:" + std::to_string(i), mode.quantiles[i]);
       }
+      for (size_t i = 0; i < mode.rewarded_range.size(); ++i) {
+        add(k + "rewarded:" + std::to_string(i), mode.rewarded_range[i]);
+      }
     }
   }
   return d;

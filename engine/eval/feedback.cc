@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "engine/core/check.h"
@@ -14,7 +15,8 @@ struct ModeTally {
   int64_t steps = 0, stays = 0, exits = 0, lost = 0;
   int64_t transitions = 0, disagreements = 0;  // steps with a next step and a δ mode
   double reward = 0.0, cost = 0.0;
-  std::vector<std::vector<float>> values;  // (V) the variable's values over the mode's steps
+  std::vector<std::vector<float>> values;        // (V) the variable's values over the mode's steps
+  std::vector<double> rewarded_lo, rewarded_hi;  // (V) its range where reward was earned
 };
 
 }  // namespace
@@ -36,7 +38,11 @@ io::Feedback ComputeFeedback(const io::RolloutsInfo& info,
   const int num_modes = static_cast<int>(info.mode_names.size());
   const size_t num_vars = info.variable_names.size();
   std::vector<ModeTally> tally(num_modes);
-  for (ModeTally& m : tally) m.values.resize(num_vars);
+  for (ModeTally& m : tally) {
+    m.values.resize(num_vars);
+    m.rewarded_lo.assign(num_vars, std::numeric_limits<double>::infinity());
+    m.rewarded_hi.assign(num_vars, -std::numeric_limits<double>::infinity());
+  }
   bool have_vars = !episodes.empty(), have_delta = !episodes.empty();
   int64_t rewarded = 0, first_reward_steps = 0, total_steps = 0;
   double total_cost = 0.0;
@@ -69,7 +75,16 @@ io::Feedback ComputeFeedback(const io::RolloutsInfo& info,
         if (e.modes[t + 1] != e.delta_modes[t]) ++k.disagreements;
       }
       if (vars) {
-        for (size_t v = 0; v < num_vars; ++v) k.values[v].push_back(e.variables[t * num_vars + v]);
+        // the state a rewarded step reached: where that reward was earned.
+        const bool earned = t > 0 && e.rewards[t - 1] > 0.0f;
+        for (size_t v = 0; v < num_vars; ++v) {
+          const float value = e.variables[t * num_vars + v];
+          k.values[v].push_back(value);
+          if (earned) {
+            k.rewarded_lo[v] = std::min(k.rewarded_lo[v], double(value));
+            k.rewarded_hi[v] = std::max(k.rewarded_hi[v], double(value));
+          }
+        }
       }
     }
     total_steps += T;
@@ -107,6 +122,13 @@ io::Feedback ComputeFeedback(const io::RolloutsInfo& info,
         for (int q = 0; q < 3; ++q) {
           mf.quantiles[q * num_vars + v] = Quantile(&k.values[v], io::kFeedbackQuantiles[q]);
         }
+      }
+      // rows min, max where reward was earned; NaN when no rewarded step reached the mode.
+      mf.rewarded_range.assign(2 * num_vars, std::nan(""));
+      for (size_t v = 0; v < num_vars; ++v) {
+        if (k.rewarded_lo[v] > k.rewarded_hi[v]) continue;
+        mf.rewarded_range[v] = k.rewarded_lo[v];
+        mf.rewarded_range[num_vars + v] = k.rewarded_hi[v];
       }
     }
     f.modes.push_back(std::move(mf));

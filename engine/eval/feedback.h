@@ -12,6 +12,8 @@
 //   delta_disagreement    over the steps t in m with t + 1 < T: the fraction where
 //                         modes[t+1] != delta_modes[t] (multi-mode designs only)
 //   quantiles             10/50/90 % of each variable over the steps in m (numpy's linear rule)
+//   rewarded_range        min and max of each variable over the steps t in m with
+//                         rewards[t-1] > 0: the states a rewarded step reached
 // and per episode: steps to the first reward > 0 (mean over the episodes that get one) and the
 // fraction of episodes that never get one.
 #pragma once

@@ -1,5 +1,5 @@
-// metrics.h5 /feedback: per-mode groups of scalar attributes plus a (3, V) quantile dataset,
-// and /feedback/episodes scalars (artifacts/README.md).
+// metrics.h5 /feedback: per-mode groups of scalar attributes plus a (3, V) quantile and a
+// (2, V) rewarded-range dataset, and /feedback/episodes scalars (artifacts/README.md).
 #include "engine/io/feedback.h"
 
 #include "engine/core/check.h"
@@ -9,12 +9,18 @@ namespace lemca::io {
 namespace {
 
 constexpr int kQuantileRows = 3;
+constexpr int kRangeRows = 2;
 
 }  // namespace
 
 double ModeFeedback::Quantile(int q, int v) const {
   const size_t width = quantiles.size() / kQuantileRows;
   return quantiles.at(static_cast<size_t>(q) * width + static_cast<size_t>(v));
+}
+
+double ModeFeedback::Rewarded(int row, int v) const {
+  const size_t width = rewarded_range.size() / kRangeRows;
+  return rewarded_range.at(static_cast<size_t>(row) * width + static_cast<size_t>(v));
 }
 
 const ModeFeedback* Feedback::Mode(const std::string& name) const {
@@ -65,6 +71,13 @@ void WriteFeedbackGroup(h5::Group& root, const Feedback& f) {
     }
     h5::Dataset q = mode.Write("variable_quantiles", m.quantiles, {kQuantileRows, num_vars});
     q.SetDoubles("quantiles", {std::begin(kFeedbackQuantiles), std::end(kFeedbackQuantiles)});
+    if (!m.has_rewarded_range()) continue;
+    if (static_cast<int64_t>(m.rewarded_range.size()) != kRangeRows * num_vars) {
+      throw Error(root.file() + ": feedback of mode '" + m.name + "' has a rewarded range of " +
+                  std::to_string(m.rewarded_range.size()) + " values, expected 2 x " +
+                  std::to_string(num_vars));
+    }
+    mode.Write("rewarded_range", m.rewarded_range, {kRangeRows, num_vars});
   }
 }
 
@@ -95,6 +108,9 @@ std::optional<Feedback> ReadFeedbackGroup(const h5::File& file) {
     m.delta_disagreement = mode.GetDouble("delta_disagreement");
     if (mode.Has("variable_quantiles")) {
       m.quantiles = mode.Read<double>("variable_quantiles", {kQuantileRows, num_vars});
+    }
+    if (mode.Has("rewarded_range")) {
+      m.rewarded_range = mode.Read<double>("rewarded_range", {kRangeRows, num_vars});
     }
     f.modes.push_back(std::move(m));
   }

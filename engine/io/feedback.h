@@ -35,10 +35,17 @@ struct ModeFeedback {
   // (3, V) row-major: quantiles kFeedbackQuantiles of each variable over the mode's steps
   // (NaN when never entered); empty when the rollouts recorded no variables.
   std::vector<double> quantiles;
+  // (2, V) row-major: the least and the largest value of each variable over the mode's states
+  // that a step with reward > 0 reached (where reward is earned; NaN when none); empty when
+  // the rollouts recorded no variables or the file predates it.
+  std::vector<double> rewarded_range;
 
   bool has_quantiles() const { return !quantiles.empty(); }
+  bool has_rewarded_range() const { return !rewarded_range.empty(); }
   // quantile row q (0, 1, 2) of variable v.
   double Quantile(int q, int v) const;
+  // row 0 (min) or 1 (max) of the rewarded range of variable v.
+  double Rewarded(int row, int v) const;
 };
 
 struct Feedback {

@@ -27,11 +27,14 @@ std::string FormatFeedback(const std::optional<io::Feedback>& feedback) {
          " (mean over the episodes that got any)\n";
   out += "- episodes that never got a reward: " + Percent(f.never_rewarded_fraction) + "\n\n";
 
-  // one row per mode; a column of 10/50/90 % quantiles per predicate variable.
+  // one row per mode; a column of 10/50/90 % quantiles per predicate variable, then the
+  // variable's range over the mode's states where reward was earned.
   out +=
       "| mode | occupancy | dwell (steps) | switches out / episode | reward / step | "
       "cost share | reward lost here / episode | differs from δ |";
-  for (const std::string& v : f.variable_names) out += " " + v + " q10 / q50 / q90 |";
+  for (const std::string& v : f.variable_names) {
+    out += " " + v + " q10 / q50 / q90 (range where rewarded) |";
+  }
   out += "\n|---|---|---|---|---|---|---|---|";
   for (size_t v = 0; v < f.variable_names.size(); ++v) out += "---|";
   out += "\n";
@@ -48,7 +51,13 @@ std::string FormatFeedback(const std::optional<io::Feedback>& feedback) {
       }
       const int i = static_cast<int>(v);
       out += " " + Num(m.Quantile(0, i)) + " / " + Num(m.Quantile(1, i)) + " / " +
-             Num(m.Quantile(2, i)) + " |";
+             Num(m.Quantile(2, i));
+      if (m.has_rewarded_range() && !std::isnan(m.Rewarded(0, i))) {
+        out += " (" + Num(m.Rewarded(0, i)) + " .. " + Num(m.Rewarded(1, i)) + ")";
+      } else if (m.has_rewarded_range()) {
+        out += " (never rewarded)";
+      }
+      out += " |";
     }
     out += "\n";
   }

@@ -44,6 +44,24 @@ std::string VariableBefore(const TaskInfo& task, const std::string& text, size_t
 
 std::string Percent(double v) { return FormatNumber(RoundSignificant(100.0 * v, 2)) + " %"; }
 
+// x rounded up to 2 significant digits (x > 0): a threshold that keeps x on its lower side.
+double CeilSignificant(double x) {
+  const double scale = std::pow(10.0, 1.0 - std::floor(std::log10(x)));
+  return std::ceil(x * scale - 1e-9) / scale;
+}
+
+// the reward edge of a distance-like variable in mode m: its largest value where reward was
+// earned in the mode (the states a rewarded step reached), rounded up, when that lies inside
+// the variable's range and below the mode's q90 (reward is earned in an inner part of the
+// mode); else NaN.
+double RewardEdge(const io::ModeFeedback& m, const VariableSpec& v, int column) {
+  if (v.lo < 0.0 || !m.has_rewarded_range()) return std::nan("");
+  const double top = m.Rewarded(1, column);
+  if (!(top > v.lo) || !(top < m.Quantile(2, column))) return std::nan("");
+  const double edge = CeilSignificant(top);
+  return edge < v.hi ? edge : std::nan("");
+}
+
 }  // namespace
 
 const io::ModeFeedback* MeasuredMode(const MutationContext& c, const std::string& mode) {
@@ -72,6 +90,23 @@ bool MeasuredSplit(const MutationContext& c, const std::string& mode, std::strin
     weights.push_back(hinted.count(v.name) ? 6.0 : v.lo >= 0.0 ? 2.0 : 1.0);
   }
   if (usable.empty()) return false;
+  // half the time, when reward accrues in an inner part of the mode: split at its edge, so
+  // the new mode covers every rewarded state (and may sense less there).
+  std::vector<double> edges, edge_weights;
+  for (size_t k = 0; k < usable.size(); ++k) {
+    edges.push_back(RewardEdge(*m, *usable[k], columns[k]));
+    edge_weights.push_back(std::isnan(edges.back()) ? 0.0 : weights[k]);
+  }
+  if (std::any_of(edges.begin(), edges.end(), [](double e) { return !std::isnan(e); }) &&
+      c.rng->Uniform() < kRewardEdgeShare) {
+    const size_t k = static_cast<size_t>(PickWeighted(edge_weights, c.rng));
+    *var = usable[k]->name;
+    *op = "<";
+    *t = edges[k];
+    *source = "the reward edge of " + *var + " in '" + mode + "' (largest rewarded " +
+              FormatNumber(RoundSignificant(m->Rewarded(1, columns[k]))) + ")";
+    return true;
+  }
   const size_t pick = static_cast<size_t>(PickWeighted(weights, c.rng));
   const VariableSpec& v = *usable[pick];
   // distance-like: the near side (q10, q50) 4 times in 5.
@@ -101,17 +136,21 @@ bool MeasuredThreshold(const MutationContext& c, const std::string& mode,
   const VariableSpec* v = name.empty() ? nullptr : FindVar(*c.task, name);
   const int i = name.empty() ? -1 : c.feedback->VariableIndex(name);
   if (v == nullptr || i < 0) return false;
-  const int q = static_cast<int>(c.rng->Below(3));
+  // a quantile, or (a fourth of the time, where there is one) the reward edge.
+  const double edge = RewardEdge(*m, *v, i);
+  const int q = static_cast<int>(c.rng->Below(std::isnan(edge) ? 3 : 4));
   // |x| < t style predicates compare a magnitude: take the quantile's magnitude then.
   const bool magnitude = predicate.rfind("abs(", offset) != std::string::npos;
-  double value = m->Quantile(q, i);
+  double value = q == 3 ? edge : m->Quantile(q, i);
   if (magnitude) value = std::fabs(value);
-  value = RoundSignificant(value);
+  if (q < 3) value = RoundSignificant(value);
   if (!std::isfinite(value) || value == old || value == 0.0 || value <= v->lo || value >= v->hi) {
     return false;
   }
   *next = value;
-  *source = "the measured " + std::string(kQuantileNames[q]) + " of " + name + " in '" + mode + "'";
+  *source = q == 3 ? "the reward edge of " + name + " in '" + mode + "'"
+                   : "the measured " + std::string(kQuantileNames[q]) + " of " + name + " in '" +
+                         mode + "'";
   return true;
 }
 

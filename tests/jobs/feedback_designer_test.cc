@@ -4,6 +4,7 @@
 // reproducible; the LLM prompt shows the table, or "feedback: not recorded" for an older
 // metrics.h5 without the group.
 #include <catch2/catch.hpp>
+#include <limits>
 #include <set>
 #include <string>
 
@@ -134,6 +135,49 @@ TEST_CASE("splits take their thresholds from the quantiles measured in the mode"
   for (int i = 0; i < 20; ++i) {
     Design d = Seed("sector5_sigma0.2.yaml");
     CHECK(FindMutation("split").apply(&d, Context(&rng, -1, nullptr)).find("measured") ==
+          std::string::npos);
+  }
+}
+
+TEST_CASE("splits cut at the reward edge: the largest rewarded r, rounded up", "[fast]") {
+  // the monolith earns only inside the disk: rewarded r in [0.0001, 0.009987], q90 0.77.
+  io::Feedback f = MonolithFeedback();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  //                              x       y       r       theta
+  f.modes[0].rewarded_range = {-0.0099, -0.0098, 0.0001,   -3.1,  // min
+                               0.0097,  0.0099,  0.009987, 3.1};  // max
+  Rng rng(5);
+  int at_edge = 0, cheaper = 0;
+  const int trials = 80;
+  for (int i = 0; i < trials; ++i) {
+    Design d = Seed("sector5_sigma0.2.yaml");
+    const std::string what = FindMutation("split").apply(&d, Context(&rng, -1, &f));
+    INFO(what);
+    if (what.find("(the reward edge of") == std::string::npos) continue;
+    ++at_edge;
+    // only r is distance-like; x and y end below their q90 too but are not.
+    CHECK(d.transitions[0].when == "r < 0.01");
+    CHECK(what.find("of r in 'monolith' (largest rewarded 0.00999)") != std::string::npos);
+    Design full = d;
+    ApplyDefaults(&full, P2d());
+    cheaper +=
+        P2d().ModeCost(full.modes[1], "CostlyGPS") < P2d().ModeCost(full.modes[0], "CostlyGPS");
+  }
+  // kMeasuredShare x kRewardEdgeShare = 0.35 of the splits.
+  CHECK(at_edge >= trials / 6);
+  CHECK(at_edge <= trials / 2);
+  CHECK(cheaper == at_edge);  // direction -1: the inner mode is blind or a detector
+
+  // reward everywhere in the mode (its largest rewarded r above q90), or none: no edge.
+  f.modes[0].rewarded_range[6] = 0.9;
+  io::Feedback never = f;
+  never.modes[0].rewarded_range.assign(8, nan);
+  for (int i = 0; i < 30; ++i) {
+    Design d = Seed("sector5_sigma0.2.yaml");
+    CHECK(FindMutation("split").apply(&d, Context(&rng, -1, &f)).find("reward edge") ==
+          std::string::npos);
+    Design e = Seed("sector5_sigma0.2.yaml");
+    CHECK(FindMutation("split").apply(&e, Context(&rng, -1, &never)).find("reward edge") ==
           std::string::npos);
   }
 }
@@ -375,8 +419,9 @@ TEST_CASE("lemca feedback recomputes the table from rollouts.h5", "[fast]") {
   CHECK(r.rc == 0);
   CHECK(r.output.find("modes switched by δ") != std::string::npos);
   CHECK(r.output.find("- steps to the first reward: 3 ") != std::string::npos);
-  CHECK(r.output.find("| approach | 50 % | 2 | 1 | 0 | 100 % | 0 | 0 % | 0.12 / 0.2 / 0.28 |") !=
-        std::string::npos);
+  CHECK(r.output.find("| approach | 50 % | 2 | 1 | 0 | 100 % | 0 | 0 % | 0.12 / 0.2 / 0.28 "
+                      "(never rewarded) |") != std::string::npos);
+  CHECK(r.output.find("| 0.0023 / 0.0035 / 0.0047 (0.002 .. 0.002) |") != std::string::npos);
   const testing::RunResult old =
       testing::Lemca({"feedback", "--stored", dir.string()}, dir / "out2.txt");
   CHECK(old.rc == 0);

@@ -73,6 +73,10 @@ TEST_CASE("feedback of hand-built episodes, every number counted by hand", "[eva
   CHECK(a.Quantile(0, 0) == Approx(2.4).margin(1e-12));
   CHECK(a.Quantile(1, 0) == 6.0);
   CHECK(a.Quantile(2, 0) == Approx(8.4).margin(1e-12));
+  // states a rewarded step reached (reward at t - 1 > 0): episode 0, steps 2 3 (b) and 5 (a).
+  REQUIRE(a.has_rewarded_range());
+  CHECK(a.Rewarded(0, 0) == 0.0);
+  CHECK(a.Rewarded(1, 0) == 0.0);
 
   const io::ModeFeedback& b = f.modes[1];
   CHECK(b.steps == 3);
@@ -86,6 +90,8 @@ TEST_CASE("feedback of hand-built episodes, every number counted by hand", "[eva
   CHECK(b.Quantile(0, 0) == Approx(1.2).margin(1e-12));            // x in b: 3 2 1
   CHECK(b.Quantile(1, 0) == 2.0);
   CHECK(b.Quantile(2, 0) == Approx(2.8).margin(1e-12));
+  CHECK(b.Rewarded(0, 0) == 2.0);  // steps 2 and 3: x = 3 and 2
+  CHECK(b.Rewarded(1, 0) == 3.0);
 }
 
 TEST_CASE("feedback of older rollouts, one-mode designs and bad modes", "[eval][feedback]") {
@@ -97,6 +103,7 @@ TEST_CASE("feedback of older rollouts, one-mode designs and bad modes", "[eval][
   }
   const io::Feedback f = ComputeFeedback(TwoModes(), old);
   CHECK_FALSE(f.modes[0].has_quantiles());
+  CHECK_FALSE(f.modes[0].has_rewarded_range());
   CHECK(std::isnan(f.modes[0].delta_disagreement));
   CHECK(f.modes[0].steps == 7);
 
@@ -108,6 +115,8 @@ TEST_CASE("feedback of older rollouts, one-mode designs and bad modes", "[eval][
   CHECK(std::isnan(g.modes[2].dwell_mean));
   CHECK(std::isnan(g.modes[2].reward_rate));
   CHECK(std::isnan(g.modes[2].Quantile(1, 0)));
+  CHECK(std::isnan(g.modes[2].Rewarded(0, 0)));
+  CHECK(std::isnan(g.modes[2].Rewarded(1, 0)));
   io::RolloutsInfo one = TwoModes();
   one.mode_names = {"only"};
   io::EpisodeRecord e = Episode(0, {0, 0}, {0, 0}, {0, 0}, {1, 2}, {0, -1});

@@ -73,14 +73,16 @@ void WriteSamples(const TempDir& dir) {
                 .cost_share = 1.0,
                 .reward_lost = 3,
                 .delta_disagreement = 0.0625,
-                .quantiles = {0.5, 0.25, 0.75, 0.5, 1.5, 1.0}};
+                .quantiles = {0.5, 0.25, 0.75, 0.5, 1.5, 1.0},
+                .rewarded_range = {}};
   f.modes[1] = {.name = "inside",
                 .steps = 4375,
                 .occupancy = 0.875,
                 .dwell_mean = 4375.0 / 1000,
                 .reward_rate = 1.0,
                 .cost_share = 0.0,
-                .quantiles = {0.0, 0.0, 0.125, 0.0625, 0.25, 0.125}};
+                .quantiles = {0.0, 0.0, 0.125, 0.0625, 0.25, 0.125},
+                .rewarded_range = {0.0, 0.0, 0.25, 0.125}};
   m.feedback = f;
   WriteMetrics(dir / "metrics.h5", m);
 
@@ -179,6 +181,10 @@ with h5py.File(d + "/metrics.h5", "r") as f:
     assert q.attrs["quantiles"].tolist() == [0.1, 0.5, 0.9]
     assert q[:, 0].tolist() == [0.5, 0.75, 1.5]  # dist: q10 q50 q90
     assert fb["modes/inside"].attrs["occupancy"] == 0.875
+    rr = fb["modes/inside/rewarded_range"]
+    assert rr.shape == (2, 2) and rr.dtype == np.float64
+    assert rr[:, 0].tolist() == [0.0, 0.25]  # dist: min, max over the rewarded steps
+    assert "rewarded_range" not in fb["modes/approach"]  # not recorded for this mode
     try:
         import pandas as pd
         df = pd.DataFrame(f["/per_seed"][:])

@@ -54,6 +54,7 @@ Feedback SampleFeedback() {
   b.reward_rate = 0.9;
   b.delta_disagreement = 0.0;
   b.quantiles = {0.0, 0.0, 0.1, 0.05, 0.2, 0.1};
+  b.rewarded_range = {0.0, 0.0, 0.01, 0.04};  // rows min max, columns dist speed
   f.modes = {a, b};
   return f;
 }
@@ -85,6 +86,8 @@ TEST_CASE("metrics.h5 round-trips the feedback group in mode order", "[io][feedb
   CHECK(a.Quantile(2, 0) == 1.4);  // q90 of dist
   CHECK(a.Quantile(1, 1) == 0.2);  // q50 of speed
   CHECK(f->Mode("inside")->occupancy == 0.75);
+  CHECK_FALSE(a.has_rewarded_range());               // a file written before the range existed
+  CHECK(f->Mode("inside")->Rewarded(1, 0) == 0.01);  // max of dist where rewarded
   CHECK(f->Mode("brake") == nullptr);
   CHECK(f->VariableIndex("speed") == 1);
   CHECK(ReadMetrics(path).feedback.has_value());
@@ -105,7 +108,10 @@ TEST_CASE("feedback without variables keeps no quantiles, and bad widths are ref
   MetricsSummary m = TwoModeMetrics();
   Feedback f = SampleFeedback();
   f.variable_names.clear();
-  for (ModeFeedback& mode : f.modes) mode.quantiles.clear();
+  for (ModeFeedback& mode : f.modes) {
+    mode.quantiles.clear();
+    mode.rewarded_range.clear();
+  }
   f.modes[1].delta_disagreement = ModeFeedback::kNaN;
   m.feedback = f;
   WriteMetrics(path, m);
@@ -119,6 +125,11 @@ TEST_CASE("feedback without variables keeps no quantiles, and bad widths are ref
   m.feedback->modes[0].quantiles.pop_back();
   CHECK(ErrorOf([&] { WriteMetrics(path, m); }) ==
         path.string() + ": feedback of mode 'approach' has 5 quantiles, expected 3 x 2");
+  m.feedback = SampleFeedback();
+  m.feedback->modes[1].rewarded_range.pop_back();
+  CHECK(ErrorOf([&] { WriteMetrics(path, m); }) ==
+        path.string() +
+            ": feedback of mode 'inside' has a rewarded range of 3 values, expected 2 x 2");
 }
 
 TEST_CASE("rollouts.h5 keeps per-step variables and delta modes when recorded", "[io][feedback]") {

@@ -30,6 +30,8 @@ io::Feedback Sample() {
   a.reward_lost = 3;
   a.delta_disagreement = 0.0625;
   a.quantiles = {0.05, 0.4, 1.1};
+  a.rewarded_range = {std::numeric_limits<double>::quiet_NaN(),
+                      std::numeric_limits<double>::quiet_NaN()};
   io::ModeFeedback b;
   b.name = "inside";
   b.occupancy = 0.875;
@@ -38,26 +40,31 @@ io::Feedback Sample() {
   b.reward_lost = 12;
   b.delta_disagreement = 0.0;
   b.quantiles = {0.001, 0.004, 0.0095};
+  b.rewarded_range = {0.0002, 0.00998};
   io::ModeFeedback c;  // never entered, no quantiles recorded
   c.name = "brake";
   f.modes = {a, b, c};
   return f;
 }
 
-TEST_CASE("the feedback table has one row per mode, '-' where undefined", "[llm][prompt]") {
+TEST_CASE("the feedback table has one row per mode, '-' where undefined, the rewarded range",
+          "[llm][prompt]") {
   io::Feedback f = Sample();
   f.modes[2].quantiles.clear();
-  CHECK(FormatFeedback(f) ==
-        "Feedback from 1000 evaluation episodes (modes switched by the learned monitors):\n"
-        "- steps to the first reward: 37.5 (mean over the episodes that got any)\n"
-        "- episodes that never got a reward: 12.5 %\n"
-        "\n"
-        "| mode | occupancy | dwell (steps) | switches out / episode | reward / step | cost share "
-        "| reward lost here / episode | differs from δ | r q10 / q50 / q90 |\n"
-        "|---|---|---|---|---|---|---|---|---|\n"
-        "| approach | 12.5 % | 31.2 | 1 | 0 | 100 % | 0.003 | 6.25 % | 0.05 / 0.4 / 1.1 |\n"
-        "| inside | 87.5 % | 438 | 0 | 0.988 | 0 % | 0.012 | 0 % | 0.001 / 0.004 / 0.0095 |\n"
-        "| brake | 0 % | - | 0 | - | 0 % | 0 | - | - |\n");
+  CHECK(
+      FormatFeedback(f) ==
+      "Feedback from 1000 evaluation episodes (modes switched by the learned monitors):\n"
+      "- steps to the first reward: 37.5 (mean over the episodes that got any)\n"
+      "- episodes that never got a reward: 12.5 %\n"
+      "\n"
+      "| mode | occupancy | dwell (steps) | switches out / episode | reward / step | cost share "
+      "| reward lost here / episode | differs from δ | r q10 / q50 / q90 (range where rewarded) |\n"
+      "|---|---|---|---|---|---|---|---|---|\n"
+      "| approach | 12.5 % | 31.2 | 1 | 0 | 100 % | 0.003 | 6.25 % | 0.05 / 0.4 / 1.1 "
+      "(never rewarded) |\n"
+      "| inside | 87.5 % | 438 | 0 | 0.988 | 0 % | 0.012 | 0 % | 0.001 / 0.004 / 0.0095 "
+      "(0.0002 .. 0.00998) |\n"
+      "| brake | 0 % | - | 0 | - | 0 % | 0 | - | - |\n");
   CHECK(FormatFeedback(std::nullopt) == "feedback: not recorded");
 }
 

@@ -40,13 +40,15 @@ target_link_libraries(lemca_hdf5 INTERFACE ${HDF5_HL_LIBRARIES} ${HDF5_CXX_LIBRA
                       ${HDF5_LIBRARIES})
 target_compile_definitions(lemca_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 
-# the code version stamped into fingerprints and hdf5 files.
-execute_process(COMMAND git describe --always --dirty --abbrev=12
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE LEMCA_GIT_VERSION
-                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT LEMCA_GIT_VERSION)
-  set(LEMCA_GIT_VERSION "unknown")
-endif()
+# the code version stamped into fingerprints and hdf5 files: `git describe` at every build
+# (a configure-time value went stale after the next commit), into generated/lemca_version.h.
+set(LEMCA_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/lemca_version.h)
+add_custom_target(lemca_version
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                          -DOUTPUT=${LEMCA_VERSION_HEADER} -P
+                          ${CMAKE_SOURCE_DIR}/scripts/write_version.cmake
+                  BYPRODUCTS ${LEMCA_VERSION_HEADER}
+                  VERBATIM)
 
 # every folder owns its CMakeLists.txt; a folder is added once it has one.
 # the order is the dependency order: engine, tasks (task registry), jobs (cli), tests.

@@ -1,9 +1,11 @@
-#include <catch2/catch.hpp>
-
 #include <mujoco/mujoco.h>
 
+#include <catch2/catch.hpp>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <set>
+#include <string>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
@@ -84,4 +86,26 @@ TEST_CASE("engine/core includes nothing of the folders above it", "[core]") {
     }
   }
   CHECK(files >= 10);
+}
+
+TEST_CASE("the code version is the source tree's current commit, not the configure-time one",
+          "[core]") {
+  // the version is written at every build: after a commit the next build stamps the new one.
+  const fs::path source = LEMCA_SOURCE_DIR;
+  const std::string version = lemca::CodeVersion();
+  if (!fs::exists(source / ".git")) {
+    CHECK(version == "unknown");
+    return;
+  }
+  const fs::path out = fs::temp_directory_path() / "lemca_head_commit.txt";
+  const std::string cmd = "git -C '" + source.string() + "' describe --always --abbrev=12 > '" +
+                          out.string() + "' 2>/dev/null";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  std::ifstream in(out);
+  std::string head;
+  std::getline(in, head);
+  fs::remove(out);
+  REQUIRE_FALSE(head.empty());
+  // "-dirty" follows when the tree had edits at build time.
+  CHECK((version == head || version == head + "-dirty"));
 }

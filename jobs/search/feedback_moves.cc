@@ -103,8 +103,8 @@ bool MeasuredSplit(const MutationContext& c, const std::string& mode, std::strin
     *var = usable[k]->name;
     *op = "<";
     *t = edges[k];
-    *source = "the reward edge of " + *var + " in '" + mode + "' (largest rewarded " +
-              FormatNumber(RoundSignificant(m->Rewarded(1, columns[k]))) + ")";
+    *source = "the reward edge of " + *var + " in '" + mode + "': rewarded up to " + *var + " = " +
+              FormatNumber(RoundSignificant(m->Rewarded(1, columns[k])));
     return true;
   }
   const size_t pick = static_cast<size_t>(PickWeighted(weights, c.rng));

@@ -157,7 +157,7 @@ TEST_CASE("splits cut at the reward edge: the largest rewarded r, rounded up", "
     ++at_edge;
     // only r is distance-like; x and y end below their q90 too but are not.
     CHECK(d.transitions[0].when == "r < 0.01");
-    CHECK(what.find("of r in 'monolith' (largest rewarded 0.00999)") != std::string::npos);
+    CHECK(what.find("of r in 'monolith': rewarded up to r = 0.00999)") != std::string::npos);
     Design full = d;
     ApplyDefaults(&full, P2d());
     cheaper +=

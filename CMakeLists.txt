@@ -41,8 +41,9 @@ target_link_libraries(lemca_hdf5 INTERFACE ${HDF5_HL_LIBRARIES} ${HDF5_CXX_LIBRA
 target_compile_definitions(lemca_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 
 # the code version stamped into fingerprints and hdf5 files: `git describe` at every build
-# (a configure-time value went stale after the next commit), into generated/lemca_version.h.
-set(LEMCA_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/lemca_version.h)
+# (a configure-time value went stale after the next commit), into
+# generated/engine/core/lemca_version.h of the build tree.
+set(LEMCA_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/engine/core/lemca_version.h)
 add_custom_target(lemca_version
                   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
                           -DOUTPUT=${LEMCA_VERSION_HEADER} -P

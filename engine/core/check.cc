@@ -1,6 +1,6 @@
 #include "engine/core/check.h"
 
-#include "lemca_version.h"
+#include "engine/core/lemca_version.h"
 
 namespace lemca {
 

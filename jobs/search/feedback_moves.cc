@@ -93,12 +93,14 @@ bool MeasuredSplit(const MutationContext& c, const std::string& mode, std::strin
   // half the time, when reward accrues in an inner part of the mode: split at its edge, so
   // the new mode covers every rewarded state (and may sense less there).
   std::vector<double> edges, edge_weights;
+  bool any_edge = false;
   for (size_t k = 0; k < usable.size(); ++k) {
     edges.push_back(RewardEdge(*m, *usable[k], columns[k]));
-    edge_weights.push_back(std::isnan(edges.back()) ? 0.0 : weights[k]);
+    const bool has_edge = !std::isnan(edges.back());
+    edge_weights.push_back(has_edge ? weights[k] : 0.0);
+    any_edge = any_edge || has_edge;
   }
-  if (std::any_of(edges.begin(), edges.end(), [](double e) { return !std::isnan(e); }) &&
-      c.rng->Uniform() < kRewardEdgeShare) {
+  if (any_edge && c.rng->Uniform() < kRewardEdgeShare) {
     const size_t k = static_cast<size_t>(PickWeighted(edge_weights, c.rng));
     *var = usable[k]->name;
     *op = "<";

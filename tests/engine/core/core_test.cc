@@ -1,9 +1,8 @@
 #include <mujoco/mujoco.h>
 
 #include <catch2/catch.hpp>
-#include <cstdlib>
+#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <string>
 
@@ -97,14 +96,16 @@ TEST_CASE("the code version is the source tree's current commit, not the configu
     CHECK(version == "unknown");
     return;
   }
-  const fs::path out = fs::temp_directory_path() / "lemca_head_commit.txt";
-  const std::string cmd = "git -C '" + source.string() + "' describe --always --abbrev=12 > '" +
-                          out.string() + "' 2>/dev/null";
-  REQUIRE(std::system(cmd.c_str()) == 0);
-  std::ifstream in(out);
-  std::string head;
-  std::getline(in, head);
-  fs::remove(out);
+  const std::string cmd =
+      "git -C '" + source.string() + "' describe --always --abbrev=12 2>/dev/null";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  char line[256] = {};
+  const bool read = std::fgets(line, sizeof(line), pipe) != nullptr;
+  REQUIRE(::pclose(pipe) == 0);
+  REQUIRE(read);
+  std::string head = line;
+  while (!head.empty() && head.back() == '\n') head.pop_back();
   REQUIRE_FALSE(head.empty());
   // "-dirty" follows when the tree had edits at build time.
   CHECK((version == head || version == head + "-dirty"));

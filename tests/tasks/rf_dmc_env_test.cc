@@ -3,6 +3,7 @@
 // beam mixture, rigid attachment to the site).
 #include "tasks/rf-dmc/rf_dmc_env.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -104,6 +105,120 @@ TEST_CASE_METHOD(NoMujocoWarnings, "cartpole-swingup: dm_control's reward, reset
   task.Privileged(*env, priv);
   CHECK(priv[1] == Approx(std::cos(0.25)));
   CHECK(priv[2] == Approx(std::sin(0.25)));
+}
+
+// a hand-written controller in the same dynamics: energy pumping from hanging, then a
+// discrete LQR about upright from a finite-difference linearisation of the task's own step.
+// It bounds what the model allows (dm_control-level swing-up agents reach 850-880) apart from
+// what MSC-PPO finds, and catches a model whose force, masses or limits make that unreachable.
+class HandSwingUp {
+ public:
+  explicit HandSwingUp(const cartpole::CartpoleSwingupEnv& task) : task_(task) {
+    const mjModel* m = task.model();
+    const int pole = mj_name2id(m, mjOBJ_BODY, "pole_1");
+    const double mass = m->body_mass[pole], lc = m->body_ipos[3 * pole + 2];
+    inertia_ = m->body_inertia[3 * pole + 1] + mass * lc * lc;  // kg m^2 about the hinge
+    mgl_ = mass * -m->opt.gravity[2] * lc;                      // N m
+    Linearise();
+  }
+
+  // action in [-1, 1] for state (x, θ from upright, xdot, θdot).
+  float Act(const double s[4]) const {
+    if (std::cos(s[1]) > std::cos(0.6)) {
+      double u = 0.0;
+      for (int i = 0; i < 4; ++i) u -= gain_[i] * s[i];
+      return static_cast<float>(std::clamp(u, -1.0, 1.0));
+    }
+    // dE/dt from the cart ∝ b cos θ θdot u: push with the sign that adds energy up to E = 0.
+    const double energy = 0.5 * inertia_ * s[3] * s[3] + mgl_ * (std::cos(s[1]) - 1.0);
+    const double push = b_sign_ * std::cos(s[1]) * s[3] > 0.0 ? 1.0 : -1.0;
+    const double pump = energy < 0.0 ? push : -push;
+    const double u = 0.9 * pump - 0.4 * s[0] - 0.2 * s[2];
+    return static_cast<float>(std::clamp(u, -1.0, 1.0));
+  }
+
+ private:
+  // state after one control step from (x, θ, xdot, θdot) under u.
+  void StepFrom(const double s[4], double u, double out[4]) const {
+    auto env = task_.NewInstance();
+    mjData* d = Data(env.get());
+    d->qpos[0] = s[0];
+    d->qpos[1] = s[1];
+    d->qvel[0] = s[2];
+    d->qvel[1] = s[3];
+    Rng rng(0, 0);
+    const float a = static_cast<float>(u);
+    task_.Step(env.get(), &a, &rng);
+    out[0] = d->qpos[0];
+    out[1] = d->qpos[1];
+    out[2] = d->qvel[0];
+    out[3] = d->qvel[1];
+  }
+
+  void Linearise() {
+    const double eps = 1e-6, zero[4] = {0, 0, 0, 0};
+    Eigen::Matrix4d a;
+    Eigen::Vector4d b;
+    double plus[4], minus[4];
+    for (int j = 0; j < 4; ++j) {
+      double sp[4] = {0, 0, 0, 0}, sm[4] = {0, 0, 0, 0};
+      sp[j] = eps;
+      sm[j] = -eps;
+      StepFrom(sp, 0.0, plus);
+      StepFrom(sm, 0.0, minus);
+      for (int i = 0; i < 4; ++i) a(i, j) = (plus[i] - minus[i]) / (2 * eps);
+    }
+    StepFrom(zero, eps, plus);
+    StepFrom(zero, -eps, minus);
+    for (int i = 0; i < 4; ++i) b(i) = (plus[i] - minus[i]) / (2 * eps);
+    b_sign_ = b(3) > 0 ? 1.0 : -1.0;
+    // discrete Riccati by fixed-point iteration.
+    const Eigen::Vector4d q_diag(1.0, 20.0, 0.1, 0.5);
+    const Eigen::Matrix4d q = q_diag.asDiagonal();
+    const double r = 1.0;
+    Eigen::Matrix4d p = q;
+    Eigen::RowVector4d k;
+    for (int it = 0; it < 5000; ++it) {
+      k = (b.transpose() * p * a) / (r + b.dot(p * b));
+      p = q + a.transpose() * p * (a - b * k);
+    }
+    for (int i = 0; i < 4; ++i) gain_[i] = k(i);
+  }
+
+  const cartpole::CartpoleSwingupEnv& task_;
+  double inertia_, mgl_, b_sign_ = 1.0;
+  double gain_[4];
+};
+
+TEST_CASE_METHOD(NoMujocoWarnings,
+                 "cartpole-swingup: a hand-written swing-up reaches dm_control-level return",
+                 "[rfdmc]") {
+  const cartpole::CartpoleSwingupEnv task(TaskDir("cartpole-swingup"));
+  const HandSwingUp controller(task);
+  auto env = task.NewInstance();
+  Rng rng(3, 0);
+  double total = 0.0;
+  const int episodes = 20;
+  for (int e = 0; e < episodes; ++e) {
+    task.Reset(env.get(), &rng, false);
+    double ret = 0.0, vars[4];
+    int first_up = -1;
+    for (int t = 0; t < 1000; ++t) {
+      task.Variables(*env, vars);
+      const double s[4] = {vars[0], vars[2], vars[1], vars[3]};
+      if (first_up < 0 && std::cos(s[1]) > std::cos(0.2)) first_up = t;
+      const float a = controller.Act(s);
+      ret += task.Step(env.get(), &a, &rng).reward;
+    }
+    // up within 2.5 s of the 10 s episode, then balanced at the centre.
+    CHECK(first_up > 0);
+    CHECK(first_up < 250);
+    CHECK(std::abs(vars[0]) < 0.01);
+    total += ret;
+  }
+  // measured 859.7 (the first reaches the top after about 215 steps); the MSC-PPO oracle at
+  // `cpu` reaches 782 (tasks/cartpole-swingup/README.md).
+  CHECK(total / episodes > 850.0);
 }
 
 TEST_CASE_METHOD(NoMujocoWarnings, "cup-catch: the ball starts free and is caught in the target",

@@ -11,7 +11,6 @@
 #include "engine/core/check.h"
 #include "engine/core/spellcheck.h"
 #include "jobs/cli/command.h"
-#include "jobs/cli/thread_limit.h"
 #include "jobs/generation.h"
 #include "jobs/scheduler/file_lock.h"
 #include "jobs/search/designer.h"
@@ -33,7 +32,6 @@ struct StageArgs {
 };
 
 int RunStage(const StageArgs& a) {
-  const auto threads = ThreadLimit();
   jobs::RealFileSystem fs;
   const jobs::RunTree tree(a.run);
   // run by hand, a stage keeps a running generation off the run (and waits for none).

@@ -12,7 +12,6 @@
 
 #include "engine/core/check.h"
 #include "jobs/cli/command.h"
-#include "jobs/cli/thread_limit.h"
 #include "jobs/run_config.h"
 #include "jobs/sweep.h"
 
@@ -51,7 +50,6 @@ const Registrar kSweep(
       sub->add_option("--row", a->row, "evaluate only row I (what one slurm array task runs)");
       sub->add_flag("--quiet", a->quiet, "no progress lines");
       return [a]() {
-        const auto threads = ThreadLimit();
         const std::string out = AbsoluteFolder(a->out);
         jobs::SweepRunOptions options;
         options.sweep.episodes = a->episodes;

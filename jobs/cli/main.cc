@@ -9,6 +9,7 @@
 #include "engine/core/mujoco_errors.h"
 #include "engine/core/temp_files.h"
 #include "jobs/cli/command.h"
+#include "jobs/cli/thread_limit.h"
 
 namespace lemca::cli {
 
@@ -44,6 +45,8 @@ int main(int argc, char** argv) {
   }
 
   try {
+    // every command, run by hand or as an executor's child, keeps to LEMCA_THREADS.
+    const auto threads = lemca::cli::ThreadLimit();
     for (auto& [sub, run] : runners) {
       if (sub->parsed()) return run();
     }

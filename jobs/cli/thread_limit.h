@@ -1,5 +1,6 @@
-// LEMCA_THREADS, set by the executors for a child job (its share of the cores, or a Slurm
-// task's cpus_per_task), caps the process's TBB threads.
+// LEMCA_THREADS caps the TBB threads of any lemca command (main.cc): the executors set it for
+// a child job (its share of the cores, or a Slurm task's cpus_per_task), and a user may set
+// it by hand (`LEMCA_THREADS=1 lemca synthesize ...`).
 #pragma once
 
 #include <tbb/global_control.h>

@@ -157,7 +157,7 @@ TEST_CASE("a run survives being moved, damaged outputs, a full disk and careless
   fs::remove_all(logs);
 }
 
-TEST_CASE("lemca stage and lemca sweep refuse a LEMCA_THREADS that is not a positive integer",
+TEST_CASE("lemca commands refuse a LEMCA_THREADS that is not a positive integer",
           "[e2e][faults]") {
   const fs::path dir = ScratchDir("bad_threads");
   const std::string sweep =
@@ -169,6 +169,10 @@ TEST_CASE("lemca stage and lemca sweep refuse a LEMCA_THREADS that is not a posi
     const RunResult rows =
         Lemca({"sweep", sweep, "--out", (dir / "sweep").string(), "--row", "0", "--quiet"},
               dir / "w.log");
+    // a command run by hand keeps to it too, before it trains anything.
+    const RunResult oracle = Lemca(
+        {"oracle", "point-to-disk", "--budget", "smoke", "--out", (dir / "oracle").string()},
+        dir / "o.log");
     ::unsetenv("LEMCA_THREADS");
     const std::string message =
         std::string("LEMCA_THREADS must be a positive integer, got '") + bad + "'";
@@ -177,6 +181,9 @@ TEST_CASE("lemca stage and lemca sweep refuse a LEMCA_THREADS that is not a posi
     CHECK(rows.rc != 0);
     CHECK_THAT(rows.output, Catch::Contains(message));
     CHECK(!fs::exists(dir / "sweep" / "rows"));
+    CHECK(oracle.rc != 0);
+    CHECK_THAT(oracle.output, Catch::Contains(message));
+    CHECK(!fs::exists(dir / "oracle" / "checkpoint.h5"));
   }
   fs::remove_all(dir);
 }

@@ -157,8 +157,7 @@ TEST_CASE("a run survives being moved, damaged outputs, a full disk and careless
   fs::remove_all(logs);
 }
 
-TEST_CASE("lemca commands refuse a LEMCA_THREADS that is not a positive integer",
-          "[e2e][faults]") {
+TEST_CASE("lemca commands refuse a LEMCA_THREADS that is not a positive integer", "[e2e][faults]") {
   const fs::path dir = ScratchDir("bad_threads");
   const std::string sweep =
       (SourceDir() / "tasks" / "clutter-nav" / "sweeps" / "monolith768.csv").string();
@@ -170,9 +169,9 @@ TEST_CASE("lemca commands refuse a LEMCA_THREADS that is not a positive integer"
         Lemca({"sweep", sweep, "--out", (dir / "sweep").string(), "--row", "0", "--quiet"},
               dir / "w.log");
     // a command run by hand keeps to it too, before it trains anything.
-    const RunResult oracle = Lemca(
-        {"oracle", "point-to-disk", "--budget", "smoke", "--out", (dir / "oracle").string()},
-        dir / "o.log");
+    const RunResult oracle =
+        Lemca({"oracle", "point-to-disk", "--budget", "smoke", "--out", (dir / "oracle").string()},
+              dir / "o.log");
     ::unsetenv("LEMCA_THREADS");
     const std::string message =
         std::string("LEMCA_THREADS must be a positive integer, got '") + bad + "'";

@@ -30,7 +30,8 @@ class Executor {
 
 class LocalExecutor : public Executor {
  public:
-  // `max_parallel` 0 = the machine's cores.
+  // `max_parallel` 0 = the cores this process may use (its CPU affinity, or LEMCA_THREADS
+  // when the command runs under one); children split those cores between them.
   LocalExecutor(FileSystem* fs, int max_parallel, Progress* progress);
   std::vector<std::string> Run(std::vector<Job> jobs) override;
   int ThreadsPerJob(int heavy_jobs) const override;

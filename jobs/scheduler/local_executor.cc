@@ -1,6 +1,7 @@
+#include <tbb/global_control.h>
+
 #include <algorithm>
 #include <map>
-#include <thread>
 
 #include "jobs/scheduler/executor.h"
 
@@ -8,7 +9,10 @@ namespace lemca::jobs {
 
 LocalExecutor::LocalExecutor(FileSystem* fs, int max_parallel, Progress* progress)
     : fs_(fs),
-      cores_(std::max(1u, std::thread::hardware_concurrency())),
+      // the cores this process may use: TBB's default (the CPUs its affinity mask allows, e.g.
+      // a Slurm allocation) or the cap LEMCA_THREADS put on it (main.cc).
+      cores_(std::max(1, static_cast<int>(tbb::global_control::active_value(
+                             tbb::global_control::max_allowed_parallelism)))),
       max_parallel_(max_parallel),
       progress_(progress) {}
 

@@ -2,6 +2,8 @@
 // exactly the dependents of a changed input, child failures judged by their artifacts.
 #include "jobs/scheduler/scheduler.h"
 
+#include <tbb/global_control.h>
+#include <tbb/info.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -10,6 +12,7 @@
 #include <set>
 
 #include "engine/core/check.h"
+#include "jobs/scheduler/executor.h"
 #include "jobs/scheduler/file_lock.h"
 #include "jobs/scheduler/file_system.h"
 #include "jobs/scheduler/job.h"
@@ -433,6 +436,26 @@ TEST_CASE("children run at most `parallelism` at a time and are judged by their 
   }
   CHECK(again.Run());
   CHECK(runner.started == std::vector<std::string>{"d1", "d3"});
+}
+
+TEST_CASE("the local executor splits the cores it may use under the LEMCA_THREADS cap", "[fast]") {
+  MemoryFileSystem fs;
+  const int cores = tbb::info::default_concurrency();
+  {
+    const LocalExecutor all(&fs, 0, nullptr);
+    CHECK(all.Parallelism(64) == cores);
+    CHECK(all.ThreadsPerJob(1) == cores);
+    CHECK(all.Parallelism(1) == 1);
+  }
+  // under a cap of one thread (what main.cc makes of LEMCA_THREADS=1): one child at a time
+  // by default, and single-threaded children however many run.
+  const tbb::global_control cap(tbb::global_control::max_allowed_parallelism, 1);
+  const LocalExecutor capped(&fs, 0, nullptr);
+  CHECK(capped.Parallelism(64) == 1);
+  CHECK(capped.ThreadsPerJob(64) == 1);
+  const LocalExecutor wide(&fs, 3, nullptr);
+  CHECK(wide.Parallelism(64) == 3);
+  CHECK(wide.ThreadsPerJob(64) == 1);
 }
 
 TEST_CASE("a child whose upstream failed is recorded skipped without a process", "[fast]") {

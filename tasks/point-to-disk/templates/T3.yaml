@@ -1,7 +1,7 @@
 # BO-MSC template T3 (paper appendix "BO-MSC", table of templates): 2 modes. The approach
 # mode senses bearing with s_approach sectors and 5 radial band edge(s) d_j; below the
-# innermost edge d1 the inner mode takes over with its own s_inner-sector radar and the
-# edge d1, so each mode's monitor sees its exit. 7 free parameters.
+# innermost edge d1 the inner mode takes over, minimal: an s_inner-sector radar, no band
+# (the monitors read the privileged polar state, not a band). 7 free parameters.
 template: T3
 task: point-to-disk
 rationale: two modes, the approach mode with 5 radial band edge(s)
@@ -24,7 +24,7 @@ design: |
         - {type: SectorRadar, sectors: ${s_approach}, bands: [${d1}, ${d2}, ${d3}, ${d4}, ${d5}]}
     inner:
       sensors:
-        - {type: SectorRadar, sectors: ${s_inner}, bands: [${d1}]}
+        - {type: SectorRadar, sectors: ${s_inner}, bands: []}
   transitions:
     - {from: approach, to: inner, when: "r < ${d1}"}
     - {from: inner, to: approach, when: "r >= ${d1}"}

@@ -1,8 +1,8 @@
 # BO-MSC template T4 (paper appendix "BO-MSC", table of templates): 3 modes, the approach
 # split into two nested modes. far (s_far sectors, edge d3) hands over to near below d3;
 # near (s_near sectors, edges d1 < d2 < d3) brakes and hands over to inner below d1; inner
-# (s_inner sectors, edge d1). Each mode's radar has the edges of its exits, so its monitor
-# sees them. 6 free parameters.
+# (s_inner sectors, no band: the paper keeps the inner mode minimal, and the monitors read the
+# privileged polar state). 6 free parameters.
 template: T4
 task: point-to-disk
 rationale: three modes, two nested approach modes
@@ -27,7 +27,7 @@ design: |
         - {type: SectorRadar, sectors: ${s_near}, bands: [${d1}, ${d2}, ${d3}]}
     inner:
       sensors:
-        - {type: SectorRadar, sectors: ${s_inner}, bands: [${d1}]}
+        - {type: SectorRadar, sectors: ${s_inner}, bands: []}
   transitions:
     - {from: far, to: near, when: "r < ${d3}"}
     - {from: near, to: far, when: "r >= ${d3}"}

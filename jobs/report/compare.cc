@@ -29,6 +29,9 @@ struct RunSummary {
   int generations = 0;
   const DesignResult* returned = nullptr;
   const DesignResult* cheapest_seed = nullptr;  // the monolith frontier at the target (GA runs)
+  std::vector<DesignResult> done;               // the evaluated ones (not pending), same order
+  std::vector<double> best_r;  // best feasible R/step after each of `done` (inf while none)
+  double wall_s = 0.0;         // synthesize + evaluate time summed over `done`, second
 };
 
 RunSummary Summarize(const FileSystem& fs, const fs::path& dir) {
@@ -57,7 +60,52 @@ RunSummary Summarize(const FileSystem& fs, const fs::path& dir) {
         (!s.cheapest_seed || r.metrics->R_per_step < s.cheapest_seed->metrics->R_per_step))
       s.cheapest_seed = &r;
   }
+  for (const DesignResult& r : s.results) {
+    if (r.status == "pending") continue;
+    s.done.push_back(r);
+    s.wall_s += r.wall_s;
+  }
+  s.best_r = bo::BestFeasibleCurve(s.done, s.config.target);
   return s;
+}
+
+// the evaluation counts the best-after-k table shows: a fixed ladder up to the longest run,
+// and that run's own count.
+std::vector<size_t> EvaluationLadder(const std::vector<RunSummary>& runs) {
+  size_t longest = 0;
+  for (const RunSummary& s : runs) longest = std::max(longest, s.done.size());
+  std::vector<size_t> ks;
+  for (size_t k : {3, 6, 10, 15, 20, 30, 40, 50, 60, 80, 100, 150, 200}) {
+    if (k < longest) ks.push_back(k);
+  }
+  if (longest > 0) ks.push_back(longest);
+  return ks;
+}
+
+// the table behind the BO-MSC and ablation curves: best feasible R/step after k evaluations
+// per run ("-" past a run's last evaluation, "none" while nothing is feasible).
+std::string BestAfterTable(const std::vector<RunSummary>& runs) {
+  const std::vector<size_t> ks = EvaluationLadder(runs);
+  std::string h =
+      "<h2>Best feasible R/step after k evaluations</h2><p>Evaluations in the order they were "
+      "made (generation or round, then plan order); the design wall time is the synthesize and "
+      "evaluate time of the run's designs, summed (runs side by side share the cores).</p>"
+      "<table id=\"best-after-k\"><tr><th>run</th><th>search</th>";
+  for (size_t k : ks) h += "<th>" + std::to_string(k) + "</th>";
+  h += "<th>design wall time (min)</th></tr>\n";
+  for (const RunSummary& s : runs) {
+    h += "<tr><td>" + Escape(s.dir.filename().string()) + "</td><td>" + Escape(s.label) + "</td>";
+    for (size_t k : ks) {
+      std::string cell = "-";
+      if (k <= s.best_r.size()) {
+        const double r = s.best_r[k - 1];
+        cell = std::isfinite(r) ? Num(r) : "none";
+      }
+      h += "<td>" + cell + "</td>";
+    }
+    h += "<td>" + Num(s.wall_s / 60.0, "%.1f") + "</td></tr>\n";
+  }
+  return h + "</table>\n";
 }
 
 // the returned design's R over the cheapest feasible seed monolith's (the paper's grid table:
@@ -121,17 +169,12 @@ fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out)
     run["target"] = target;
     // best feasible R after each generation, and after each evaluation.
     std::vector<double> per_gen(s.generations, std::numeric_limits<double>::infinity());
-    std::vector<DesignResult> done;
-    for (const DesignResult& r : s.results) {
-      if (r.status != "pending") done.push_back(r);
-    }
-    const std::vector<double> per_eval = bo::BestFeasibleCurve(done, target);
-    for (size_t i = 0; i < done.size(); ++i) {
-      for (int g = done[i].generation; g < s.generations; ++g)
-        per_gen[g] = std::min(per_gen[g], per_eval[i]);
+    for (size_t i = 0; i < s.done.size(); ++i) {
+      for (int g = s.done[i].generation; g < s.generations; ++g)
+        per_gen[g] = std::min(per_gen[g], s.best_r[i]);
     }
     run["inv_R_per_generation"] = Reciprocal(per_gen);
-    run["inv_R_per_evaluation"] = Reciprocal(per_eval);
+    run["inv_R_per_evaluation"] = Reciprocal(s.best_r);
     // every evaluated design on the performance-resource plane.
     run["designs"] = nlohmann::json::array();
     for (const DesignResult& r : s.results) {
@@ -186,7 +229,7 @@ fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out)
          (b ? (Feasible(ToCandidate(*b), s.config.target) ? "yes" : "no") : "") + "</td><td>" +
          RatioCell(s) + "</td></tr>\n";
   }
-  h += "</table>\n<h2>Curves</h2>\n";
+  h += "</table>\n" + BestAfterTable(summaries) + "<h2>Curves</h2>\n";
   if (!plot_note.empty()) h += "<p class=bad>" + Escape(plot_note) + "</p>\n";
   if (fs.IsFile(out / "plane.png")) {
     h += "<h3>Performance-resource plane</h3><p>Every evaluated design of every run; the GA "

@@ -33,6 +33,13 @@ std::string RenderedDom(const fs::path& page, const fs::path& scratch) {
   return Slurp(out);
 }
 
+// a number as the pages print it (%.4g).
+std::string PageNumber(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
+}
+
 // the page's own check line: "page check: N images, missing: [...], errors: [...]".
 std::string PageCheck(const std::string& dom) {
   std::smatch m;
@@ -48,6 +55,7 @@ TEST_CASE("lemca ablation runs variants x seeds as runs, and the pages render in
   config = std::regex_replace(config, std::regex("offspring: 2"), "offspring: 1");
   config = std::regex_replace(config, std::regex("seeds: \\[seeds/sector3.yaml.*\\]"),
                               "seeds: [seeds/sector3.yaml]");
+  config = std::regex_replace(config, std::regex("target: 300"), "target: 0");  // all feasible
   { std::ofstream(dir / "tiny.yaml") << config; }
   const fs::path out = dir / "exp";
   const std::vector<std::string> args = {
@@ -66,6 +74,23 @@ TEST_CASE("lemca ablation runs variants x seeds as runs, and the pages render in
   CHECK(fs::is_regular_file(out / "report" / "ablation.png"));
   const std::string html = Slurp(page);
   CHECK_THAT(html, Catch::Contains("Experiment grid") && Catch::Contains("refine-latest+log"));
+  // the best-after-k table ends each run on its cheapest design (every design is feasible at
+  // target 0), in the column of the longest run (both have two evaluations).
+  const auto cmp = nlohmann::json::parse(Slurp(out / "report" / "compare.json"));
+  REQUIRE(cmp["runs"].size() == 2);
+  for (const auto& run : cmp["runs"]) {
+    const std::string name = run["name"];
+    REQUIRE(!run["designs"].empty());
+    double cheapest = std::numeric_limits<double>::infinity();
+    for (const auto& d : run["designs"]) cheapest = std::min(cheapest, d["R"].get<double>());
+    const std::string quoted = std::regex_replace(name, std::regex("[+.]"), "\\$&");
+    const std::regex row(
+        "<tr><td>" + quoted +
+        "</td><td>[^<]*</td>(?:<td>[^<]*</td>)*<td>([^<]*)</td><td>[0-9.]+</td></tr>");
+    std::smatch m;
+    REQUIRE(std::regex_search(html, m, row));
+    CHECK(m[1].str() == PageNumber(cheapest));
+  }
 
   // the comparison page and a run's page in the browser: every image loads, no error, and
   // the run's page names the design the run returns.

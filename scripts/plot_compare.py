@@ -117,7 +117,7 @@ def bo(runs, out):
     for i, r in enumerate(bos):
         curve = r["inv_R_per_evaluation"]
         ax.step(range(1, len(curve) + 1), values(curve), where="post", color="C%d" % i, lw=2,
-                label="%s (%s)" % (r["label"], r["name"]))
+                label=r["label"] if r["label"].endswith(r["name"]) else "%s (%s)" % (r["label"], r["name"]))
     ax.set_xlabel("evaluations")
     ax.set_ylabel("1 / R of the best feasible design")
     ax.set_title("BO-MSC (target J = %g)" % bos[0]["target"])

@@ -110,14 +110,19 @@ def bo(runs, out):
             column = [c[i] for c in ga if i < len(c) and c[i] is not None]
             lo.append(min(column) if column else float("nan"))
             hi.append(max(column) if column else float("nan"))
+        runs_word = "run" if len(ga) == 1 else "runs"
         ax.fill_between(range(1, length + 1), lo, hi, color="0.6", alpha=0.35, step="post",
-                        label="GA best (%d runs, min to max)" % len(ga))
+                        label="GA best (%d %s, min to max)" % (len(ga), runs_word))
         for curve in ga:  # the band's edges (one run: a line)
             ax.step(range(1, len(curve) + 1), values(curve), where="post", color="0.45", lw=0.8)
     for i, r in enumerate(bos):
         curve = r["inv_R_per_evaluation"]
+        # "BO-MSC T1", and the run folder only when it is not the template's name
+        label = r["label"]
+        if not label.endswith(r["name"]):
+            label += " (%s)" % r["name"]
         ax.step(range(1, len(curve) + 1), values(curve), where="post", color="C%d" % i, lw=2,
-                label=r["label"] if r["label"].endswith(r["name"]) else "%s (%s)" % (r["label"], r["name"]))
+                label=label)
     ax.set_xlabel("evaluations")
     ax.set_ylabel("1 / R of the best feasible design")
     ax.set_title("BO-MSC (target J = %g)" % bos[0]["target"])

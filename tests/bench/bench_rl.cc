@@ -1,7 +1,8 @@
 // MSC-PPO benchmarks (SPEC §11): where a training batch spends its time (batch-engine steps,
-// policy inference, the phasic update) on 1 and 2 threads, and the wall time to synthesize one
-// point-to-disk design at the cpu budget. Filter with `lemca_bench rl_breakdown` or
-// `lemca_bench rl_synthesize` (the latter runs for minutes).
+// sensors, policy inference, the phasic update) on 1 and 2 threads, for point-to-disk and the
+// three RF-DMC tasks, and the wall time to synthesize one point-to-disk design at the cpu
+// budget. Filter with `lemca_bench rl_breakdown` (point-to-disk), `rl_rf_dmc_breakdown` or
+// `rl_synthesize` (the last two run for minutes).
 #include <tbb/global_control.h>
 
 #include <chrono>
@@ -23,8 +24,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path SeedDesign(const char* name) {
-  return fs::path(LEMCA_SOURCE_DIR) / "tasks/point-to-disk/seeds" / name;
+fs::path SeedDesign(const std::string& task, const std::string& name) {
+  return fs::path(LEMCA_SOURCE_DIR) / "tasks" / task / "seeds" / name;
 }
 
 double Seconds(const std::function<void()>& fn) {
@@ -33,19 +34,24 @@ double Seconds(const std::function<void()>& fn) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// One cpu-budget training batch (E x S rows) split into its parts, per env step.
-Result Breakdown(const char* design_name, int threads) {
+// One cpu-budget training batch (E x S rows) split into its parts, per env step. The sensors'
+// share is the design's batch-engine steps minus those of the same task observed through its
+// privileged state (the oracle's engine: no sensors, no mode machine).
+Result Breakdown(const std::string& task_name, const std::string& design_name, int threads) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   const TaskInfo* info = nullptr;
   const Design design = LoadAndValidate(
-      SeedDesign(design_name), [](std::string_view n) -> const TaskInfo& { return GetTaskInfo(n); },
-      &info);
-  const rl::Budget budget = rl::LoadBudget(lemca::TaskDir("point-to-disk"), "cpu");
-  const auto task = MakeTaskEnv("point-to-disk");
+      SeedDesign(task_name, design_name),
+      [](std::string_view n) -> const TaskInfo& { return GetTaskInfo(n); }, &info);
+  const rl::Budget budget = rl::LoadBudget(lemca::TaskDir(task_name), "cpu");
+  const auto task = MakeTaskEnv(task_name);
   BatchConfig config;
   config.num_envs = budget.envs;
   config.seed = 1;
   BatchEnv env(*task, *info, design, config);
+  BatchConfig state_config = config;
+  state_config.full_state_obs = true;
+  BatchEnv state_env(*task, *info, design, state_config);
   rl::MscPolicy policy({env.num_modes(), env.obs_dim(), env.act_dim(), env.priv_dim()}, budget, 1);
   rl::Learner learner(&policy, budget);
   rl::RolloutCollector collector(*task, *info, design, config, 2);
@@ -59,7 +65,7 @@ Result Breakdown(const char* design_name, int threads) {
   // warm-up (allocations, first-touch), then best of a few batches.
   collector.Collect(policy, budget.rollout_steps, options, "bench", &batch);
   learner.UpdatePpo(batch, &rng);
-  double collect = 1e300, update = 1e300, sim = 1e300;
+  double collect = 1e300, update = 1e300, sim = 1e300, sim_state = 1e300;
   std::vector<float> actions(static_cast<size_t>(env.num_envs()) * env.act_dim(), 0.3f);
   for (int r = 0; r < reps; ++r) {
     collect = std::min(collect, Seconds([&] {
@@ -70,35 +76,58 @@ Result Breakdown(const char* design_name, int threads) {
                      for (int t = 0; t < budget.rollout_steps; ++t)
                        env.Step(actions.data(), nullptr);
                    }));
+    sim_state = std::min(sim_state, Seconds([&] {
+                           for (int t = 0; t < budget.rollout_steps; ++t)
+                             state_env.Step(actions.data(), nullptr);
+                         }));
   }
   const double steps = static_cast<double>(budget.envs) * budget.rollout_steps;
   Result res;
   res.metrics["threads"] = threads;
   res.metrics["env_steps_per_batch"] = steps;
+  res.metrics["obs_dim"] = env.obs_dim();
   res.metrics["sim_us_per_step"] = 1e6 * sim / steps;
+  res.metrics["dynamics_us_per_step"] = 1e6 * sim_state / steps;
+  res.metrics["sensors_us_per_step"] = 1e6 * (sim - sim_state) / steps;
   res.metrics["inference_us_per_step"] = 1e6 * (collect - sim) / steps;
   res.metrics["update_us_per_step"] = 1e6 * update / steps;
   res.metrics["train_samples_per_s"] = steps / (collect + update);
   res.metrics["sim_fraction"] = sim / (collect + update);
+  res.metrics["sensors_fraction"] = (sim - sim_state) / (collect + update);
   res.metrics["update_fraction"] = update / (collect + update);
+  res.notes["task"] = task_name;
   res.notes["design"] = design_name;
   res.notes["what"] =
-      "one cpu-budget batch: batch-engine steps alone, rollout minus sim (actor + critic "
-      "inference, normalisation, buffers), the phasic update (3 critic + 1 actor epochs)";
+      "one cpu-budget batch: batch-engine steps alone (sim = dynamics + sensors, dynamics = "
+      "the same engine on the privileged state), rollout minus sim (actor + critic inference, "
+      "normalisation, buffers), the phasic update (the budget's epochs)";
   return res;
 }
 
-std::vector<Result> BreakdownBench() {
+// each design on 1 then 2 threads; the second line carries the 1 -> 2 scaling.
+std::vector<Result> BreakdownPairs(const std::vector<std::pair<std::string, std::string>>& cases) {
   std::vector<Result> out;
-  for (const char* d : {"gps_1e-6.yaml", "sector7.yaml"}) {
-    const Result one = Breakdown(d, 1);
-    Result two = Breakdown(d, 2);
+  for (const auto& [task, design] : cases) {
+    const Result one = Breakdown(task, design, 1);
+    Result two = Breakdown(task, design, 2);
     two.metrics["scaling_1_to_2"] =
         two.metrics.at("train_samples_per_s") / one.metrics.at("train_samples_per_s");
     out.push_back(one);
     out.push_back(two);
   }
   return out;
+}
+
+std::vector<Result> BreakdownBench() {
+  return BreakdownPairs({{"point-to-disk", "gps_1e-6.yaml"}, {"point-to-disk", "sector7.yaml"}});
+}
+
+// the RF-DMC seeds: a narrow scan per task, and cartpole's widest (360 rays x 16 readings).
+std::vector<Result> BreakdownRfDmcBench() {
+  return BreakdownPairs({{"cartpole-swingup", "C_h4_n10.yaml"},
+                         {"cup-catch", "C_h4_n10.yaml"},
+                         {"finger-spin", "C_h4_n10.yaml"},
+                         {"cartpole-swingup", "A_h16_n360.yaml"}});
 }
 
 // the whole synthesis (stages I-III, evaluations, checkpoints) of one seed design.
@@ -108,7 +137,8 @@ std::vector<Result> SynthesizeBench() {
   SynthesisOptions options;
   options.quiet = true;
   const rl::Budget budget = rl::LoadBudget(lemca::TaskDir("point-to-disk"), "cpu");
-  const SynthesisResult r = jobs::SynthesizeDesign(SeedDesign("gps_1e-6.yaml"), options, out);
+  const SynthesisResult r =
+      jobs::SynthesizeDesign(SeedDesign("point-to-disk", "gps_1e-6.yaml"), options, out);
   const double per_seed_steps =
       static_cast<double>(budget.envs) *
       (static_cast<double>(budget.rollout_steps) * (budget.stage1_batches + budget.stage3_batches));
@@ -124,6 +154,7 @@ std::vector<Result> SynthesizeBench() {
 }
 
 const BenchRegistrar kBreakdown("rl_breakdown", BreakdownBench);
+const BenchRegistrar kBreakdownRfDmc("rl_rf_dmc_breakdown", BreakdownRfDmcBench);
 const BenchRegistrar kSynthesize("rl_synthesize_cpu", SynthesizeBench);
 
 }  // namespace

@@ -73,7 +73,7 @@ TEST_CASE("lemca generation --gen 1 runs end to end on each RF-DMC task", "[e2e]
     for (const auto& e : fs::directory_iterator(tree.designs(1)))
       offspring += fs::is_regular_file(e.path() / "metrics.h5");
     CHECK(offspring == 1);
-    CHECK(fs::is_regular_file(run / "report" / "index.html"));
+    CHECK(fs::is_regular_file(tree.report_dir() / "index.html"));
   }
 }
 

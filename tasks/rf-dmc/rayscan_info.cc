@@ -37,7 +37,8 @@ RayScanTaskInfo::RayScanTaskInfo(std::string name, double control_dt,
   scan.type = "RayScan";
   scan.doc =
       "n equiangular rangefinder rays from the task's site; each reading is the range to the "
-      "enclosure under the grade's beam-model noise, normalized to [0, 1] by z_max = 10 m";
+      "nearest surface (the enclosure or any body but the site's own) under the grade's "
+      "beam-model noise, normalized to [0, 1] by z_max = 10 m";
   ParamSpec quality = RequiredParam(Kind::kString, "quality", 0, 0,
                                     "measurement quality grade, A (cleanest, costliest) .. F");
   quality.choices = {"A", "B", "C", "D", "E", "F"};

@@ -35,14 +35,14 @@ double SampleBeam(const RayScanGrade& grade, double z_true, Rng* rng) {
   return std::min(1.0, level * (kZRes / kZMax));
 }
 
-RayScanReader::RayScanReader(const mj::MujocoTaskEnv& env, const mj::EnclosureCaster& caster,
-                             int site, const RayScanGrade& grade, int nrays, double offset,
-                             RayMethod method)
+RayScanReader::RayScanReader(const mj::MujocoTaskEnv& env, const mj::SceneCaster& caster, int site,
+                             const RayScanGrade& grade, int nrays, double offset, RayMethod method)
     : env_(env), caster_(caster), site_(site), grade_(grade) {
   LEMCA_CHECK(nrays >= 1 && nrays <= kMaxRays, "RayScan takes 1 to 360 rays");
   if (method == RayMethod::kAnalytic && !caster.analytic()) {
-    throw Error(env.compiled().path() +
-                ": the enclosure has geoms the analytic cast cannot handle; use mj_ray");
+    throw Error(
+        env.compiled().path() +
+        ": the scene has geoms the analytic cast cannot handle (mesh or height field); use mj_ray");
   }
   analytic_ = method == RayMethod::kAnalytic || (method == RayMethod::kAuto && caster.analytic());
   for (int k = 0; k < nrays; ++k) {
@@ -64,7 +64,7 @@ void RayScanReader::Ranges(const mjData* d, double* ranges) const {
     vecs[3 * k + 2] = r[6] * c + r[8] * s;
   }
   if (analytic_) {
-    caster_.CastAnalyticFan(pnt, vecs, n, ranges);
+    caster_.CastFan(d, pnt, vecs, n, ranges);
   } else {
     for (int k = 0; k < n; ++k) ranges[k] = caster_.CastMujoco(env_.model(), d, pnt, vecs + 3 * k);
   }

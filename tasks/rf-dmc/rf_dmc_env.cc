@@ -1,6 +1,7 @@
 #include "tasks/rf-dmc/rf_dmc_env.h"
 
 #include <cmath>
+#include <string>
 
 #include "engine/core/check.h"
 #include "tasks/rf-dmc/rayscan_info.h"
@@ -31,7 +32,15 @@ RfDmcEnv::RfDmcEnv(std::string name, const std::filesystem::path& task_dir, int 
                    mj::AfterStep after)
     : MujocoTaskEnv(std::move(name), task_dir / "model.xml", frame_skip, after),
       site_(compiled().Id(mjOBJ_SITE, "rangefinder")),
-      caster_(model(), kEnclosureGroup) {}
+      caster_(model(), model()->site_bodyid[site_]) {
+  // the enclosure closes every direction, so every ray returns a finite range.
+  int walls = 0;
+  for (int g = 0; g < model()->ngeom; ++g) walls += model()->geom_group[g] == kEnclosureGroup;
+  if (walls == 0) {
+    throw Error(compiled().path() + ": no enclosure: the rangefinder needs walls in geom group " +
+                std::to_string(kEnclosureGroup));
+  }
+}
 
 int RfDmcEnv::QposAdr(const char* joint) const {
   return model()->jnt_qposadr[compiled().Id(mjOBJ_JOINT, joint)];

@@ -1,9 +1,10 @@
 // The runtime base of the three RF-DMC tasks: a MuJoCo task (engine/sim/mujoco/) whose model
 // `<task folder>/model.xml` has a site named "rangefinder" (pole tip, cup centre, fingertip)
 // and an enclosure in geom group 3 (walls, floor, ceiling with contype = conaffinity = 0, so
-// only rays see them). The sensor library is RayScan (rayscan_sensor.h); every episode is
-// RayScanTaskInfo::horizon() = 1000 control steps (dm_control's 10 s / 20 s) and never
-// terminates early.
+// only rays see them). The rays see the enclosure and every body but the site's own, as
+// MuJoCo's rangefinder sensor does (mj::SceneCaster). The sensor library is RayScan
+// (rayscan_sensor.h); every episode is RayScanTaskInfo::horizon() = 1000 control steps
+// (dm_control's 10 s / 20 s) and never terminates early.
 #pragma once
 
 #include <filesystem>
@@ -34,7 +35,7 @@ class RfDmcEnv : public mj::MujocoTaskEnv {
   std::unique_ptr<RayScanReader> MakeRayScan(const RayScanGrade& grade, int nrays, double offset,
                                              RayMethod method) const;
 
-  const mj::EnclosureCaster& caster() const { return caster_; }
+  const mj::SceneCaster& caster() const { return caster_; }
   int rangefinder_site() const { return site_; }
 
  protected:
@@ -47,7 +48,7 @@ class RfDmcEnv : public mj::MujocoTaskEnv {
 
  private:
   int site_;
-  mj::EnclosureCaster caster_;
+  mj::SceneCaster caster_;
 };
 
 }  // namespace lemca::rfdmc

@@ -4,7 +4,7 @@
 //                            chunks and thread count (1 and 2), uniform random actions; the
 //                            engine also runs mj_step1 after the step (kinematics of the new
 //                            state), reward, privileged state, variables and the mode machine
-//   sim/rayscan_rays         rays/s of the analytic enclosure cast vs mj_ray (360 rays from the
+//   sim/rayscan_rays         rays/s of the analytic scene fan vs mj_ray (360 rays from the
 //                            rangefinder site over 64 random states), one thread
 //   sim/mujoco_memory        bytes per environment (mjData buffer + stack), 4096 envs in MB
 #include <tbb/global_control.h>
@@ -177,7 +177,8 @@ std::vector<Result> Rays() {
     r.metrics["analytic_rays_per_s"] = analytic;
     r.metrics["mj_ray_rays_per_s"] = ray;
     r.metrics["ratio_analytic_vs_mj_ray"] = analytic / ray;
-    r.metrics["enclosure_geoms"] = rf.caster().num_geoms();
+    r.metrics["static_geoms"] = rf.caster().num_static();
+    r.metrics["posed_geoms"] = rf.caster().num_posed();
     r.metrics["checksum"] = sink;
     results.push_back(r);
   }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -382,11 +383,84 @@ TEST_CASE_METHOD(NoMujocoWarnings, "RayScan: rays are rigidly attached to the po
   scan->TrueRanges(*inst, ranges);
   CHECK(ranges[1] == Approx(0.5));
   CHECK(ranges[0] + ranges[2] == Approx(6.0));  // the walls at x = -3 and 3
+  CHECK(ranges[3] == Approx(0.9));              // down the pole, unseen, to the cart's top
   inst->data->qpos[1] = kPi;                    // hanging: tip at z = 0, +z now points down
   task.Forward(inst);
   scan->TrueRanges(*inst, ranges);
   CHECK(ranges[1] == Approx(0.05));  // the floor's inner face at z = -0.05
-  CHECK(ranges[3] == Approx(2.5));
+  CHECK(ranges[3] == Approx(0.9));   // up the pole to the cart's bottom at z = 0.9
+}
+
+TEST_CASE_METHOD(NoMujocoWarnings, "RayScan: the rays see the other bodies, never the site's own",
+                 "[rfdmc]") {
+  // a ray aimed at the centre of the body to watch (inside its geoms) hits at most that far.
+  const std::pair<const char*, const char*> watched[] = {
+      {"cartpole-swingup", "cart"}, {"cup-catch", "ball"}, {"finger-spin", "spinner"}};
+  for (const auto& [name, body] : watched) {
+    INFO(name);
+    const auto task = MakeTaskEnv(name);
+    const auto& rf = AsRf(*task);
+    const int id = rf.compiled().Id(mjOBJ_BODY, body);
+    auto env = task->NewInstance();
+    auto* inst = static_cast<mj::MujocoInstance*>(env.get());
+    Rng rng(5, 0);
+    std::vector<float> action(task->act_dim());
+    for (int state = 0; state < 30; ++state) {
+      task->Reset(env.get(), &rng, true);
+      for (int t = 0; t < 10; ++t) {
+        for (float& u : action) u = static_cast<float>(rng.Uniform(-1.0, 1.0));
+        task->Step(env.get(), action.data(), &rng);
+      }
+      // the body's centre in the site frame's x-z plane (every task is planar in y = 0).
+      const mjData* d = inst->data;
+      const double* p = d->site_xpos + 3 * rf.rangefinder_site();
+      const double* r = d->site_xmat + 9 * rf.rangefinder_site();
+      const double* c = d->xpos + 3 * id;
+      const double w[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
+      const double lx = r[0] * w[0] + r[3] * w[1] + r[6] * w[2];
+      const double lz = r[2] * w[0] + r[5] * w[1] + r[8] * w[2];
+      const auto scan =
+          rf.MakeRayScan(rfdmc::kRayScanGrades[0], 1, std::atan2(lz, lx), rfdmc::RayMethod::kAuto);
+      double range;
+      scan->TrueRanges(*inst, &range);
+      // the enclosure lies beyond the body, so only a hit on the body (or one in front of it)
+      // comes this near; a ray starting inside the body (a ball in the cup) exits it at once.
+      const double dist = std::hypot(lx, lz);
+      CHECK(range > 0.0);
+      CHECK((range <= dist + 1e-9 || dist < 0.05));
+    }
+  }
+
+  // the cup's own walls (0.042 m from its centre) are not seen: level rays reach the enclosure.
+  const cup::CupCatchEnv cup(TaskDir("cup-catch"));
+  auto env = cup.NewInstance();
+  auto* inst = static_cast<mj::MujocoInstance*>(env.get());
+  mj_resetData(cup.model(), inst->data);
+  cup.Forward(inst);  // cup centre at (0, 0.55), ball centre at (0, 0.2)
+  const auto scan = cup.MakeRayScan(rfdmc::kRayScanGrades[0], 4, 0.0, rfdmc::RayMethod::kAuto);
+  double ranges[4];
+  scan->TrueRanges(*inst, ranges);
+  CHECK(ranges[0] == Approx(1.0));    // the wall at x = 1
+  CHECK(ranges[1] == Approx(1.05));   // the ceiling at z = 1.6
+  CHECK(ranges[2] == Approx(1.0));    // the wall at x = -1
+  CHECK(ranges[3] == Approx(0.325));  // the ball's top at z = 0.225
+}
+
+TEST_CASE_METHOD(NoMujocoWarnings, "rf-dmc: a model without an enclosure is refused by name",
+                 "[rfdmc]") {
+  // cup-catch's model with its walls, floor and ceiling taken out of geom group 3.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "lemca-cup-no-walls";
+  fs::create_directories(dir);
+  std::ifstream in(fs::path(TaskDir("cup-catch")) / "model.xml");
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string group = "group=\"3\"";
+  REQUIRE(xml.find(group) != std::string::npos);
+  xml.replace(xml.find(group), group.size(), "group=\"2\"");
+  std::ofstream(dir / "model.xml") << xml;
+  CHECK_THROWS_WITH(cup::CupCatchEnv(dir), Catch::Contains((dir / "model.xml").string()) &&
+                                               Catch::Contains("no enclosure") &&
+                                               Catch::Contains("group 3"));
 }
 
 TEST_CASE("RayScan: the beam mixture of each grade, quantised and normalised", "[rfdmc]") {

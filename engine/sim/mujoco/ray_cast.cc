@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string>
 
 #include "engine/core/check.h"
 
@@ -49,19 +48,23 @@ double RayBox(const double lpnt[3], const double lvec[3], const std::array<doubl
 
 }  // namespace
 
-EnclosureCaster::EnclosureCaster(const mjModel* model, int group) : group_(group) {
-  LEMCA_CHECK(group >= 0 && group < mjNGROUP, "geom group out of range");
-  filter_[group] = 1;
+SceneCaster::SceneCaster(const mjModel* model, int exclude_body) : exclude_body_(exclude_body) {
+  LEMCA_CHECK(exclude_body >= -1 && exclude_body < model->nbody, "body id out of range");
   for (int g = 0; g < model->ngeom; ++g) {
-    if (model->geom_group[g] != group) continue;
+    if (model->geom_bodyid[g] == exclude_body) continue;
     // mj_ray skips invisible geoms (alpha 0 in the geom's or its material's rgba); so do we.
     const int mat = model->geom_matid[g];
     if ((mat < 0 ? model->geom_rgba[4 * g + 3] : model->mat_rgba[4 * mat + 3]) == 0.0f) continue;
-    ++num_geoms_;
     const int type = model->geom_type[g];
-    const bool on_world = model->geom_bodyid[g] == 0;
-    if (!on_world || (type != mjGEOM_BOX && type != mjGEOM_PLANE)) {
+    if (type == mjGEOM_MESH || type == mjGEOM_HFIELD || type >= mjNGEOMTYPES) {
       analytic_ = false;
+      continue;
+    }
+    // boxes and planes on the world body keep the model's pose: cast without mjData.
+    if (model->geom_bodyid[g] != 0 || (type != mjGEOM_BOX && type != mjGEOM_PLANE)) {
+      Posed p{g, type, {}, type == mjGEOM_PLANE ? 0.0 : model->geom_rbound[g]};
+      for (int i = 0; i < 3; ++i) p.size[i] = model->geom_size[3 * g + i];
+      posed_.push_back(p);
       continue;
     }
     Surface s;
@@ -83,29 +86,21 @@ EnclosureCaster::EnclosureCaster(const mjModel* model, int group) : group_(group
     }
     surfaces_.push_back(s);
   }
-  if (num_geoms_ == 0) {
-    throw Error("the model has no geom in the enclosure's geom group " + std::to_string(group));
-  }
   if (!analytic_) {
     surfaces_.clear();
     aabbs_.clear();
+    posed_.clear();
   }
 }
 
-double EnclosureCaster::CastMujoco(const mjModel* model, const mjData* data, const double pnt[3],
-                                   const double vec[3]) const {
+double SceneCaster::CastMujoco(const mjModel* model, const mjData* data, const double pnt[3],
+                               const double vec[3]) const {
   int geom = -1;
-  return mj_ray(model, data, pnt, vec, filter_.data(), 1, -1, &geom);
+  return mj_ray(model, data, pnt, vec, nullptr, 1, exclude_body_, &geom);
 }
 
-double EnclosureCaster::CastAnalytic(const double pnt[3], const double vec[3]) const {
-  double out;
-  CastAnalyticFan(pnt, vec, 1, &out);
-  return out;
-}
-
-void EnclosureCaster::CastAnalyticFan(const double pnt[3], const double* vecs, int n,
-                                      double* out) const {
+void SceneCaster::CastFan(const mjData* data, const double pnt[3], const double* vecs, int n,
+                          double* out) const {
   // the slabs relative to the common origin, once for the fan: (boxes, 3) lo and hi.
   constexpr int kMaxBoxes = 32;
   const int boxes = std::min<int>(aabbs_.size(), kMaxBoxes);
@@ -115,6 +110,17 @@ void EnclosureCaster::CastAnalyticFan(const double pnt[3], const double* vecs, i
       lo[b][i] = aabbs_[b].lo[i] - pnt[i];
       hi[b][i] = aabbs_[b].hi[i] - pnt[i];
     }
+  }
+  // the posed geoms' centres relative to the origin: (posed, 3), squared distance, and the
+  // bounding radius (1 um wider, so rounding never culls a hit; -1 when never culled).
+  constexpr int kMaxPosed = 64;
+  const int posed = std::min<int>(posed_.size(), kMaxPosed);
+  double centre[kMaxPosed][3], dist2[kMaxPosed], reach[kMaxPosed];
+  for (int q = 0; q < posed; ++q) {
+    const double* x = data->geom_xpos + 3 * posed_[q].geom;
+    for (int i = 0; i < 3; ++i) centre[q][i] = x[i] - pnt[i];
+    dist2[q] = mju_dot3(centre[q], centre[q]);
+    reach[q] = posed_[q].rbound > 0.0 ? posed_[q].rbound + 1e-6 : -1.0;
   }
   for (int k = 0; k < n; ++k) {
     const double* vec = vecs + 3 * k;
@@ -143,11 +149,28 @@ void EnclosureCaster::CastAnalyticFan(const double pnt[3], const double* vecs, i
       const double x = CastBox(aabbs_[b], pnt, vec);
       if (x >= 0.0 && (best < 0.0 || x < best)) best = x;
     }
-    out[k] = CastSurfaces(pnt, vec, best);
+    best = CastSurfaces(pnt, vec, best);
+    // posed geoms: skip one whose bounding sphere the ray misses (origin outside it and the
+    // sphere behind the origin or off the line), else MuJoCo's own primitive test.
+    for (size_t q = 0; q < posed_.size(); ++q) {
+      const Posed& p = posed_[q];
+      if (q < static_cast<size_t>(posed) && reach[q] > 0.0) {
+        const double r2 = reach[q] * reach[q];
+        if (dist2[q] > r2) {
+          const double t = mju_dot3(centre[q], vec);
+          if (t < 0.0 || dist2[q] - t * t > r2) continue;
+          if (best >= 0.0 && t - reach[q] > best) continue;  // wholly beyond the nearest hit
+        }
+      }
+      const double x = mju_rayGeom(data->geom_xpos + 3 * p.geom, data->geom_xmat + 9 * p.geom,
+                                   p.size.data(), pnt, vec, p.type);
+      if (x >= 0.0 && (best < 0.0 || x < best)) best = x;
+    }
+    out[k] = best;
   }
 }
 
-double EnclosureCaster::CastBox(const Aabb& box, const double pnt[3], const double vec[3]) {
+double SceneCaster::CastBox(const Aabb& box, const double pnt[3], const double vec[3]) {
   double enter = -mjMAXVAL, leave = mjMAXVAL;
   for (int i = 0; i < 3; ++i) {
     if (std::abs(vec[i]) <= mjMINVAL) {
@@ -162,7 +185,7 @@ double EnclosureCaster::CastBox(const Aabb& box, const double pnt[3], const doub
   return enter >= 0.0 ? enter : leave;
 }
 
-double EnclosureCaster::CastSurfaces(const double pnt[3], const double vec[3], double best) const {
+double SceneCaster::CastSurfaces(const double pnt[3], const double vec[3], double best) const {
   for (const Surface& s : surfaces_) {
     double lpnt[3], lvec[3];
     ToLocal(s.pos, s.mat, pnt, vec, lpnt, lvec);

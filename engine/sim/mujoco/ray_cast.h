@@ -1,13 +1,14 @@
-// Rays against a scene's enclosure: the geoms of one geom group (the rangefinder walls, which
-// the dynamics ignore). Two casts that agree to rounding:
-//   CastMujoco    mj_ray restricted to the group (static geoms included, no body excluded);
-//   CastAnalytic  the same hits as MuJoCo's ray_box / ray_plane against the group's boxes and
-//                 planes read once from the model (world-aligned boxes by a slab test, others
-//                 by MuJoCo's face tests in the geom frame); needs no mjData.
-// The analytic cast exists when every geom of the group is a box or plane on the world body
-// (static, so its pose is the model's); otherwise analytic() is false and callers use mj_ray.
-// Both return the distance along the unit direction to the first hit, or -1 when nothing of
-// the group lies ahead.
+// Rays against a MuJoCo scene as MuJoCo's own rangefinder sensor sees it: every visible geom
+// of every group, static ones included, except the geoms of one body (the sensor's own). Two
+// casts that agree to rounding:
+//   CastMujoco  mj_ray(m, d, pnt, vec, all groups, flg_static = 1, excluded body);
+//   CastFan     the static boxes and planes read once from the model and cast analytically
+//               (world-aligned boxes by a slab test, others by MuJoCo's face tests in the geom
+//               frame), every other geom (the moving bodies, static capsules and the like) by
+//               mju_rayGeom at the mjData's pose after a bounding-sphere test, the nearer wins.
+// CastFan exists when every seen geom is a primitive (no mesh, height field or sdf);
+// otherwise analytic() is false and callers use mj_ray. Both return the distance along the
+// unit direction to the first hit, or -1 when nothing lies ahead.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -17,21 +18,23 @@
 
 namespace lemca::mj {
 
-class EnclosureCaster {
+class SceneCaster {
  public:
-  // Throws lemca::Error when the group has no geom.
-  EnclosureCaster(const mjModel* model, int group);
+  // `exclude_body` is the body whose geoms the rays never see (-1: none).
+  SceneCaster(const mjModel* model, int exclude_body);
 
-  int group() const { return group_; }
+  int exclude_body() const { return exclude_body_; }
   bool analytic() const { return analytic_; }
-  int num_geoms() const { return num_geoms_; }
+  int num_static() const { return static_cast<int>(aabbs_.size() + surfaces_.size()); }
+  int num_posed() const { return static_cast<int>(posed_.size()); }
 
   double CastMujoco(const mjModel* model, const mjData* data, const double pnt[3],
                     const double vec[3]) const;
-  double CastAnalytic(const double pnt[3], const double vec[3]) const;  // requires analytic()
-  // n rays from one origin: vecs (n, 3) unit directions, out (n) distances or -1. The slabs are
-  // shifted to the origin once for the fan (a scan's rays share their origin).
-  void CastAnalyticFan(const double pnt[3], const double* vecs, int n, double* out) const;
+  // n rays from one origin: vecs (n, 3) unit directions, out (n) distances or -1. The static
+  // slabs and the posed geoms' centres are shifted to the origin once for the fan (a scan's
+  // rays share their origin). Requires analytic().
+  void CastFan(const mjData* data, const double pnt[3], const double* vecs, int n,
+               double* out) const;
 
  private:
   struct Surface {
@@ -46,16 +49,23 @@ class EnclosureCaster {
     std::array<double, 3> lo, hi;
   };
 
+  // a geom cast at its current pose (mjData's geom_xpos / geom_xmat).
+  struct Posed {
+    int geom;
+    int type;
+    std::array<double, 3> size;
+    double rbound;  // bounding-sphere radius (m); 0 = unbounded, never culled
+  };
+
   static double CastBox(const Aabb& box, const double pnt[3], const double vec[3]);
   // the nearest hit of the tilted boxes and planes, or `best` when none is nearer.
   double CastSurfaces(const double pnt[3], const double vec[3], double best) const;
 
-  int group_;
+  int exclude_body_;
   bool analytic_ = true;
   std::vector<Aabb> aabbs_;
-  int num_geoms_ = 0;
-  std::array<mjtByte, mjNGROUP> filter_{};
   std::vector<Surface> surfaces_;
+  std::vector<Posed> posed_;
 };
 
 }  // namespace lemca::mj

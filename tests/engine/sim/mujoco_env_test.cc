@@ -128,46 +128,81 @@ TEST_CASE("mujoco base: a warning fails the test through the fixture", "[mujoco]
 }
 
 TEST_CASE_METHOD(NoMujocoWarnings,
-                 "enclosure rays: the analytic cast equals mj_ray on tilted boxes and planes",
+                 "scene rays: the fan equals mj_ray on static and moving geoms, never seeing "
+                 "the excluded body",
                  "[mujoco]") {
-  // a tilted box, an aligned box, a finite and an infinite plane in group 3, a body geom in
-  // group 0 the rays must ignore; rays from random points in random 3-d directions.
-  const fs::path xml = WriteFile("enclosure.xml", R"(<mujoco><worldbody>
+  // static: a tilted box, an aligned box, a finite and an infinite plane, an invisible box and
+  // a capsule; moving: a free body of four primitive types; excluded: the sensor's own body.
+  const fs::path xml = WriteFile("scene-rays.xml", R"(<mujoco><worldbody>
     <geom type="box" group="3" pos="1 0 0" size="0.1 1 1" euler="0 20 10"/>
     <geom type="box" group="3" pos="-1 0.2 0" size="0.1 1 1"/>
     <geom type="plane" group="3" pos="0 0 -0.5" size="2 2 0.1" euler="5 0 0"/>
     <geom type="plane" group="3" pos="0 0 1.5" size="0 0 0.1" euler="180 0 0"/>
     <geom type="box" group="3" pos="0 3 0" size="1 1 1" rgba="1 1 1 0"/>
-    <body><geom type="sphere" size="0.2"/></body>
+    <geom type="capsule" fromto="-0.5 0.5 0 0.5 0.5 0.2" size="0.05"/>
+    <body name="mover"><freejoint/>
+      <geom type="sphere" size="0.2"/>
+      <geom type="capsule" pos="0.3 0 0" size="0.05 0.2" euler="30 0 0"/>
+      <geom type="cylinder" pos="0 0.3 0" size="0.1 0.1"/>
+      <geom type="ellipsoid" pos="0 0 0.3" size="0.1 0.2 0.05" group="2"/>
+    </body>
+    <body name="sensor" pos="0 -0.3 0.5"><joint type="hinge" axis="0 1 0"/>
+      <geom type="box" size="0.3 0.3 0.3"/>
+    </body>
   </worldbody></mujoco>)");
   const mj::Model model(xml);
   const mjModel* m = model.get();
   mjData* d = mj_makeData(m);
-  mj_forward(m, d);
-  const mj::EnclosureCaster caster(m, 3);
+  const int sensor = mj_name2id(m, mjOBJ_BODY, "sensor");
+  const int mover = mj_name2id(m, mjOBJ_BODY, "mover");
+  const mj::SceneCaster caster(m, sensor);
   REQUIRE(caster.analytic());
-  CHECK(caster.num_geoms() == 4);  // the invisible box does not count, as mj_ray skips it
+  CHECK(caster.num_static() == 4);  // the invisible box does not count, as mj_ray skips it
+  CHECK(caster.num_posed() == 5);   // the static capsule and the mover's four geoms
   Rng rng(13, 0);
-  int hits = 0;
-  for (int k = 0; k < 20000; ++k) {
-    const double pnt[3] = {rng.Uniform(-1.5, 1.5), rng.Uniform(-1.5, 1.5), rng.Uniform(-1, 2)};
-    double vec[3] = {rng.Normal(), rng.Normal(), rng.Normal()};
-    mju_normalize3(vec);
-    const double a = caster.CastAnalytic(pnt, vec), b = caster.CastMujoco(m, d, pnt, vec);
-    REQUIRE(a == Approx(b).margin(1e-9));
-    hits += a >= 0.0;
+  int hits = 0, on_mover = 0, hidden = 0;
+  for (int state = 0; state < 400; ++state) {
+    // the mover anywhere in the scene, turned at random; the sensor body turned too.
+    for (int i = 0; i < 3; ++i) d->qpos[i] = rng.Uniform(-0.8, 0.8);
+    double quat[4] = {rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()};
+    mju_normalize4(quat);
+    for (int i = 0; i < 4; ++i) d->qpos[3 + i] = quat[i];
+    d->qpos[7] = rng.Uniform(-3.0, 3.0);
+    mj_forward(m, d);
+    // the origin near the mover, half the time near the sensor body too.
+    double pnt[3];
+    for (int i = 0; i < 3; ++i) pnt[i] = d->qpos[i] + rng.Uniform(-0.7, 0.7);
+    if (state % 2 == 1) pnt[1] = rng.Uniform(-0.3, 0.0);
+    constexpr int kFan = 50;
+    double vecs[3 * kFan], fan[kFan];
+    for (int k = 0; k < kFan; ++k) {
+      for (int i = 0; i < 3; ++i) vecs[3 * k + i] = rng.Normal();
+      mju_normalize3(vecs + 3 * k);
+    }
+    caster.CastFan(d, pnt, vecs, kFan, fan);
+    for (int k = 0; k < kFan; ++k) {
+      int geom = -1;
+      const double ray = mj_ray(m, d, pnt, vecs + 3 * k, nullptr, 1, sensor, &geom);
+      REQUIRE(fan[k] == Approx(ray).margin(1e-9));
+      REQUIRE(caster.CastMujoco(m, d, pnt, vecs + 3 * k) == ray);
+      hits += ray >= 0.0;
+      on_mover += geom >= 0 && m->geom_bodyid[geom] == mover;
+      // the same ray with nothing excluded: the sensor body would have blocked it sometimes.
+      hidden += mj_ray(m, d, pnt, vecs + 3 * k, nullptr, 1, -1, &geom) != ray;
+    }
   }
-  CHECK(hits > 10000);
+  CHECK(hits > 15000);
+  CHECK(on_mover > 800);
+  CHECK(hidden > 1000);
   mj_deleteData(d);
 
-  // anything but boxes and planes on the world body: no analytic cast.
-  const fs::path moving = WriteFile("moving-enclosure.xml", R"(<mujoco><worldbody>
-    <geom type="box" group="3" size="0.1 1 1"/>
-    <body><joint type="slide"/><geom type="box" group="3" size="1 1 1"/></body>
-  </worldbody></mujoco>)");
-  const mj::Model moving_model(moving);
-  CHECK(!mj::EnclosureCaster(moving_model.get(), 3).analytic());
-  CHECK_THROWS_WITH(mj::EnclosureCaster(moving_model.get(), 4), Catch::Contains("group 4"));
+  // a mesh is MuJoCo's to cast: no analytic fan.
+  const fs::path meshed = WriteFile("mesh-scene.xml", R"(<mujoco>
+    <asset><mesh name="tet" vertex="0 0 0 1 0 0 0 1 0 0 0 1"/></asset>
+    <worldbody><geom type="box" group="3" size="0.1 1 1"/><geom type="mesh" mesh="tet"/></worldbody>
+  </mujoco>)");
+  const mj::Model meshed_model(meshed);
+  CHECK(!mj::SceneCaster(meshed_model.get(), -1).analytic());
 }
 
 TEST_CASE_METHOD(NoMujocoWarnings,

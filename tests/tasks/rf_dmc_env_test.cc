@@ -9,11 +9,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
 #include "engine/design/design_yaml.h"
 #include "engine/design/validate.h"
@@ -452,8 +452,7 @@ TEST_CASE_METHOD(NoMujocoWarnings, "rf-dmc: a model without an enclosure is refu
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / "lemca-cup-no-walls";
   fs::create_directories(dir);
-  std::ifstream in(fs::path(TaskDir("cup-catch")) / "model.xml");
-  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string xml = ReadFile(fs::path(TaskDir("cup-catch")) / "model.xml");
   const std::string group = "group=\"3\"";
   REQUIRE(xml.find(group) != std::string::npos);
   xml.replace(xml.find(group), group.size(), "group=\"2\"");

@@ -23,7 +23,6 @@ class SceneCaster {
   // `exclude_body` is the body whose geoms the rays never see (-1: none).
   SceneCaster(const mjModel* model, int exclude_body);
 
-  int exclude_body() const { return exclude_body_; }
   bool analytic() const { return analytic_; }
   int num_static() const { return static_cast<int>(aabbs_.size() + surfaces_.size()); }
   int num_posed() const { return static_cast<int>(posed_.size()); }

@@ -6,6 +6,9 @@
 
 #include <catch2/catch.hpp>
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
@@ -120,6 +123,24 @@ TEST_CASE("the first config is frozen and a different one is refused with the di
   // executor settings are not frozen.
   CHECK(ResolveRunConfig(&fs, tree, third).executor.kind == "slurm");
   fs::remove_all(dir);
+}
+
+TEST_CASE("the RF-DMC run configs parse: RayScan, the paper's targets, one training per core",
+          "[fast]") {
+  const std::vector<std::pair<std::string, double>> tasks = {
+      {"cartpole-swingup", 650}, {"cup-catch", 700}, {"finger-spin", 750}};
+  for (const auto& [task, target] : tasks) {
+    CAPTURE(task);
+    const RunConfig c = LoadRunConfig(fs::path(TaskDir(task)) / "runs" / "default.yaml");
+    CHECK(c.task == task);
+    CHECK(c.cost_structure == "RayScan");
+    CHECK(c.target == target);
+    CHECK(c.budget == "cpu");
+    CHECK(SeedFiles(c).size() == 11);
+    // 0 = as many one-thread trainings as cores (tasks/rf-dmc/README.md, "1 -> 2 threads").
+    CHECK(c.executor.kind == "local");
+    CHECK(c.executor.max_parallel == 0);
+  }
 }
 
 TEST_CASE("the clutter-nav run configs parse and rank designs on 1/cpt90", "[fast]") {

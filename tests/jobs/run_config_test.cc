@@ -131,7 +131,7 @@ TEST_CASE("the RF-DMC run configs parse: RayScan, the paper's targets, one train
       {"cartpole-swingup", 650}, {"cup-catch", 700}, {"finger-spin", 750}};
   for (const auto& [task, target] : tasks) {
     CAPTURE(task);
-    const RunConfig c = LoadRunConfig(fs::path(TaskDir(task)) / "runs" / "default.yaml");
+    const RunConfig c = LoadRunConfig(GetTask(task).run_file("default"));
     CHECK(c.task == task);
     CHECK(c.cost_structure == "RayScan");
     CHECK(c.target == target);

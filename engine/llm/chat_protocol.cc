@@ -208,14 +208,40 @@ double BackoffDelay(int retry, double base_s, double cap_s, double jitter) {
   return std::min(raw, cap_s) * (1.0 - 0.25 * jitter);
 }
 
-std::string Scrub(std::string text, const std::string& secret) {
-  if (secret.empty()) return text;
+std::string RedactUrlCredentials(std::string text) {
   static const std::string kMask = "[redacted]";
-  for (size_t pos = text.find(secret); pos != std::string::npos;
-       pos = text.find(secret, pos + kMask.size())) {
-    text.replace(pos, secret.size(), kMask);
+  // a url's authority runs from "://" to the first '/', '?', '#', blank or quote.
+  for (size_t scheme = text.find("://"); scheme != std::string::npos;
+       scheme = text.find("://", scheme + 3)) {
+    const size_t start = scheme + 3;
+    const size_t end = text.find_first_of("/?#\"' \t\r\n<>", start);
+    const size_t at = text.rfind('@', end == std::string::npos ? std::string::npos : end - 1);
+    if (at == std::string::npos || at < start || (end != std::string::npos && at >= end)) continue;
+    text.replace(start, at - start, kMask);
   }
   return text;
+}
+
+std::string Scrub(std::string text, const std::string& secret) {
+  text = RedactUrlCredentials(std::move(text));
+  if (secret.empty()) return text;
+  static const std::string kMask = "[redacted]";
+  // the key, or its first kMinSecretFragment characters and as many more as follow: a key
+  // cut short (an excerpt's limit, a server that echoes part of it) is masked too.
+  const size_t head = std::min(secret.size(), kMinSecretFragment);
+  const std::string_view start(secret.data(), head);
+  std::string out;
+  out.reserve(text.size());
+  size_t pos = 0;
+  for (size_t at = text.find(start); at != std::string::npos; at = text.find(start, pos)) {
+    size_t n = head;
+    while (n < secret.size() && at + n < text.size() && text[at + n] == secret[n]) ++n;
+    out.append(text, pos, at - pos);
+    out += kMask;
+    pos = at + n;
+  }
+  out.append(text, pos, std::string::npos);
+  return out;
 }
 
 std::string Excerpt(const std::string& body, size_t max_chars) {

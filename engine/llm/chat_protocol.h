@@ -49,7 +49,16 @@ std::optional<double> ServerRetryDelay(const std::map<std::string, std::string>&
 // (1 - 0.25 * jitter) with jitter in [0, 1).
 double BackoffDelay(int retry, double base_s, double cap_s, double jitter);
 
-// `text` with every occurrence of `secret` replaced by "[redacted]" (no-op for "").
+// A secret's prefix at least this long is masked like the whole secret.
+inline constexpr size_t kMinSecretFragment = 8;
+
+// `text` with the user:password of every url in it ("http://u:p@host/v1") replaced by
+// "[redacted]" ("http://[redacted]@host/v1").
+std::string RedactUrlCredentials(std::string text);
+
+// `text` with url credentials redacted, and every occurrence of `secret`, or of a prefix of
+// it at least kMinSecretFragment characters long (a key cut short), replaced by "[redacted]".
+// Scrub before cutting: a key that straddles a cut is masked only while whole.
 std::string Scrub(std::string text, const std::string& secret);
 
 // The first `max_chars` of `body` on one line (control characters shown as spaces), with

@@ -152,6 +152,9 @@ ChatReply CurlLlmClient::Chat(const ChatRequest& request) {
     ex.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ex.curl_error = error_buffer[0] != '\0' ? error_buffer : curl_easy_strerror(ex.code);
     curl_easy_getinfo(c, CURLINFO_RESPONSE_CODE, &ex.status);
+    // scrubbed before any of it is parsed or cut: a key that an excerpt would cut short is
+    // still whole here.
+    ex.body = Scrub(std::move(ex.body), key);
     const bool attempts_left = attempt < max_attempts;
 
     // transport failure: no http answer at all.

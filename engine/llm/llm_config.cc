@@ -7,6 +7,7 @@
 
 #include "engine/core/check.h"
 #include "engine/core/text.h"
+#include "engine/llm/chat_protocol.h"
 
 namespace lemca {
 namespace {
@@ -68,7 +69,7 @@ std::optional<LlmConfig> LlmConfig::FromVariables(
   c.base_url = Trim(*base);
   auto model = value("LEMCA_LLM_MODEL");
   if (!model) {
-    throw Error("LEMCA_LLM_BASE_URL is set (" + c.base_url +
+    throw Error("LEMCA_LLM_BASE_URL is set (" + RedactUrlCredentials(c.base_url) +
                 ") but LEMCA_LLM_MODEL is not: name the model to ask, e.g. "
                 "LEMCA_LLM_MODEL=gpt-4o-mini");
   }
@@ -112,7 +113,8 @@ std::optional<LlmConfig> LlmConfig::FromVariables(
 
 void LlmConfig::Check() const {
   if (!base_url.starts_with("http://") && !base_url.starts_with("https://")) {
-    throw Error("LEMCA_LLM_BASE_URL: '" + base_url + "' must start with http:// or https://");
+    throw Error("LEMCA_LLM_BASE_URL: '" + RedactUrlCredentials(base_url) +
+                "' must start with http:// or https://");
   }
   if (model.empty()) throw Error("LEMCA_LLM_MODEL: the model name is empty");
   if (temperature && (*temperature < 0.0 || *temperature > 2.0)) {
@@ -161,7 +163,7 @@ std::string LlmConfig::ChatUrl() const {
 
 std::string LlmConfig::Describe() const {
   std::ostringstream out;
-  out << "llm " << ChatUrl() << " model=" << model << " key=" << (api_key.empty() ? "none" : "set")
+  out << "llm " << RedactUrlCredentials(ChatUrl()) << " model=" << model << " key=" << (api_key.empty() ? "none" : "set")
       << " timeout=" << timeout_s << "s connect=" << connect_timeout_s
       << "s retries=" << max_retries;
   if (temperature) out << " temperature=" << *temperature;

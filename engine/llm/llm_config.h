@@ -1,5 +1,6 @@
 // Where the designer's LLM lives and how to talk to it, read from LEMCA_LLM_* variables.
-// The api key is held here only; Describe() and every message print "set"/"none" instead.
+// The api key is held here only; Describe() and every message print "set"/"none" instead, and
+// credentials in the base url (http://user:pw@host/v1) show as "[redacted]".
 #pragma once
 
 #include <cstdint>
@@ -53,7 +54,8 @@ struct LlmConfig {
   // {base}/chat/completions, without a doubled path when the base already ends in it.
   std::string ChatUrl() const;
 
-  // One line for logs: url, model, limits, "key: set|none". Never the key itself.
+  // One line for logs: url (credentials redacted), model, limits, "key: set|none". Never the
+  // key itself.
   std::string Describe() const;
 };
 

@@ -50,6 +50,13 @@ TEST_CASE("config from the environment", "[llm][config]") {
   g.api_key = "sk-hidden-value";
   CHECK(g.Describe().find("key=set") != std::string::npos);
   CHECK(g.Describe().find("sk-hidden-value") == std::string::npos);
+
+  // so do credentials in the base url, also in an error.
+  g.base_url = "http://lemca:hunter2@localhost:8080/v1";
+  CHECK_THAT(g.Describe(), Catch::StartsWith("llm http://[redacted]@localhost:8080/v1/chat"));
+  CHECK(g.Describe().find("hunter2") == std::string::npos);
+  CHECK_THROWS_WITH(LlmConfig::FromVariables(Vars({{"LEMCA_LLM_BASE_URL", g.base_url}})),
+                    !Catch::Contains("hunter2") && Catch::Contains("[redacted]@localhost"));
 }
 
 TEST_CASE("config errors name the variable", "[llm][config]") {
@@ -171,6 +178,17 @@ TEST_CASE("retry delays: server hints and backoff", "[llm][retry]") {
 TEST_CASE("scrubbing and excerpts", "[llm][wire]") {
   CHECK(Scrub("key=abc and abc again", "abc") == "key=[redacted] and [redacted] again");
   CHECK(Scrub("nothing", "") == "nothing");
+  // a key cut short keeps none of its characters once 8 or more of them are left.
+  const std::string key = "sk-live-0123456789abcdefghij";
+  CHECK(Scrub("cut: " + key.substr(0, 15) + "...", key) == "cut: [redacted]...");
+  CHECK(Scrub("sk-live- and sk-live-0", key) == "[redacted] and [redacted]");
+  CHECK(Scrub("sk-live and " + key + key, key) == "sk-live and [redacted][redacted]");
+  CHECK(Scrub("ab abc", "abc") == "ab [redacted]");  // a short key: only whole
+  // credentials in a url are redacted whatever the key.
+  CHECK(Scrub("to http://me:pw@host:8/v1/chat and https://h/x@y", "") ==
+        "to http://[redacted]@host:8/v1/chat and https://h/x@y");
+  CHECK(Scrub("'https://u@h' then http://a:b@c", "") ==
+        "'https://[redacted]@h' then http://[redacted]@c");
   CHECK(Excerpt("a\nb", 10) == "a b");
   CHECK(Excerpt(std::string(400, 'x'), 300) == std::string(300, 'x') + "...");
   CHECK(Excerpt("ab\xC3\xA9", 3) == "ab...");  // never half a utf-8 sequence

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 
+#include "engine/llm/chat_protocol.h"
 #include "engine/llm/designer_prompts.h"
 #include "engine/llm/local_chat_server.h"
 #include "engine/llm/reply.h"
@@ -192,6 +193,41 @@ TEST_CASE("401 is not retried and the key is scrubbed from the error", "[llm][cl
   CHECK_THAT(what, Catch::Contains("[redacted]"));
   CHECK(waits.empty());
   CHECK(server.requests().size() == 1);
+}
+
+TEST_CASE("a key that straddles the excerpt's cut leaves no part of it", "[llm][client]") {
+  // the key starts 20 characters before the 300-character cut of the error detail.
+  LocalChatServer server;
+  server.Push(ErrorResponse(401, "invalid_api_key", std::string(280, 'x') + " " + kKey));
+  CurlLlmClient client(Config(server), [](double) {});
+  const LlmError e = Failure([&] { client.Chat(Hello()); });
+  const std::string head = std::string(kKey).substr(0, kMinSecretFragment);
+  CHECK(std::string(e.what()).find(head) == std::string::npos);
+  CHECK(e.body_excerpt().find(head) == std::string::npos);
+  CHECK_THAT(std::string(e.what()), Catch::Contains("[redacted]"));
+}
+
+TEST_CASE("credentials in the base url never reach a message", "[llm][client]") {
+  LocalChatServer server;
+  LlmConfig config = Config(server);
+  config.base_url = "http://lemca:hunter2@127.0.0.1:" + std::to_string(server.port()) + "/v1";
+  config.max_retries = 0;
+  server.Push(ErrorResponse(400, "bad_request", "no"));
+  CurlLlmClient client(config, [](double) {});
+  const LlmError e = Failure([&] { client.Chat(Hello()); });
+  CHECK_THAT(std::string(e.what()), Catch::Contains("http://[redacted]@127.0.0.1:"));
+  CHECK(std::string(e.what()).find("hunter2") == std::string::npos);
+  CHECK(config.Describe().find("hunter2") == std::string::npos);
+  // curl sent them as basic auth (the server saw the request).
+  REQUIRE(server.requests().size() == 1);
+  CHECK(server.requests()[0].headers.count("authorization") == 1);
+
+  // unreachable: the message names the endpoint, redacted.
+  server.Stop();
+  CurlLlmClient closed(config, [](double) {});
+  const LlmError down = Failure([&] { closed.Chat(Hello()); });
+  CHECK_THAT(std::string(down.what()), Catch::StartsWith("LLM endpoint http://[redacted]@"));
+  CHECK(std::string(down.what()).find("hunter2") == std::string::npos);
 }
 
 TEST_CASE("429 insufficient_quota is not retried", "[llm][client]") {

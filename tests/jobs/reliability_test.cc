@@ -11,6 +11,7 @@
 
 #include "engine/io/artifacts.h"
 #include "engine/io/checkpoint.h"
+#include "jobs/cli/thread_limit.h"
 #include "jobs/scheduler/file_lock.h"
 #include "jobs/tree.h"
 #include "tests/jobs/run_util.h"
@@ -157,11 +158,22 @@ TEST_CASE("a run survives being moved, damaged outputs, a full disk and careless
   fs::remove_all(logs);
 }
 
+TEST_CASE("LEMCA_THREADS is read strictly and capped", "[fast]") {
+  CHECK(cli::ParseThreadCount("1") == 1);
+  CHECK(cli::ParseThreadCount("16") == 16);
+  CHECK(cli::ParseThreadCount("1024") == cli::kMaxThreads);
+  for (const char* bad : {"7abc", "1e3", "9999999999999", "1025", " 4", "+4", "0x8", "", "-1"}) {
+    CHECK_THROWS_WITH(cli::ParseThreadCount(bad),
+                      "LEMCA_THREADS must be a whole number in [1, 1024], got '" +
+                          std::string(bad) + "'");
+  }
+}
+
 TEST_CASE("lemca commands refuse a LEMCA_THREADS that is not a positive integer", "[e2e][faults]") {
   const fs::path dir = ScratchDir("bad_threads");
   const std::string sweep =
       (SourceDir() / "tasks" / "clutter-nav" / "sweeps" / "monolith768.csv").string();
-  for (const char* bad : {"0", "-3", "two"}) {
+  for (const char* bad : {"0", "-3", "two", "7abc", "1e3", "9999999999999"}) {
     ::setenv("LEMCA_THREADS", bad, 1);
     const RunResult stage =
         Lemca({"stage", "select", "--run", (dir / "run").string(), "--gen", "0"}, dir / "s.log");
@@ -174,7 +186,7 @@ TEST_CASE("lemca commands refuse a LEMCA_THREADS that is not a positive integer"
               dir / "o.log");
     ::unsetenv("LEMCA_THREADS");
     const std::string message =
-        std::string("LEMCA_THREADS must be a positive integer, got '") + bad + "'";
+        std::string("LEMCA_THREADS must be a whole number in [1, 1024], got '") + bad + "'";
     CHECK(stage.rc != 0);
     CHECK_THAT(stage.output, Catch::Contains(message));
     CHECK(rows.rc != 0);

@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 
 #include "engine/core/check.h"
 #include "engine/core/yaml_io.h"
+#include "engine/design/limits.h"
 
 namespace lemca {
 
@@ -43,8 +45,10 @@ class DesignParser {
     for (const auto& entry : root) d.marks[entry.first.Scalar()] = MarkOf(entry.first);
     d.task = ReadString(root["task"], path_, "task");
     if (d.task.empty()) FailAt(path_, root["task"], "task: must not be empty");
-    d.name = ReadString(root["name"], path_, "name");
-    if (root["rationale"]) d.rationale = ReadString(root["rationale"], path_, "rationale");
+    d.name = ReadText(root["name"], "name", kMaxDesignNameBytes, /*multiline=*/false);
+    if (root["rationale"]) {
+      d.rationale = ReadText(root["rationale"], "rationale", kMaxRationaleBytes, true);
+    }
     ParseModes(root["modes"], &d);
     if (root["transitions"]) ParseTransitions(root["transitions"], &d);
     if (root["initial"]) {
@@ -56,6 +60,28 @@ class DesignParser {
   }
 
  private:
+  // free text (a YAML escape can hold any byte): at most max_bytes, no control character but
+  // a newline or tab where multiline; a bad value is described, never quoted.
+  std::string ReadText(const YAML::Node& node, const std::string& what, int max_bytes,
+                       bool multiline) {
+    const std::string value = ReadString(node, path_, what);
+    if (value.size() > static_cast<size_t>(max_bytes)) {
+      FailAt(path_, node,
+             what + ": " + std::to_string(value.size()) + " bytes, more than the limit of " +
+                 std::to_string(max_bytes));
+    }
+    for (size_t i = 0; i < value.size(); ++i) {
+      const auto c = static_cast<unsigned char>(value[i]);
+      if ((c >= 0x20 && c != 0x7f) || (multiline && (c == '\n' || c == '\t'))) continue;
+      char byte[8];
+      std::snprintf(byte, sizeof(byte), "0x%02x", c);
+      FailAt(path_, node,
+             what + ": control character " + byte + " at byte " + std::to_string(i) +
+                 (multiline ? " (only newlines and tabs are allowed)" : " (one line of text)"));
+    }
+    return value;
+  }
+
   void ParseModes(const YAML::Node& node, Design* d) {
     RequireMap(node, path_, "modes");
     if (node.size() == 0) FailAt(path_, node, "modes: at least one mode is required");

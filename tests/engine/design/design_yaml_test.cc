@@ -140,7 +140,7 @@ TEST_CASE("design: round trip keeps awkward strings and numbers exact", "[design
   for (const std::string& rationale :
        {std::string(""), std::string("one line, no newline"), std::string("two\nlines\n"),
         std::string("  leading spaces\nand more\n\n\n"), std::string("\nleading newline"),
-        std::string("tabs\tand trailing spaces   \n"), std::string("ctrl \x01 char"),
+        std::string("tabs\tand trailing spaces   \n"),
         std::string("unicode: caf\xc3\xa9 \xe2\x88\x9e\n"),
         std::string("---\n...\n# not a comment\n"), std::string("   \n  x\n")}) {
     d.rationale = rationale;
@@ -197,6 +197,24 @@ TEST_CASE("design: schema errors name file, line, column and cause", "[design]")
           "d.yaml:6:10: initial: at least one rule is required");
   REQUIRE(ParseError(std::string(kMinimal) + "initial:\n  - {mode: a, if: x}\n") ==
           "d.yaml:7:15: initial[0]: unknown key 'if'; known: mode, when");
+}
+
+TEST_CASE("design: name and rationale are capped and hold no control character", "[design]") {
+  const std::string modes = "modes:\n  a:\n    sensors: []\n";
+  CHECK(ParseError("task: t\nname: " + std::string(128, 'n') + "\n" + modes) == "");
+  CHECK(ParseError("task: t\nname: " + std::string(200 << 10, 'n') + "\n" + modes) ==
+        "d.yaml:2:7: name: 204800 bytes, more than the limit of 128");
+  CHECK(ParseError("task: t\nname: n\nrationale: " + std::string(4097, 'r') + "\n" + modes) ==
+        "d.yaml:3:12: rationale: 4097 bytes, more than the limit of 4096");
+  // an escape reaches any byte: a NUL, a bell, an escape sequence, even in one line.
+  CHECK(ParseError("task: t\nname: \"a\\0b\"\n" + modes) ==
+        "d.yaml:2:7: name: control character 0x00 at byte 1 (one line of text)");
+  CHECK(ParseError("task: t\nname: \"two\\nlines\"\n" + modes) ==
+        "d.yaml:2:7: name: control character 0x0a at byte 3 (one line of text)");
+  CHECK(ParseError("task: t\nname: n\nrationale: \"ok\\n\\tthen \\e[2J\"\n" + modes) ==
+        "d.yaml:3:12: rationale: control character 0x1b at byte 9 (only newlines and tabs are "
+        "allowed)");
+  CHECK(ParseError("task: t\nname: n\nrationale: \"two\\nlines\\tand a tab\"\n" + modes) == "");
 }
 
 TEST_CASE("design: hostile files fail fast with a clear error", "[design]") {

@@ -164,6 +164,11 @@ std::vector<BoRoundOutcome> RunBo(const BoOptions& o) {
       throw Error(UnfinishedJobs("bo round " + std::to_string(r), done.errors) +
                   "\nrerun the same command to resume (finished work is kept)");
     }
+    if (plan.designs.empty()) {
+      progress.Note("bo round " + std::to_string(r) + ": the template's space is exhausted (" +
+                    std::to_string(all.size()) + " points, all evaluated); stopping");
+      break;
+    }
     BoRoundOutcome outcome;
     outcome.round = r;
     for (const PlanEntry& e : plan.designs)
@@ -177,6 +182,13 @@ std::vector<BoRoundOutcome> RunBo(const BoOptions& o) {
                   (std::isfinite(best) ? FormatNumber(best) : std::string("none yet")) + ":\n" +
                   SummaryTable(outcome.designs, config.target));
     outcomes.push_back(std::move(outcome));
+    // a round that came short, or one that tried the last point: nothing is left to try.
+    const size_t points = t.Points(kExhaustiblePoints).size();
+    if (static_cast<int>(plan.designs.size()) < o.per_round || all.size() == points) {
+      progress.Note("bo: the template's space is exhausted after round " + std::to_string(r) +
+                    " (" + std::to_string(all.size()) + " points, all evaluated); stopping");
+      break;
+    }
   }
   return outcomes;
 }

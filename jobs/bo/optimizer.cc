@@ -38,6 +38,9 @@ std::vector<ParamValues> Pool(const Template& t, const std::vector<Observation>&
       pool.push_back(t.FromUnit(u));
     }
   }
+  // a small space of integers whole, after the drawn points (which win ties): no untried
+  // point is out of reach, so the space is used up before a round comes short.
+  for (ParamValues& v : t.Points(kExhaustiblePoints)) pool.push_back(std::move(v));
   return pool;
 }
 
@@ -82,7 +85,7 @@ RoundPlan ProposeRound(const Template& t, const std::vector<Observation>& observ
             c.values = v;
           }
         }
-        LEMCA_CHECK(best >= 0.0, "bo: template " + t.name + " has no untried point left");
+        if (best < 0.0) break;  // every point is tried: the round comes short
         c.acquisition = best;
       }
       chosen.push_back(t.ToUnit(c.values));
@@ -150,7 +153,8 @@ RoundPlan ProposeRound(const Template& t, const std::vector<Observation>& observ
       gp_j.Predict(u, &mj, &vj);
       const double pof = ProbabilityAtLeast(mj, vj, target);
       if (have_r) gp_r.Predict(u, &mr, &vr);
-      const double acq = feasible_seen ? ExpectedImprovement(mr, vr, best_log_r) * pof : pof;
+      double acq = feasible_seen ? ExpectedImprovement(mr, vr, best_log_r) * pof : pof;
+      if (!std::isfinite(acq)) acq = 0.0;  // an untried point stays eligible
       if (acq > best_acq) {
         best_acq = acq;
         c.values = v;
@@ -160,7 +164,7 @@ RoundPlan ProposeRound(const Template& t, const std::vector<Observation>& observ
         c.p_feasible = pof;
       }
     }
-    LEMCA_CHECK(best_acq >= 0.0, "bo: template " + t.name + " has no untried point left");
+    if (best_acq < 0.0) break;  // every point is tried: the round comes short
     taken.insert(DescribeValues(t, c.values));
     plan.candidates.push_back(c);
     // kriging believer: the chosen point joins both GPs at its posterior mean.

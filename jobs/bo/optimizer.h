@@ -18,6 +18,9 @@
 namespace lemca::jobs::bo {
 
 inline constexpr uint64_t kBoStream = 0x424f4d5343ULL;  // "BOMSC"
+// A space of integers with at most this many grid points is searched until every point is
+// tried (all of them join the candidate pool), then the run stops.
+inline constexpr size_t kExhaustiblePoints = 4096;
 
 // One evaluated candidate of an earlier round.
 struct Observation {
@@ -44,7 +47,8 @@ struct RoundPlan {
   std::vector<Candidate> candidates;
 };
 
-// The candidates of `round` given every earlier observation.
+// The candidates of `round` given every earlier observation: `count`, or fewer (none) once
+// every point of the space is tried (a small space of integers; bo_run.h says when to stop).
 RoundPlan ProposeRound(const Template& t, const std::vector<Observation>& observations,
                        double target, int round, int count, uint64_t seed);
 

@@ -137,6 +137,31 @@ ParamValues Template::Centre() const {
   return FromUnit(u);
 }
 
+std::vector<ParamValues> Template::Points(size_t max_points) const {
+  double grid = 1.0;
+  for (const TemplateParam& p : params) {
+    if (!p.integer) return {};
+    grid *= p.hi - p.lo + 1.0;
+  }
+  if (params.empty() || grid > static_cast<double>(max_points)) return {};
+  std::vector<ParamValues> points;
+  ParamValues v;
+  for (const TemplateParam& p : params) v[p.name] = p.lo;
+  while (true) {
+    if (Check(v).empty()) points.push_back(v);
+    int i = dims() - 1;
+    for (; i >= 0; --i) {
+      double& x = v[params[i].name];
+      if (x < params[i].hi) {
+        x += 1.0;
+        break;
+      }
+      x = params[i].lo;
+    }
+    if (i < 0) return points;
+  }
+}
+
 std::string Template::Check(const ParamValues& values) const {
   for (const TemplateParam& p : params) {
     const auto it = values.find(p.name);

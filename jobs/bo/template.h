@@ -46,6 +46,10 @@ struct Template {
   // the centre of the space (unit 0.5 in every coordinate, ordered groups spread evenly).
   ParamValues Centre() const;
 
+  // Every valid point of a space of integers only (in odometer order, the last parameter
+  // fastest), when its grid has at most max_points; else empty (a real parameter, or too big).
+  std::vector<ParamValues> Points(size_t max_points) const;
+
   // "" when every value is present, in its domain and the ordered groups increase strictly;
   // else what is wrong ("d1 = 1.5 is outside [0.005, 1]").
   std::string Check(const ParamValues& values) const;

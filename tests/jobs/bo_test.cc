@@ -2,6 +2,7 @@
 // to end at the smoke budget (resume, another template refused, a GA command refused).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <set>
 
 #include "engine/core/check.h"
 #include "engine/core/rng.h"
@@ -34,6 +35,19 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
   const size_t at = s.find(from);
   REQUIRE(at != std::string::npos);
   return s.replace(at, from.size(), to);
+}
+
+// T1 with d1 fixed at 0.1, s_approach in [1, 2] and s_inner in [1, inner] (or 2 when 0).
+std::string SmallT1(int inner) {
+  std::string text = TemplateText("T1.yaml");
+  text = Replace(text, "s_approach: {int: [1, 16]}", "s_approach: {int: [1, 2]}");
+  text = inner > 0 ? Replace(text, "s_inner: {int: [1, 16]}",
+                             "s_inner: {int: [1, " + std::to_string(inner) + "]}")
+                   : Replace(Replace(text, "  s_inner: {int: [1, 16]}\n", ""), "${s_inner}", "2");
+  text = Replace(text, "  d1: {real: [0.005, 1.0], log: true}\n", "");
+  for (size_t at = text.find("${d1}"); at != std::string::npos; at = text.find("${d1}"))
+    text.replace(at, 5, "0.1");
+  return text;
 }
 
 TEST_CASE("the four templates load with the paper's parameter counts and valid centres", "[bo]") {
@@ -170,6 +184,35 @@ TEST_CASE("the optimiser starts at the centre, is feasible-first, deterministic,
   CHECK(ProposeRound(t, bad, 300.0, 1, 2, 5).acquisition == "P(feasible)");
 }
 
+TEST_CASE("a small space of integers is used up, then rounds come short instead of failing",
+          "[bo]") {
+  // T1 with 2 x 4 sector counts and d1 fixed: 8 points, asked for 5 rounds of 3.
+  const Template t = ParseTemplate(SmallT1(4), "T.yaml");
+  CHECK(t.Points(kExhaustiblePoints).size() == 8);
+  CHECK(t.Points(7).empty());  // too many to list
+  CHECK(LoadTemplate(ResolveTemplateFile("point-to-disk", "T1")).Points(1 << 20).empty());
+  std::vector<Observation> obs;
+  std::vector<size_t> sizes;
+  std::set<std::string> seen;
+  for (int round = 0; round < 5; ++round) {
+    const RoundPlan plan = ProposeRound(t, obs, 300.0, round, 3, /*seed=*/5);
+    sizes.push_back(plan.candidates.size());
+    for (const Candidate& c : plan.candidates) {
+      CHECK(seen.insert(DescribeValues(t, c.values)).second);
+      Observation o;
+      o.id = c.id;
+      o.round = round;
+      o.values = c.values;
+      o.ok = true;
+      o.J = 200.0 + 20.0 * c.values.at("s_approach");
+      o.R = 0.01 * c.values.at("s_inner");
+      obs.push_back(o);
+    }
+  }
+  CHECK(sizes == std::vector<size_t>{3, 3, 2, 0, 0});
+  CHECK(seen.size() == 8);
+}
+
 TEST_CASE("lemca bo runs rounds of smoke trainings, resumes, and refuses another template",
           "[bo][e2e]") {
   const fs::path dir = ScratchDir("bo_e2e");
@@ -246,6 +289,31 @@ TEST_CASE("lemca bo runs rounds of smoke trainings, resumes, and refuses another
   CHECK(bad.rc == 2);
   CHECK_THAT(bad.output, Catch::Contains("gen_001/bo_state.yaml:") &&
                              Catch::Contains("d1 = 5 is outside [0.005, 1]"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("lemca bo on a space of two points evaluates both and stops, saying so", "[bo][e2e]") {
+  const fs::path dir = ScratchDir("bo_small");
+  { std::ofstream(dir / "T_small.yaml") << SmallT1(0); }
+  const std::vector<std::string> args = {
+      "bo",      "--template", (dir / "T_small.yaml").string(), "--target", "300", "--rounds", "4",
+      "--per-round", "3", "--budget", "smoke", "--config", testing::SmokeConfig().string(),
+      "--out",   (dir / "run").string(), "--quiet"};
+  const auto r = Lemca(args, dir / "bo.log");
+  INFO(r.output);
+  CHECK(r.rc == 0);
+  CHECK_THAT(r.output, Catch::Contains("space is exhausted after round 0 (2 points, all evaluated)"));
+  CHECK(fs::is_regular_file(dir / "run" / "gen_000" / "designs" / "r000_c1" / "metrics.h5"));
+  CHECK(!fs::exists(dir / "run" / "gen_000" / "designs" / "r000_c2"));
+  CHECK(!fs::exists(dir / "run" / "gen_001"));
+  // a rerun asking for more rounds stops at the same place, redoing nothing.
+  const auto before = testing::Snap(dir / "run" / "gen_000", {"logs", ".lemca"});
+  std::vector<std::string> more = args;
+  more[6] = "9";
+  const auto again = Lemca(more, dir / "again.log");
+  CHECK(again.rc == 0);
+  CHECK_THAT(again.output, Catch::Contains("space is exhausted after round 0"));
+  CHECK(testing::Snap(dir / "run" / "gen_000", {"logs", ".lemca"}) == before);
   fs::remove_all(dir);
 }
 

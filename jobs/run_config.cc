@@ -20,6 +20,25 @@ const std::vector<std::string> kDesigners = {"auto", "offline", "llm"};
 
 namespace {
 
+namespace fs = std::filesystem;
+
+// "" when `file`, relative to the task folder `dir`, stays inside it with symlinks followed;
+// else why not (a seed is copied into the run and shown in its report: never a file from
+// elsewhere).
+std::string LeavesTaskDir(const fs::path& dir, const fs::path& file) {
+  if (file.is_absolute()) return "is an absolute path; name a file inside the task folder";
+  for (const fs::path& part : file) {
+    if (part == "..") return "leaves the task folder ('..'); name a file inside it";
+  }
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(dir, ec);
+  const fs::path target = fs::weakly_canonical(dir / file, ec);
+  if (ec) return "cannot be resolved (" + ec.message() + ")";
+  const auto [end, _] = std::mismatch(root.begin(), root.end(), target.begin(), target.end());
+  if (end != root.end()) return "is a symlink that leads out of the task folder";
+  return "";
+}
+
 // a string key that must be one of `known`.
 std::string ReadChoice(const YAML::Node& node, const std::string& file, std::string_view what,
                        const std::vector<std::string>& known) {
@@ -142,6 +161,9 @@ RunConfig ParseRunConfig(std::string_view text, const std::string& path) {
     RequireSequence(seeds, path, "seeds");
     for (const auto& s : seeds) {
       const std::string file = ReadString(s, path, "seeds");
+      if (const std::string why = LeavesTaskDir(TaskDir(c.task), file); !why.empty()) {
+        FailAt(path, s, "seeds: '" + file + "' " + why);
+      }
       if (!std::filesystem::is_regular_file(std::filesystem::path(TaskDir(c.task)) / file)) {
         FailAt(path, s, "seeds: no seed design '" + file + "' in " + TaskDir(c.task));
       }
@@ -248,7 +270,12 @@ std::vector<std::filesystem::path> SeedFiles(const RunConfig& c) {
   }
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir / "seeds", ec)) {
-    if (e.path().extension() == ".yaml") files.push_back(e.path());
+    if (e.path().extension() != ".yaml") continue;
+    const fs::path rel = fs::path("seeds") / e.path().filename();
+    if (const std::string why = LeavesTaskDir(dir, rel); !why.empty()) {
+      throw Error(e.path().string() + ": seed design " + why);
+    }
+    files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
   if (files.empty())

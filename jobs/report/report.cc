@@ -50,6 +50,12 @@ std::string DiffHtml(const std::string& diff) {
   return html;
 }
 
+// whether the design in `dir` passed validation (its validate job ran and was ok).
+bool Validated(const FileSystem& fs, const fs::path& dir) {
+  const std::optional<JobRecord> record = ReadRecord(fs, RunTree::Record(dir, "validate"));
+  return record && record->outcome == Outcome::kOk;
+}
+
 }  // namespace
 
 fs::path WriteReport(const fs::path& run_dir, const fs::path& sweep_dir) {
@@ -263,7 +269,10 @@ fs::path WriteReport(const fs::path& run_dir, const fs::path& sweep_dir) {
   h += "</table>\n<h2>Each design</h2>\n";
   for (const DesignResult& r : results) {
     const fs::path dir = tree.design(r.generation, r.id);
-    const std::string yaml = fs.IsFile(dir / "design.yaml") ? fs.Read(dir / "design.yaml") : "";
+    // a design file is shown once it validated: one that did not may be any file at all.
+    const bool shown_yaml = Validated(fs, dir);
+    const std::string yaml =
+        shown_yaml && fs.IsFile(dir / "design.yaml") ? fs.Read(dir / "design.yaml") : "";
     h += "<h3 id=\"" + Escape(r.id) + "\">" + Escape(r.id) + " (generation " +
          std::to_string(r.generation) + ", " + Escape(r.status) + ")</h3>\n";
     if (r.status == "ok" && r.metrics) {
@@ -282,7 +291,9 @@ fs::path WriteReport(const fs::path& run_dir, const fs::path& sweep_dir) {
     } else if (!r.reason.empty()) {
       h += "<p class=bad>" + Escape(r.reason) + "</p>\n";
     }
-    h += "<details open><summary>design.yaml</summary><pre>" + Escape(yaml) + "</pre></details>\n";
+    h += shown_yaml ? "<details open><summary>design.yaml</summary><pre>" + Escape(yaml) +
+                          "</pre></details>\n"
+                    : std::string("<p>design.yaml is not shown: it has not validated.</p>\n");
     auto parent = by_key.find({r.parent_generation, r.parent});
     if (parent == by_key.end() && fs.IsFile(dir / "proposal" / "diff.patch") &&
         fs.IsFile(dir / "proposal" / "bo.md")) {
@@ -291,7 +302,7 @@ fs::path WriteReport(const fs::path& run_dir, const fs::path& sweep_dir) {
            DiffHtml(fs.Read(dir / "proposal" / "diff.patch")) + "</pre><pre>" +
            Escape(fs.Read(dir / "proposal" / "bo.md")) + "</pre></details>\n";
     }
-    if (parent != by_key.end()) {
+    if (parent != by_key.end() && shown_yaml) {
       const fs::path pdir = tree.design(parent->second->generation, parent->second->id);
       const std::string pyaml =
           fs.IsFile(pdir / "design.yaml") ? fs.Read(pdir / "design.yaml") : "";

@@ -155,6 +155,18 @@ TEST_CASE("a run survives being moved, damaged outputs, a full disk and careless
   CHECK_THAT(r.output, Catch::Contains("invalid: no design was proposed: the replies failed"));
   CHECK_THAT(Slurp(sector3 / "validation.txt"),
              Catch::Contains("no design was proposed") && !Catch::Contains("empty design file"));
+
+  // 5 (issue 28). a design file that did not validate is never echoed into the report.
+  { std::ofstream(sector3 / "design.yaml") << "root:x:0:0:hunter2:/root:/bin/bash\n"; }
+  r = lemca({"stage", "validate", "--run", copy.string(), "--gen", "0", "--design", "sector3"});
+  CHECK(r.rc == 2);
+  r = lemca({"report", copy.string()});
+  INFO(r.output);
+  CHECK(r.rc == 0);
+  const std::string page = Slurp(tree.report_dir() / "index.html");
+  CHECK(page.find("hunter2") == std::string::npos);
+  CHECK_THAT(page, Catch::Contains("design.yaml is not shown: it has not validated"));
+  CHECK_THAT(page, Catch::Contains("sector10_sigma0.2"));
   fs::remove_all(logs);
 }
 

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <fstream>
 #include <set>
 #include <string>
 #include <utility>
@@ -90,6 +91,34 @@ TEST_CASE("run config errors name the file and line and column and cause", "[fas
   CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "seeds: [seeds/nope.yaml]\n", "r.yaml"),
                     Catch::StartsWith("r.yaml:4:9: seeds: no seed design 'seeds/nope.yaml'"));
   CHECK_THROWS_WITH(ParseRunConfig("", "r.yaml"), "r.yaml: empty run config");
+}
+
+TEST_CASE("a seed design must lie inside the task folder, symlinks followed", "[fast]") {
+  for (const std::string bad : {"../../../../etc/passwd", "seeds/../../cup-catch/seeds/A.yaml"}) {
+    CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "seeds: [" + bad + "]\n", "r.yaml"),
+                      "r.yaml:4:9: seeds: '" + bad +
+                          "' leaves the task folder ('..'); name a file inside it");
+  }
+  CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "seeds: [/etc/passwd]\n", "r.yaml"),
+                    "r.yaml:4:9: seeds: '/etc/passwd' is an absolute path; name a file inside "
+                    "the task folder");
+  // a symlink in a copy of the tasks folder that leads out of it: named, then refused, also
+  // when the seeds folder is listed (seeds: []).
+  const fs::path dir = TempDir("seed_symlink");
+  fs::copy(fs::path(LEMCA_SOURCE_DIR) / "tasks" / "point-to-disk", dir / "point-to-disk",
+           fs::copy_options::recursive);
+  { std::ofstream(dir / "secret.yaml") << "password: hunter2\n"; }
+  fs::create_symlink(dir / "secret.yaml", dir / "point-to-disk" / "seeds" / "evil.yaml");
+  ::setenv("LEMCA_TASKS_DIR", dir.c_str(), 1);
+  CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "seeds: [seeds/evil.yaml]\n", "r.yaml"),
+                    "r.yaml:4:9: seeds: 'seeds/evil.yaml' is a symlink that leads out of the "
+                    "task folder");
+  const RunConfig all = ParseRunConfig(kMinimal, "r.yaml");
+  CHECK_THROWS_WITH(SeedFiles(all), (dir / "point-to-disk" / "seeds" / "evil.yaml").string() +
+                                        ": seed design is a symlink that leads out of the task "
+                                        "folder");
+  ::unsetenv("LEMCA_TASKS_DIR");
+  fs::remove_all(dir);
 }
 
 TEST_CASE("the first config is frozen and a different one is refused with the differing keys",

@@ -9,6 +9,7 @@
 #include "engine/core/check.h"
 #include "engine/core/spellcheck.h"
 #include "engine/core/yaml_io.h"
+#include "engine/design/limits.h"
 #include "engine/rl/budget.h"
 #include "tasks/task_registry.h"
 
@@ -138,6 +139,16 @@ RunConfig ParseRunConfig(std::string_view text, const std::string& path) {
       FailAt(path, root["budget"], "budget: " + UnknownName("budget", c.budget, known));
     }
   }
+  // the budget file is checked now too (strict, every value in its domain): a bad one would
+  // fail every training, a fault of the config recorded as verdicts on the designs.
+  if (GetTask(c.task).synthesizer == kMscPpo) {
+    try {
+      rl::LoadBudget(GetTask(c.task).dir(), c.budget);
+    } catch (const Error& e) {
+      FailAt(path, root["budget"] ? root["budget"] : root["task"],
+             std::string("budget: ") + e.what());
+    }
+  }
   if (const YAML::Node s = root["synthesis"]) {
     CheckKeys(s, path, {}, {"seeds", "monitor_input"}, "synthesis");
     if (s["seeds"]) c.synthesis_seeds = ReadIntIn(s["seeds"], path, "synthesis.seeds", 0, 64);
@@ -152,8 +163,21 @@ RunConfig ParseRunConfig(std::string_view text, const std::string& path) {
   if (root["ga"]) ParseGa(root["ga"], path, &c.ga);
   if (const YAML::Node e = root["evaluation"]) {
     CheckKeys(e, path, {}, {"episodes", "seed"}, "evaluation");
-    if (e["episodes"])
-      c.eval_episodes = ReadIntIn(e["episodes"], path, "evaluation.episodes", 1, 1000000);
+    if (e["episodes"]) {
+      // the evaluation limits of engine/design/limits.h, checked now: an evaluation past them
+      // would fail every design, a fault of the config recorded as verdicts on the designs.
+      c.eval_episodes =
+          ReadIntIn(e["episodes"], path, "evaluation.episodes", 1, kMaxEvalEpisodes);
+      const int64_t steps = int64_t{c.eval_episodes} * task->horizon();
+      if (steps > kMaxEvalSteps) {
+        FailAt(path, e["episodes"],
+               "evaluation.episodes: " + std::to_string(c.eval_episodes) + " episodes of " +
+                   std::to_string(task->horizon()) + " steps (task " + c.task + ") are " +
+                   std::to_string(steps) + " steps, more than the limit of " +
+                   std::to_string(kMaxEvalSteps) + " per evaluation; use at most " +
+                   std::to_string(kMaxEvalSteps / task->horizon()) + " episodes");
+      }
+    }
     if (e["seed"])
       c.eval_seed = static_cast<uint64_t>(ReadInt(e["seed"], path, "evaluation.seed", 0));
   }

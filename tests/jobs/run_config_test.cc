@@ -24,6 +24,11 @@ namespace {
 
 const std::string kMinimal = "task: point-to-disk\ntarget: 300\nbudget: smoke\n";
 
+std::string Slurp(const fs::path& file) {
+  std::ifstream in(file);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 fs::path TempDir(const std::string& name) {
   const fs::path dir =
       fs::temp_directory_path() / ("lemca_run_config_" + name + "_" + std::to_string(::getpid()));
@@ -91,6 +96,46 @@ TEST_CASE("run config errors name the file and line and column and cause", "[fas
   CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "seeds: [seeds/nope.yaml]\n", "r.yaml"),
                     Catch::StartsWith("r.yaml:4:9: seeds: no seed design 'seeds/nope.yaml'"));
   CHECK_THROWS_WITH(ParseRunConfig("", "r.yaml"), "r.yaml: empty run config");
+}
+
+TEST_CASE("config values past the documented caps are refused when the config is loaded",
+          "[fast]") {
+  // an evaluation larger than engine/design/limits.h allows would fail every design.
+  CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "evaluation: {episodes: 100000}\n", "r.yaml"),
+                    Catch::StartsWith("r.yaml:4:24: evaluation.episodes:") &&
+                        Catch::Contains("16384"));
+  CHECK(ParseRunConfig(kMinimal + "evaluation: {episodes: 16384}\n", "r.yaml").eval_episodes ==
+        16384);
+  // 8388 episodes of 1000 steps fit 2^23 steps; 8389 do not.
+  const std::string cup = "task: cup-catch\ntarget: 300\nbudget: smoke\n";
+  CHECK(ParseRunConfig(cup + "evaluation: {episodes: 8388}\n", "r.yaml").eval_episodes == 8388);
+  CHECK_THROWS_WITH(ParseRunConfig(cup + "evaluation: {episodes: 8389}\n", "r.yaml"),
+                    "r.yaml:4:24: evaluation.episodes: 8389 episodes of 1000 steps (task "
+                    "cup-catch) are 8389000 steps, more than the limit of 8388608 per "
+                    "evaluation; use at most 8388 episodes");
+  // a budget file with a value out of its domain: refused at load, naming both files.
+  const fs::path dir = TempDir("bad_budget");
+  fs::copy(fs::path(LEMCA_SOURCE_DIR) / "tasks" / "point-to-disk", dir / "point-to-disk",
+           fs::copy_options::recursive);
+  {
+    const fs::path smoke = dir / "point-to-disk" / "budgets" / "smoke.yaml";
+    std::string text = Slurp(smoke);
+    text.replace(text.find("envs: 256"), 9, "envs: -4");
+    std::ofstream(smoke) << text;
+  }
+  ::setenv("LEMCA_TASKS_DIR", dir.c_str(), 1);
+  const std::string message = [&] {
+    try {
+      ParseRunConfig(kMinimal, "r.yaml");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  }();
+  ::unsetenv("LEMCA_TASKS_DIR");
+  CHECK_THAT(message, Catch::StartsWith("r.yaml:3:9: budget: ") &&
+                          Catch::Contains("smoke.yaml:3:") && Catch::Contains("envs"));
+  fs::remove_all(dir);
 }
 
 TEST_CASE("a seed design must lie inside the task folder, symlinks followed", "[fast]") {

@@ -69,18 +69,22 @@ def print_table(ds, indent, rows):
     if rows <= 0 or ds.shape[0] == 0:
         return
     data = ds[: min(rows, ds.shape[0])]
-    widths = {n: max(len(n), 10) for n in ds.dtype.names}
-    print(indent + "  " + " ".join(n.rjust(widths[n]) for n in ds.dtype.names))
+    # every cell in full (ids and statuses are never cut): a column is as wide as its widest.
+    text = []
     for rec in data:
-        cells = []
+        cells = {}
         for n in ds.dtype.names:
             v = rec[n]
             if isinstance(v, bytes):
                 v = v.decode("utf-8", "replace")
             elif isinstance(v, (np.floating, float)):
                 v = f"{float(v):.5g}"
-            cells.append(str(v)[: widths[n]].rjust(widths[n]))
-        print(indent + "  " + " ".join(cells))
+            cells[n] = str(v)
+        text.append(cells)
+    widths = {n: max([len(n), 10] + [len(c[n]) for c in text]) for n in ds.dtype.names}
+    print(indent + "  " + " ".join(n.rjust(widths[n]) for n in ds.dtype.names))
+    for cells in text:
+        print(indent + "  " + " ".join(cells[n].rjust(widths[n]) for n in ds.dtype.names))
     if ds.shape[0] > rows:
         print(f"{indent}  ... {ds.shape[0] - rows} more rows")
 

@@ -1,4 +1,4 @@
-#!/ usr / bin / python3
+#!/usr/bin/python3
 """Plots of a lemca run report: reads the report's data.json, writes PNGs beside it.
 
 usage: /usr/bin/python3 scripts/plot_report.py REPORT_DIR/data.json REPORT_DIR

@@ -9,14 +9,16 @@
 
 #include "engine/core/check.h"
 #include "engine/io/artifacts.h"
+#include "engine/io/csv.h"
 #include "engine/io/table.h"
 
 namespace lemca::io {
 namespace {
 
 const std::set<std::string> kFixedColumns = {
-    "generation",    "design_id", "parent_id", "J_mean", "J_std", "R_per_step",
-    "R_per_episode", "feasible",  "valid",     "status", "wall_s"};
+    "generation", "design_id", "parent_id",  "parent_generation",
+    "J_mean",     "J_std",     "R_per_step", "R_per_episode",
+    "feasible",   "valid",     "status",     "wall_s"};
 
 // an exclusive flock on "<path>.lock" for the life of the object. File systems without
 // locks (some NFS mounts) are tolerated: the jobs give the archive one writer anyway.
@@ -57,7 +59,7 @@ void WriteArchive(const std::filesystem::path& path, const std::vector<ArchiveRo
       extras.insert(name);
     }
   }
-  std::vector<int64_t> generation;
+  std::vector<int64_t> generation, parent_generation;
   std::vector<std::string> design_id, parent_id, status;
   std::vector<double> j_mean, j_std, r_step, r_episode, wall_s;
   std::vector<bool> feasible, valid;
@@ -65,6 +67,7 @@ void WriteArchive(const std::filesystem::path& path, const std::vector<ArchiveRo
     generation.push_back(row.generation);
     design_id.push_back(row.design_id);
     parent_id.push_back(row.parent_id);
+    parent_generation.push_back(row.parent_generation);
     j_mean.push_back(row.J_mean);
     j_std.push_back(row.J_std);
     r_step.push_back(row.R_per_step);
@@ -78,6 +81,7 @@ void WriteArchive(const std::filesystem::path& path, const std::vector<ArchiveRo
   table.AddInts("generation", generation)
       .AddStrings("design_id", design_id)
       .AddStrings("parent_id", parent_id)
+      .AddInts("parent_generation", parent_generation)
       .AddDoubles("J_mean", j_mean)
       .AddDoubles("J_std", j_std)
       .AddDoubles("R_per_step", r_step)
@@ -98,6 +102,8 @@ void WriteArchive(const std::filesystem::path& path, const std::vector<ArchiveRo
     root.SetInt("rows", static_cast<int64_t>(rows.size()));
     h5::WriteTable(root, "/designs", table, {.title = "evaluated designs"});
   });
+  std::filesystem::path csv = path;
+  WriteTableCsv(csv.replace_extension(".csv"), table);
 }
 
 std::vector<ArchiveRow> ReadArchive(const std::filesystem::path& path) {
@@ -117,6 +123,19 @@ std::vector<ArchiveRow> ReadArchive(const std::filesystem::path& path) {
     row.valid = table.Bools("valid")[r];
     row.status = table.Strings("status")[r];
     row.wall_s = table.Doubles("wall_s")[r];
+  }
+  // parent_generation: an integer column; an extra real one in archives written before.
+  if (table.Has("parent_generation")) {
+    const h5::Column& c =
+        *std::find_if(table.columns().begin(), table.columns().end(),
+                      [](const h5::Column& c) { return c.name == "parent_generation"; });
+    for (size_t r = 0; r < rows.size(); ++r) {
+      rows[r].parent_generation = std::holds_alternative<std::vector<int64_t>>(c.values)
+                                      ? table.Ints(c.name)[r]
+                                      : static_cast<int64_t>(std::isnan(table.Doubles(c.name)[r])
+                                                                 ? -1
+                                                                 : table.Doubles(c.name)[r]);
+    }
   }
   // every other column is an extra; NaN means the row has no value there.
   for (const h5::Column& c : table.columns()) {

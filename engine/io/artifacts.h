@@ -168,6 +168,7 @@ struct ArchiveRow {
   int64_t generation = 0;
   std::string design_id;
   std::string parent_id;  // empty for seeds
+  int64_t parent_generation = -1;  // generation of the parent; -1 for seeds
   double J_mean = kNaN;
   double J_std = kNaN;
   double R_per_step = kNaN;
@@ -179,6 +180,7 @@ struct ArchiveRow {
   std::map<std::string, double> extra;  // more numeric columns; NaN where a row lacks one
 };
 
+// Publishes the archive and its CSV copy beside it (`<stem>.csv`: archive.csv).
 void WriteArchive(const std::filesystem::path& path, const std::vector<ArchiveRow>& rows);
 std::vector<ArchiveRow> ReadArchive(const std::filesystem::path& path);
 // Reads the archive (when it exists), replaces rows with the same (generation, design_id) and

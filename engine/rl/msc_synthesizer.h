@@ -19,7 +19,10 @@ namespace lemca::rl {
 class MscSynthesizer : public Synthesizer {
  public:
   std::string_view kind() const override { return "msc-ppo"; }
-  std::vector<std::string> outputs() const override { return {"train.h5", "checkpoint.h5"}; }
+  // train.csv and train_eval.csv: the text copies of train.h5's tables (engine/io/csv.h).
+  std::vector<std::string> outputs() const override {
+    return {"train.h5", "train.csv", "train_eval.csv", "checkpoint.h5"};
+  }
 
   // Throws lemca::Error on bad input (budget, cost structure, shaping without a task
   // potential) and on a NaN ("NaN in stage II at iteration 3 (monitor loss)").

@@ -24,6 +24,7 @@ io::ArchiveRow RowOf(const DesignResult& r, double target) {
   row.generation = r.generation;
   row.design_id = r.id;
   row.parent_id = r.parent;
+  row.parent_generation = r.parent_generation;
   row.valid = r.status != "invalid";
   row.status = r.status == "ok" ? "ok" : r.status + ": " + r.reason;
   row.wall_s = r.wall_s;
@@ -34,11 +35,8 @@ io::ArchiveRow RowOf(const DesignResult& r, double target) {
     row.R_per_episode = r.metrics->R_per_episode;
     row.feasible = Feasible(ToCandidate(r), target);
     row.extra["R_per_step_std"] = r.metrics->R_per_step_std;
-    row.extra["parent_generation"] = r.parent_generation;
     if (r.metrics->J_oracle_ratio) row.extra["J_oracle_ratio"] = *r.metrics->J_oracle_ratio;
     for (const auto& [name, value] : r.metrics->task_metrics) row.extra[name] = value;
-  } else {
-    row.extra["parent_generation"] = r.parent_generation;
   }
   return row;
 }

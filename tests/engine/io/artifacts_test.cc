@@ -7,7 +7,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/rng.h"
+#include "engine/io/table.h"
 #include "tests/engine/io/io_test_util.h"
 
 namespace lemca::io {
@@ -228,6 +230,55 @@ TEST_CASE("train.h5 round-trips iterations with NaN for unevaluated ones", "[io]
         path.string() + ": train row 1 has 1 occupancy values for 2 modes");
 }
 
+TEST_CASE("train.h5 has one /evaluations row per evaluation, and CSV copies beside it", "[io]") {
+  TempDir dir("train_eval");
+  const auto path = dir / "train.h5";
+  TrainLog log;
+  log.mode_names = {"approach", "inside"};
+  for (int64_t i = 0; i < 6; ++i) {
+    TrainRow row;
+    row.seed = 7 + i / 3;
+    row.stage = 1;
+    row.iter = i % 3;
+    row.env_steps = 1000 * (i % 3);
+    row.wall_s = 0.25 * static_cast<double>(i);
+    if (i % 3 != 1) row.J_eval = 10.5 * static_cast<double>(i);
+    if (i % 3 != 1) row.R_eval = 0.125;
+    row.policy_loss = i == 4 ? kNaN : 0.1 * static_cast<double>(i);
+    row.occupancy = {0.25, 0.75};
+    log.rows.push_back(row);
+  }
+  WriteTrainLog(path, log);
+  const h5::File file = h5::File::Open(path, kTrainFormat);
+  const h5::Table evals = h5::ReadTable(file, "/evaluations");
+  CHECK(evals.names() == std::vector<std::string>{"seed", "stage", "iter", "env_steps", "wall_s",
+                                                  "J_eval", "R_eval", "occ_drift"});
+  CHECK(evals.Ints("seed") == std::vector<int64_t>{7, 7, 8, 8});
+  CHECK(evals.Ints("iter") == std::vector<int64_t>{0, 2, 0, 2});
+  CHECK(evals.Doubles("J_eval") == std::vector<double>{0.0, 21.0, 31.5, 52.5});
+
+  // the text copies: every row of /iterations, the evaluations alone; NaN is an empty cell.
+  const std::string csv = lemca::ReadFile(dir / "train.csv");
+  CHECK(csv.substr(0, csv.find('\n')) ==
+        "seed,stage,iter,env_steps,wall_s,J_eval,R_per_step,policy_loss,value_loss,monitor_loss,"
+        "entropy,approx_kl,clip_frac,monitor_acc,monitor_recall,monitor_precision,R_eval,"
+        "occ_drift,occ_approach,occ_inside");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 7);
+  CHECK_THAT(csv, Catch::Contains("\n7,1,1,1000,0.25,,,0.1,,,,,,,,,,,0.25,0.75\n"));
+  CHECK_THAT(csv, Catch::Contains("\n8,1,1,1000,1,,,,,,,,,,,,,,0.25,0.75\n"));
+  CHECK(lemca::ReadFile(dir / "train_eval.csv") ==
+        "seed,stage,iter,env_steps,wall_s,J_eval,R_eval,occ_drift\n"
+        "7,1,0,0,0,0,0.125,\n7,1,2,2000,0.5,21,0.125,\n8,1,0,0,0.75,31.5,0.125,\n"
+        "8,1,2,2000,1.25,52.5,0.125,\n");
+
+  // a log with no evaluation yet has an empty /evaluations table
+  for (TrainRow& row : log.rows) row.J_eval = kNaN;
+  WriteTrainLog(path, log);
+  CHECK(h5::ReadTable(h5::File::Open(path, kTrainFormat), "/evaluations").rows() == 0);
+  CHECK(lemca::ReadFile(dir / "train_eval.csv") ==
+        "seed,stage,iter,env_steps,wall_s,J_eval,R_eval,occ_drift\n");
+}
+
 TEST_CASE("checkpoint.h5 round-trips buffers and attributes by path", "[io]") {
   TempDir dir("checkpoint");
   const auto path = dir / "checkpoint.h5";
@@ -289,6 +340,7 @@ ArchiveRow Row(int64_t generation, const std::string& id, double j) {
   row.generation = generation;
   row.design_id = id;
   row.parent_id = generation == 0 ? "" : "g0-seed-monolith";
+  row.parent_generation = generation == 0 ? -1 : 0;
   row.J_mean = j;
   row.J_std = 1.0;
   row.R_per_step = 0.05;
@@ -307,7 +359,7 @@ TEST_CASE("archive.h5 round-trips rows and appends idempotently", "[io]") {
   a.extra["J_oracle_ratio"] = 0.97;
   ArchiveRow b = Row(0, "g0-seed-blind", 12.0);
   b.valid = false;
-  b.status = "failed: predicate 'r < x' has an undefined variable 'x'";
+  b.status = "failed: undefined variable \"x\", in predicate 'r < x'";
   AppendArchive(path, {a, b});
   AppendArchive(path, {Row(1, "g1-d000", 470.0)});
   ArchiveRow again = Row(1, "g1-d000", 480.0);  // a rerun replaces its row
@@ -326,6 +378,18 @@ TEST_CASE("archive.h5 round-trips rows and appends idempotently", "[io]") {
   CHECK(rows[2].generation == 1);
   CHECK(rows[2].J_mean == 480.0);
   CHECK(rows[2].extra == std::map<std::string, double>{{"success_rate", 0.9}});
+  CHECK(rows[0].parent_generation == -1);
+  CHECK(rows[2].parent_generation == 0);
+  // parent_generation is an integer column; the CSV copy reads without a decode step.
+  const h5::Table table = h5::ReadTable(h5::File::Open(path, kArchiveFormat), "/designs");
+  CHECK(table.Ints("parent_generation") == std::vector<int64_t>{-1, -1, 0});
+  CHECK(lemca::ReadFile(dir / "run" / "archive.csv") ==
+        "generation,design_id,parent_id,parent_generation,J_mean,J_std,R_per_step,"
+        "R_per_episode,feasible,valid,status,wall_s,J_oracle_ratio,success_rate\n"
+        "0,g0-seed-monolith,,-1,450,1,0.05,25,True,True,ok,61.5,0.97,\n"
+        "0,g0-seed-blind,,-1,12,1,0.05,25,False,False,\"failed: undefined variable \"\"x\"\", in "
+        "predicate 'r < x'\",61.5,,\n"
+        "1,g1-d000,g0-seed-monolith,0,480,1,0.05,25,True,True,ok,61.5,,0.9\n");
 
   ArchiveRow clash = Row(2, "x", 1.0);
   clash.extra["status"] = 1.0;

@@ -185,13 +185,9 @@ with h5py.File(d + "/metrics.h5", "r") as f:
     assert rr.shape == (2, 2) and rr.dtype == np.float64
     assert rr[:, 0].tolist() == [0.0, 0.25]  # dist: min, max over the rewarded steps
     assert "rewarded_range" not in fb["modes/approach"]  # not recorded for this mode
-    try:
-        import pandas as pd
-        df = pd.DataFrame(f["/per_seed"][:])
-        assert abs(df["J_mean"].mean() - 431.25) < 1e-12
-        print("pandas ok")
-    except ImportError:
-        print("pandas not installed")
+    import pandas as pd
+    df = pd.DataFrame(f["/per_seed"][:])
+    assert abs(df["J_mean"].mean() - 431.25) < 1e-12
 with h5py.File(d + "/rollouts.h5", "r") as f:
     assert f.attrs["episodes"] == 3 and f.attrs["obs_width"] == 4
     assert list(f.attrs["mode_names"]) == ["approach", "inside"]
@@ -221,6 +217,17 @@ with h5py.File(d + "/archive.h5", "r") as f:
     assert t["parent_id"][1].decode() == "g0-seed-monolith"
     assert t["feasible"].dtype == np.bool_ and t["feasible"].tolist() == [True, False]
     assert t["status"][1].decode() == "failed: training diverged"
+    assert t["parent_generation"].dtype == np.int64
+# the CSV copies: strings are str, integers int, booleans bool, NaN where not measured.
+df = pd.read_csv(d + "/archive.csv")
+assert df[df.design_id == "g1-d000"].parent_id.tolist() == ["g0-seed-monolith"]
+assert df.generation.dtype == np.int64 and df.feasible.dtype == np.bool_
+assert df.status.tolist() == ["ok", "failed: training diverged"]
+tr = pd.read_csv(d + "/train.csv")
+assert tr.iter.tolist() == [0, 1, 2, 3] and np.isnan(tr.J_eval[1])
+ev = pd.read_csv(d + "/train_eval.csv")
+assert ev.env_steps.tolist() == [1024, 3072] and ev.J_eval.tolist() == [0.0, 20.0]
+print("pandas ok")
 with h5py.File(d + "/checkpoint.h5", "r") as f:
     p = f["/modes/approach/actor/params"]
     assert p.dtype == np.float32 and p[:].tolist() == [0.5, -0.5, 0.25]
@@ -239,7 +246,7 @@ TEST_CASE("h5py reads the SPEC §7 names, dtypes and values", "[io][external]") 
   const Run run = Shell(std::string(kPython) + " " + script.string() + " " + dir.path().string());
   INFO(run.output);
   CHECK(run.status == 0);
-  CHECK_THAT(run.output, Catch::Contains("h5py ok"));
+  CHECK_THAT(run.output, Catch::Contains("pandas ok") && Catch::Contains("h5py ok"));
 }
 
 TEST_CASE("h5dump -H and h5inspect.py show every file's layout", "[io][external]") {
@@ -273,6 +280,11 @@ TEST_CASE("h5dump -H and h5inspect.py show every file's layout", "[io][external]
   CHECK(rollouts.status == 0);
   CHECK_THAT(rollouts.output, Catch::Contains("actions  (10, 2) f4"));
   CHECK_THAT(rollouts.output, Catch::Contains("... 1 more episode_* (use --all)"));
+  // table cells in full: ids longer than a column's header are not cut
+  const Run archive = Shell(inspect + (dir / "archive.h5").string());
+  CHECK(archive.status == 0);
+  CHECK_THAT(archive.output, Catch::Contains(" g0-seed-monolith ") &&
+                                 Catch::Contains("failed: training diverged"));
   const Run bad = Shell(inspect + (dir / "missing.h5").string());
   CHECK(bad.status != 0);
   CHECK_THAT(bad.output, Catch::Contains("missing.h5: cannot open"));

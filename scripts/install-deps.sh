@@ -7,7 +7,7 @@ packages=(
   libmujoco-dev libqhull-dev libeigen3-dev libtbb-dev
   libhdf5-dev hdf5-tools libyaml-cpp-dev libcurl4-openssl-dev catch2
   libmuparser-dev nlohmann-json3-dev libcli11-dev libfmt-dev libcpp-httplib-dev
-  python3-h5py python3-matplotlib python3-numpy
+  python3-h5py python3-matplotlib python3-numpy python3-pandas
   slurm-wlm munge
   chromium
 )

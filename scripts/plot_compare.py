@@ -29,6 +29,15 @@ def median(column):
     return statistics.median(known) if known else float("nan")
 
 
+def cost_structures(runs):
+    """the runs' cost structure for an axis label ("CostlyGPS", or "CostlyGPS / CheapGPS")."""
+    names = []
+    for r in runs:
+        if r.get("cost_structure", "?") not in names:
+            names.append(r.get("cost_structure", "?"))
+    return " / ".join(names)
+
+
 def plane(runs, out):
     if not any(r["designs"] for r in runs):
         return
@@ -49,19 +58,20 @@ def plane(runs, out):
                 color="0.5", lw=1, ls="--", label="monolith frontier (GA seeds)")
         ax.scatter([d["R"] for d in seeds.values()], [d["J"] for d in seeds.values()],
                    marker="s", c="0.45", s=30, zorder=3)
-    labels = sorted({r["label"] for r in runs})
-    for r in runs:
-        color = "C%d" % labels.index(r["label"])
+    # one colour per run (tab20 past ten runs), labelled with its folder and search
+    cmap = plt.get_cmap("tab10" if len(runs) <= 10 else "tab20")
+    for i, r in enumerate(runs):
+        color = cmap(i % cmap.N)
         ds = [d for d in r["designs"] if r["kind"] == "bo" or d["generation"] > 0]
-        ax.scatter([d["R"] for d in ds], [d["J"] for d in ds], color=color, s=16, alpha=0.5,
-                   label=r["label"] if r is next(x for x in runs if x["label"] == r["label"])
-                   else None)
+        label = r["name"] if r["name"] == r["label"] else "%s (%s)" % (r["name"], r["label"])
+        ax.scatter([d["R"] for d in ds], [d["J"] for d in ds], color=color, s=16, alpha=0.6,
+                   label=label)
         ret = [d for d in r["designs"] if d["id"] == r["returned"]]
         if ret:
             ax.scatter([ret[0]["R"]], [ret[0]["J"]], marker="*", s=200, color=color,
                        edgecolors="k", linewidths=0.6, zorder=5)
     ax.axhline(runs[0]["target"], color="tab:red", lw=1, label="target J = %g" % runs[0]["target"])
-    ax.set_xlabel("R: resource cost per step")
+    ax.set_xlabel("R: resource cost per step (%s)" % cost_structures(runs))
     ax.set_ylabel("J: performance")
     ax.set_title("performance-resource plane (stars: returned designs)")
     ax.grid(alpha=0.3)
@@ -88,7 +98,7 @@ def ablation(runs, out):
                 label="%s (%d seeds)" % (label, len(group)))
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("generation")
-    ax.set_ylabel("1 / R of the best feasible design")
+    ax.set_ylabel("1 / R of the best feasible design (%s)" % cost_structures(ga), fontsize=9)
     ax.set_title("search variants (target J = %g)" % ga[0]["target"])
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
@@ -124,7 +134,7 @@ def bo(runs, out):
         ax.step(range(1, len(curve) + 1), values(curve), where="post", color="C%d" % i, lw=2,
                 label=label)
     ax.set_xlabel("evaluations")
-    ax.set_ylabel("1 / R of the best feasible design")
+    ax.set_ylabel("1 / R of the best feasible design (%s)" % cost_structures(runs), fontsize=9)
     ax.set_title("BO-MSC (target J = %g)" % bos[0]["target"])
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)

@@ -3,6 +3,11 @@
 
 usage: /usr/bin/python3 scripts/plot_report.py REPORT_DIR/data.json REPORT_DIR
 (Debian's python3-matplotlib; lemca report calls this.)
+
+plane.png (J against R, R on a log axis when it spans more than 4 times), best.png (best per
+generation), best_so_far.png (best after each evaluation), learning.png and, when the train
+logs have CPU-seconds, learning_cpu.png (J of each training evaluation per design and seed),
+occupancy.png, genealogy.png, and sweep.png with a clutter-nav sweep.
 """
 import json
 import sys
@@ -11,10 +16,25 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 
 def rank_key(d, target):
     return (max(target - d["J"], 0.0), d["R"])
+
+
+def r_scale(ax, values, axis="x"):
+    """A log R axis when the positive values span more than 4 times (symlog when some are
+    0: a design that pays nothing); linear otherwise. Returns the label suffix."""
+    positive = [v for v in values if v > 0]
+    if len(positive) < 2 or max(positive) <= 4 * min(positive):
+        return ""
+    set_scale = ax.set_xscale if axis == "x" else ax.set_yscale
+    if len(positive) < len(values):
+        set_scale("symlog", linthresh=min(positive))
+        return ", symlog: linear below %.3g" % min(positive)
+    set_scale("log")
+    return ", log scale"
 
 
 def plane(data, out):
@@ -25,7 +45,7 @@ def plane(data, out):
     seeds = [] if bo else [d for d in ok if d["generation"] == 0]
     others = ok if bo else [d for d in ok if d["generation"] > 0]
     fig, ax = plt.subplots(figsize=(7.5, 5))
-#the monolith frontier : seeds that no cheaper seed beats on J.
+    # the monolith frontier: seeds that no cheaper seed beats on J.
     frontier, best_j = [], float("-inf")
     for d in sorted(seeds, key=lambda d: (d["R"], -d["J"])):
         if d["J"] > best_j:
@@ -50,7 +70,8 @@ def plane(data, out):
         best = min(ok, key=lambda d: rank_key(d, target))
         ax.scatter([best["R"]], [best["J"]], marker="*", s=220, c="tab:red", zorder=5,
                    label="returned: " + best["id"])
-    ax.set_xlabel("R: resource cost per step (%s)" % data["cost_structure"])
+    suffix = r_scale(ax, [d["R"] for d in ok])
+    ax.set_xlabel("R: resource cost per step (%s%s)" % (data["cost_structure"], suffix))
     ax.set_ylabel("J: performance")
     ax.set_title("%s: performance-resource plane" % data["task"])
     ax.grid(alpha=0.3)
@@ -71,11 +92,71 @@ def best_per_generation(data, out):
                         textcoords="offset points")
     ax.set_xticks(gens)
     ax.set_xlabel("generation")
-    ax.set_ylabel("R per step of the best design so far")
+    suffix = r_scale(ax, [r["R"] for r in rows if r.get("R") is not None], "y")
+    ax.set_ylabel("R per step of the best design so far" + suffix, fontsize=9)
     ax.set_title("best design per generation (feasible first)")
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(out + "/best.png", dpi=110)
+    plt.close(fig)
+
+
+def best_so_far(data, out):
+    """J and R of the best design (feasible first, then cheapest) after each evaluation."""
+    rows = [r for r in data.get("best_so_far", []) if r.get("R") is not None]
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.5, 5), sharex=True)
+    xs = [r["evaluation"] for r in rows]
+    top.step(xs, [r["J"] for r in rows], where="post", color="tab:blue")
+    top.axhline(data["target"], color="tab:red", lw=1, label="target J = %g" % data["target"])
+    top.set_ylabel("J of the best so far")
+    top.legend(fontsize=8, loc="lower right")
+    bottom.step(xs, [r["R"] for r in rows], where="post", color="tab:green")
+    feasible = [r for r in rows if r["feasible"]]
+    bottom.scatter([r["evaluation"] for r in feasible], [r["R"] for r in feasible], s=10,
+                   color="tab:green", label="feasible")
+    suffix = r_scale(bottom, [r["R"] for r in rows], "y")
+    bottom.set_ylabel("R per step" + suffix, fontsize=9)
+    bottom.set_xlabel("designs evaluated (generation, then plan order)")
+    bottom.xaxis.set_major_locator(MaxNLocator(integer=True))
+    for ax in (top, bottom):
+        ax.grid(alpha=0.3)
+    top.set_title("best design so far, after each evaluation")
+    fig.tight_layout()
+    fig.savefig(out + "/best_so_far.png", dpi=110)
+    plt.close(fig)
+
+
+def learning(data, out, x, filename, xlabel, panels=24):
+    """J of each training evaluation against x (env_steps or cpu_s): one panel per design,
+    best first, one line per training seed."""
+    target = data["target"]
+    trained = [d for d in data["designs"] if d.get("curves") and all(x in c for c in d["curves"])]
+    trained.sort(key=lambda d: rank_key(d, target))
+    shown = trained[:panels]
+    cols = min(4, max(len(shown), 1))
+    rows = (len(shown) + cols - 1) // cols or 1
+    fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.5 * rows + 0.6), squeeze=False,
+                             sharey=True)
+    for ax in axes.flat[len(shown):]:
+        ax.axis("off")
+    for ax, d in zip(axes.flat, shown):
+        for i, c in enumerate(d["curves"]):
+            ax.plot(c[x], c["J_eval"], color="C%d" % (i % 10), lw=1, marker=".", ms=3,
+                    label="seed %d" % c["seed"])
+        ax.axhline(target, color="tab:red", lw=0.8)
+        ax.set_title("%s (gen %d)" % (d["id"], d["generation"]), fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3)
+        if len(d["curves"]) > 1:
+            ax.legend(fontsize=6, loc="lower right")
+    for ax in axes[-1]:
+        ax.set_xlabel(xlabel, fontsize=8)
+    for ax in axes[:, 0]:
+        ax.set_ylabel("J (training evaluation)", fontsize=8)
+    more = "" if len(trained) <= panels else " (best %d of %d designs)" % (panels, len(trained))
+    fig.suptitle("learning curves%s; red: target J = %g" % (more, target), fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out + "/" + filename, dpi=100)
     plt.close(fig)
 
 
@@ -124,8 +205,7 @@ def genealogy(data, out):
             (x0, y0), (x1, y1) = pos[parent], pos[(d["generation"], d["id"])]
             ax.annotate("", xy=(x1, y1), xytext=(x0, y0),
                         arrowprops=dict(arrowstyle="->", color="0.5", lw=0.8))
-    colors = {
-  "ok" : "tab:blue", "invalid" : "tab:orange", "failed" : "tab:red", "pending" : "0.7"}
+    colors = {"ok": "tab:blue", "invalid": "tab:orange", "failed": "tab:red", "pending": "0.7"}
     for d in designs:
         x, y = pos[(d["generation"], d["id"])]
         c = colors.get(d["status"], "0.7")
@@ -190,6 +270,12 @@ def main():
     out = sys.argv[2]
     plane(data, out)
     best_per_generation(data, out)
+    best_so_far(data, out)
+    designs = data["designs"]
+    if any(d.get("curves") for d in designs):
+        learning(data, out, "env_steps", "learning.png", "environment steps")
+    if any("cpu_s" in c for d in designs for c in d.get("curves", [])):
+        learning(data, out, "cpu_s", "learning_cpu.png", "CPU-seconds of training")
     occupancy(data, out)
     genealogy(data, out)
     if "sweep" in data:

@@ -7,6 +7,7 @@
 #include "jobs/cli/command.h"
 #include "jobs/generation.h"
 #include "jobs/report/report.h"
+#include "jobs/report/report_model.h"
 #include "jobs/search/selection.h"
 #include "jobs/stages/stage.h"
 
@@ -50,17 +51,12 @@ const Registrar kGeneration(
         const jobs::RunConfig config = jobs::LoadRunConfig(jobs::RunTree(args->run).run_yaml());
         std::cout << "generation " << last.generation << " of " << args->run << "\n"
                   << jobs::SummaryTable(last.designs, config.target);
-        // the design the run returns: the archive's argmin so far.
-        const jobs::DesignResult* best = nullptr;
+        // the design the run returns: the archive argmin so far (as the report's).
+        std::vector<jobs::DesignResult> all;
         for (const auto& outcome : outcomes) {
-          for (const auto& r : outcome.designs) {
-            if (r.status != "ok" || !r.metrics) continue;
-            if (!best ||
-                jobs::RanksBefore(jobs::ToCandidate(r), jobs::ToCandidate(*best), config.target)) {
-              best = &r;
-            }
-          }
+          all.insert(all.end(), outcome.designs.begin(), outcome.designs.end());
         }
+        const jobs::DesignResult* best = jobs::ArchiveArgmin(all, config.target);
         if (best) {
           // J as selection sees it (clutter-nav: inv_cpt90), then the task's metrics by name.
           std::cout << "best: " << best->id << " (gen " << best->generation << ") J "

@@ -2,13 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "engine/core/check.h"
 #include "engine/core/yaml_io.h"
+#include "engine/rl/budget.h"
 #include "jobs/bo/bo_run.h"
 #include "jobs/generation.h"
 #include "jobs/report/report.h"
+#include "jobs/report/report_model.h"
 #include "jobs/report/report_util.h"
 #include "jobs/scheduler/command_runner.h"
 #include "jobs/search/selection.h"
@@ -32,7 +36,22 @@ struct RunSummary {
   std::vector<DesignResult> done;               // the evaluated ones (not pending), same order
   std::vector<double> best_r;  // best feasible R/step after each of `done` (inf while none)
   double wall_s = 0.0;         // synthesize + evaluate time summed over `done`, second
+  int training_seeds = 0;      // MSC-PPO seeds per design (the run's, else its budget's); 0: none
 };
+
+// the seeds each design of the run is trained with: synthesis.seeds, else the budget's; 0
+// for a task without a training budget (a planner's).
+int TrainingSeeds(const RunConfig& config) {
+  if (config.synthesis_seeds > 0) return config.synthesis_seeds;
+  const fs::path file = BudgetFile(config);
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return 0;
+  try {
+    return rl::LoadBudget(file.parent_path().parent_path(), config.budget).seeds;
+  } catch (const Error&) {
+    return 0;
+  }
+}
 
 RunSummary Summarize(const FileSystem& fs, const fs::path& dir) {
   RunSummary s;
@@ -51,10 +70,9 @@ RunSummary Summarize(const FileSystem& fs, const fs::path& dir) {
     s.kind = "ga";
     s.label = s.config.variant;
   }
+  s.returned = ArchiveArgmin(s.results, s.config.target);
   for (const DesignResult& r : s.results) {
     if (r.status != "ok" || !r.metrics) continue;
-    if (!s.returned || RanksBefore(ToCandidate(r), ToCandidate(*s.returned), s.config.target))
-      s.returned = &r;
     const bool seed = s.kind == "ga" && r.generation == 0;
     if (seed && Feasible(ToCandidate(r), s.config.target) &&
         (!s.cheapest_seed || r.metrics->R_per_step < s.cheapest_seed->metrics->R_per_step))
@@ -66,6 +84,7 @@ RunSummary Summarize(const FileSystem& fs, const fs::path& dir) {
     s.wall_s += r.wall_s;
   }
   s.best_r = bo::BestFeasibleCurve(s.done, s.config.target);
+  s.training_seeds = TrainingSeeds(s.config);
   return s;
 }
 
@@ -167,6 +186,8 @@ fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out)
     run["label"] = s.label;
     run["seed"] = s.config.seed;
     run["target"] = target;
+    run["cost_structure"] = s.config.cost_structure;
+    run["training_seeds"] = s.training_seeds;
     // best feasible R after each generation, and after each evaluation.
     std::vector<double> per_gen(s.generations, std::numeric_limits<double>::infinity());
     for (size_t i = 0; i < s.done.size(); ++i) {
@@ -196,13 +217,39 @@ fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out)
   if (!plot.result.ok())
     plot_note = "plots could not be drawn (" + plot.result.Describe() + "): " + plot.output;
 
-  std::string h =
-      "<!doctype html><html><head><meta charset=\"utf-8\"><title>lemca comparison</title>"
-      "<style>" +
-      std::string(report_util::kStyle) + "</style>" + report_util::kPageHead + "</head><body>\n";
-  h += "<h1>lemca comparison: " + std::to_string(summaries.size()) + " runs of " +
-       Escape(summaries.front().config.task) + "</h1>\n";
-  h += "<h2>Experiment grid</h2><table><tr><th>run</th><th>search</th><th>seed</th><th>target</th>"
+  // runs averaged together should agree on how many seeds each design was trained with,
+  // and each search variant should have as many runs as the others.
+  std::string warnings;
+  std::map<int, std::vector<std::string>> by_seeds;
+  std::map<std::string, int> per_label;
+  for (const RunSummary& s : summaries) {
+    by_seeds[s.training_seeds].push_back(s.dir.filename().string());
+    ++per_label[s.label];
+  }
+  if (by_seeds.size() > 1) {
+    std::string which;
+    for (const auto& [seeds, names] : by_seeds) {
+      which += (which.empty() ? "" : "; ") + std::to_string(seeds) + " training seed(s): ";
+      for (size_t i = 0; i < names.size(); ++i) which += (i ? ", " : "") + names[i];
+    }
+    warnings +=
+        "<p class=warn>Warning: these runs train each design with different numbers of "
+        "seeds (" +
+        Escape(which) + "); their J and R are not measured alike.</p>\n";
+  }
+  std::set<int> counts;
+  for (const auto& [label, n] : per_label) counts.insert(n);
+  if (counts.size() > 1) {
+    std::string which;
+    for (const auto& [label, n] : per_label)
+      which += (which.empty() ? "" : ", ") + label + ": " + std::to_string(n);
+    warnings +=
+        "<p class=warn>Warning: the curves average different numbers of runs (seeds) "
+        "per search (" +
+        Escape(which) + ").</p>\n";
+  }
+  std::string h;
+  h += "<table><tr><th>run</th><th>search</th><th>seed</th><th>target</th>"
        "<th>cost "
        "structure</th><th>budget</th><th>designer</th><th>generations</th><th>evaluated</th>"
        "<th>returned design</th><th>J</th><th>R/step</th><th>feasible</th>"
@@ -229,7 +276,9 @@ fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out)
          (b ? (Feasible(ToCandidate(*b), s.config.target) ? "yes" : "no") : "") + "</td><td>" +
          RatioCell(s) + "</td></tr>\n";
   }
-  h += "</table>\n" + BestAfterTable(summaries) + "<h2>Curves</h2>\n";
+  h += "</table>\n";
+  const std::string grid = h;
+  h.clear();
   if (!plot_note.empty()) h += "<p class=bad>" + Escape(plot_note) + "</p>\n";
   if (fs.IsFile(out / "plane.png")) {
     h += "<h3>Performance-resource plane</h3><p>Every evaluated design of every run; the GA "
@@ -248,8 +297,14 @@ fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out)
          "number of evaluations as a band (min to max over runs).</p>"
          "<p><img src=\"bo.png\" alt=\"BO-MSC curves\"></p>\n";
   }
-  h += std::string(report_util::kPageTail) + "</body></html>\n";
-  fs.Write(out / "index.html", h);
+  fs.Write(out / "index.html",
+           report_util::RenderPage(
+               "compare.html", {{"title", "lemca comparison: " + std::to_string(summaries.size()) +
+                                              " runs of " + Escape(summaries.front().config.task)},
+                                {"warnings", warnings},
+                                {"grid", grid},
+                                {"best_after", BestAfterTable(summaries)},
+                                {"plots", h}}));
   return out;
 }
 

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <string>
 
 #include "jobs/scheduler/file_system.h"
@@ -51,17 +52,23 @@ inline int LastGeneration(const FileSystem& fs, const RunTree& tree) {
   return last;
 }
 
-inline constexpr const char* kStyle =
-    R"(body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}
-table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #ccc;padding:3px 7px}
-th{background:#eee}pre{background:#f6f6f6;padding:8px;overflow-x:auto;font-size:12px}
-span.a{color:#0a0}span.d{color:#c00}span.h{color:#666}img{max-width:100%}
-.ok{color:#060}.bad{color:#a00}details{margin:.6em 0})";
+// the report templates' folder (jobs/report/templates/; LEMCA_TEMPLATES_DIR overrides).
+inline fs::path TemplatesDir() {
+  if (const char* env = std::getenv("LEMCA_TEMPLATES_DIR"); env && *env) return env;
+  return LEMCA_TEMPLATES_DIR;
+}
 
-// The page's self-check, for people and for the browser test: errors (a script error, a
-// console.error, a resource that failed to load) are collected from the start (kPageHead),
-// and after the load event (kPageTail) a line id="lemca-check" says how many images there are,
-// which did not load, and the errors.
+// the text of templates/<name>; a missing file is a lemca::Error naming it.
+std::string ReadTemplate(const std::string& name);
+
+// templates/<name> filled with `vars` (engine/llm/prompt_template.h: every {{name}} needs a
+// value; values are inserted verbatim) and {{style}}, {{page_head}}, {{page_tail}}.
+std::string RenderPage(const std::string& name, std::map<std::string, std::string> vars);
+
+// The page's self-check, for the browser test: errors (a script error, a console.error, a
+// resource that failed to load) are collected from the start (kPageHead), and after the load
+// event (kPageTail) a hidden line id="lemca-check" (in the DOM, not shown) says how many
+// images there are, which did not load, and the errors.
 inline constexpr const char* kPageHead =
     "<script>window.lemcaErrors=[];addEventListener('error',function(e){lemcaErrors.push("
     "e.message||('failed to load '+(e.target&&(e.target.src||e.target.href))))},true);"
@@ -70,7 +77,7 @@ inline constexpr const char* kPageHead =
 inline constexpr const char* kPageTail =
     "<script>addEventListener('load',function(){var bad=[];for(var i of document.images){"
     "if(!i.complete||i.naturalWidth===0)bad.push(i.getAttribute('src'))}"
-    "var p=document.createElement('p');p.id='lemca-check';p.className='h';"
+    "var p=document.createElement('p');p.id='lemca-check';p.hidden=true;"
     "p.textContent='page check: '+document.images.length+' images, missing: ['+bad.join(', ')+"
     "'], errors: ['+lemcaErrors.join(' | ')+']';document.body.appendChild(p)})</script>\n";
 

@@ -40,10 +40,10 @@ std::string PageNumber(double v) {
   return buf;
 }
 
-// the page's own check line: "page check: N images, missing: [...], errors: [...]".
+// the page's own check line (hidden): "page check: N images, missing: [...], errors: [...]".
 std::string PageCheck(const std::string& dom) {
   std::smatch m;
-  const std::regex line("<p id=\"lemca-check\"[^>]*>([^<]*)</p>");
+  const std::regex line("<p id=\"lemca-check\" hidden=\"\">([^<]*)</p>");
   return std::regex_search(dom, m, line) ? m[1].str() : "(no page check: scripts did not run)";
 }
 
@@ -101,8 +101,21 @@ TEST_CASE("lemca ablation runs variants x seeds as runs, and the pages render in
   const auto data = nlohmann::json::parse(Slurp(out / "ga+log_s7" / "report" / "data.json"));
   const std::string returned = data["best_per_generation"].back()["id"];
   dom = RenderedDom(run_page, dir);
-  CHECK(PageCheck(dom) == "page check: 4 images, missing: [], errors: []");
-  CHECK_THAT(dom, Catch::Contains("Returned design") && Catch::Contains(returned));
+  // every plot of the page, the learning curves among them (learning_cpu.png where the train
+  // logs have CPU-seconds), loaded; the design log and the feedback as tables, not text.
+  const bool cpu =
+      Slurp(out / "ga+log_s7" / "report" / "data.json").find("\"cpu_s\"") != std::string::npos;
+  CHECK(PageCheck(dom) ==
+        "page check: " + std::to_string(cpu ? 7 : 6) + " images, missing: [], errors: []");
+  for (const char* png : {"plane.png", "best.png", "best_so_far.png", "learning.png",
+                          "occupancy.png", "genealogy.png"}) {
+    CHECK_THAT(dom, Catch::Contains(std::string("<img src=\"") + png + "\""));
+  }
+  CHECK(fs::is_regular_file(out / "ga+log_s7" / "report" / "learning.png"));
+  CHECK_THAT(dom, Catch::Contains("Learning curves") && Catch::Contains("Returned design") &&
+                      Catch::Contains(returned));
+  CHECK_THAT(dom, Catch::Contains("<th>J at least</th>") && Catch::Contains("<th>mode</th>"));
+  CHECK_THAT(dom, !Catch::Contains("<pre># Design log"));
   // the check sees a missing image (so it can fail)
   fs::remove(out / "ga+log_s7" / "report" / "genealogy.png");
   CHECK_THAT(PageCheck(RenderedDom(run_page, dir)),
@@ -113,6 +126,24 @@ TEST_CASE("lemca ablation runs variants x seeds as runs, and the pages render in
   const auto again = Lemca(args, dir / "again.log");
   REQUIRE(again.rc == 0);
   CHECK(testing::Snap(out / "ga+log_s7" / "gen_001") == before);
+  // runs trained with different numbers of seeds are compared with a warning
+  const fs::path three = dir / "three_seeds";
+  fs::copy(out / "ga+log_s7", three, fs::copy_options::recursive);
+  for (const fs::path& yaml : {three / "run.yaml", three / ".lemca" / "run.frozen.yaml"}) {
+    const std::string text = Slurp(yaml);
+    REQUIRE(text.find("synthesis: {seeds: 0") != std::string::npos);
+    std::ofstream(yaml) << std::regex_replace(text, std::regex("synthesis: \\{seeds: 0"),
+                                              "synthesis: {seeds: 3");
+  }
+  const auto warned = Lemca(
+      {"report", (out / "ga+log_s7").string(), three.string(), "--out", (dir / "warned").string()},
+      dir / "warned.log");
+  INFO(warned.output);
+  REQUIRE(warned.rc == 0);
+  CHECK_THAT(Slurp(dir / "warned" / "index.html"),
+             Catch::Contains("different numbers of seeds (1 training seed(s): ga+log_s7; 3 "
+                             "training seed(s): three_seeds)"));
+  CHECK_THAT(Slurp(page), !Catch::Contains("Warning"));
   fs::create_directories(dir / "other");
   fs::copy_file(testing::SourceDir() / "tasks" / "cartpole-swingup" / "runs" / "default.yaml",
                 dir / "other" / "run.yaml");

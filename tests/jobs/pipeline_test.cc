@@ -162,7 +162,7 @@ TEST_CASE("a smoke run writes the SPEC tree and reruns and single stages and the
     const bool allowed = f.rfind("gen_001/designs/g001_o1/", 0) == 0 ||
                          f == "gen_001/.lemca/summarize.json" ||
                          f == "gen_001/.lemca/survive.json" || f == "gen_001/design_log.md" ||
-                         f == "gen_001/population.yaml" || f == "archive.h5";
+                         f == "gen_001/population.yaml" || f == "archive.h5" || f == "archive.csv";
     CHECK(allowed);
   }
   CHECK(Slurp(broken / "validation.txt").find("design.yaml:5:") != std::string::npos);

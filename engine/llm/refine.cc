@@ -5,17 +5,13 @@
 #include "engine/core/text.h"
 
 namespace lemca {
-namespace {
 
-// keeps the first kMaxReplyBytes of an oversized reply (cut at a utf-8 boundary) and says so.
 std::string TruncatedReply(const std::string& content) {
   const std::string_view kept = text::Utf8Prefix(content, kMaxReplyBytes);
   return std::string(kept) + "\n\n[lemca: reply truncated here: it was " +
          std::to_string(content.size()) + " bytes; only the first " + std::to_string(kept.size()) +
          " are kept]\n";
 }
-
-}  // namespace
 
 RefineOutcome RefineDesign(LlmClient* llm, const PromptSet& prompts, const ProposalInputs& inputs,
                            const DesignValidator& validate, int max_retries) {

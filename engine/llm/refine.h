@@ -13,6 +13,10 @@
 
 namespace lemca {
 
+// The first kMaxReplyBytes of an oversized reply (cut at a utf-8 boundary) and a line that
+// says so: what is stored of a reply over the limit, wherever it came from.
+std::string TruncatedReply(const std::string& content);
+
 // One LLM call of a refinement.
 struct RefineAttempt {
   std::vector<ChatMessage> messages;  // the conversation sent

@@ -125,6 +125,38 @@ class HeartbeatClient : public LlmClient {
   int calls_ = 0;
 };
 
+// a client that appends every answered call to its generation's ledger (llm_usage.h) as
+// soon as it returns, so no rerun, cleared folder or crash later can hide what it cost.
+class LedgerClient : public LlmClient {
+ public:
+  LedgerClient(LlmClient* inner, const UsageMeter* meter, RunTree tree, int generation,
+               std::string where)
+      : inner_(inner),
+        meter_(meter),
+        tree_(std::move(tree)),
+        generation_(generation),
+        where_(std::move(where)) {}
+
+  ChatReply Chat(const ChatRequest& request) override {
+    ChatReply reply = inner_->Chat(request);
+    UsageTotals call;
+    call.calls = 1;
+    call.prompt_tokens = reply.prompt_tokens;
+    call.completion_tokens = reply.completion_tokens;
+    call.total_tokens = reply.prompt_tokens + reply.completion_tokens;
+    call.usd = meter_->CostUsd(reply.prompt_tokens, reply.completion_tokens);
+    AppendCallUsage(tree_, generation_, where_, call);
+    return reply;
+  }
+
+ private:
+  LlmClient* inner_;
+  const UsageMeter* meter_;
+  RunTree tree_;
+  int generation_;
+  std::string where_;
+};
+
 // writes one call's artifacts under dir/call_<n>.*, with the key scrubbed from every byte.
 void SaveCall(const std::filesystem::path& dir, int n, const RefineAttempt& a,
               const std::string& key) {
@@ -302,7 +334,11 @@ Proposal LlmDesigner::Propose(const ProposalContext& c) {
 
   std::unique_ptr<LlmClient> owned;
   HeartbeatClient watched(ClientFor(&owned), c.progress, config_.timeout_s);
-  MeteredLlmClient llm(&watched, &meter_);
+  // proposal_dir is gen_<g>/designs/<id>/proposal: the run folder is four up.
+  const fs::path gen_dir = c.proposal_dir.parent_path().parent_path().parent_path();
+  LedgerClient recorded(&watched, &meter_, RunTree(gen_dir.parent_path()), c.generation,
+                        "designs/" + c.offspring_id + "/proposal");
+  MeteredLlmClient llm(&recorded, &meter_);
   const std::string task = c.config->task;
   const RefineOutcome out = RefineConversation(
       &llm, prompts_, std::move(messages), c.parent.yaml,
@@ -393,7 +429,8 @@ std::string LlmDesigner::Summarize(const SummaryContext& c) {
   RefineAttempt call;
   call.messages = BuildCompactMessages(prompts_, in);
   std::unique_ptr<LlmClient> owned;
-  MeteredLlmClient llm(ClientFor(&owned), &meter_);
+  LedgerClient recorded(ClientFor(&owned), &meter_, tree, c.generation, "summary");
+  MeteredLlmClient llm(&recorded, &meter_);
   std::filesystem::create_directories(c.save_dir);
   try {
     ChatRequest request;
@@ -402,11 +439,27 @@ std::string LlmDesigner::Summarize(const SummaryContext& c) {
   } catch (const LlmError& e) {
     call.error = e.what();
     SaveCall(c.save_dir, 1, call, config_.api_key);
-    throw Error("llm endpoint failed while compacting the design log of generation " +
-                std::to_string(c.generation) + ": " + Scrub(e.what(), config_.api_key));
+    throw Error(std::string(dynamic_cast<const LlmBudgetExceeded*>(&e)
+                                ? "llm usage budget reached"
+                                : "llm endpoint failed") +
+                " while compacting the design log of generation " + std::to_string(c.generation) +
+                ": " + Scrub(e.what(), config_.api_key));
+  }
+  // an oversized reply is stored once, truncated, like a proposal's (refine.h).
+  const size_t reply_bytes = call.reply.content.size();
+  if (reply_bytes > kMaxReplyBytes) {
+    call.reply.content = TruncatedReply(call.reply.content);
+    call.reply.raw_json.clear();
+    call.error = "the reply is " + std::to_string(reply_bytes) + " bytes, more than the " +
+                 std::to_string(kMaxReplyBytes) + "-byte limit";
   }
   SaveCall(c.save_dir, 1, call, config_.api_key);
   SaveUsage(c.save_dir, {call}, meter_, config_.api_key);
+  if (!call.error.empty()) {
+    throw Error("the LLM's design-log reply for generation " + std::to_string(c.generation) +
+                ": " + call.error + " (kept truncated in " +
+                (c.save_dir / "call_1.reply.md").string() + ")");
+  }
   const std::string log = ParseDesignLog(call.reply.content);
   if (log.empty()) {
     throw Error("the LLM's design-log reply for generation " + std::to_string(c.generation) +

@@ -1,14 +1,20 @@
 #include "jobs/search/llm_usage.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <nlohmann/json.hpp>
 #include <system_error>
 #include <vector>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
+#include "engine/core/text.h"
 
 namespace lemca::jobs {
 namespace {
@@ -75,14 +81,11 @@ void WriteIfChanged(const fs::path& path, const std::string& text) {
 
 }  // namespace
 
-UsageTotals ReadUsage(const fs::path& usage_json) {
-  json j;
-  try {
-    j = json::parse(ReadFile(usage_json));
-  } catch (const json::exception& e) {
-    throw Error(usage_json.string() + ": not a usage.json (" + e.what() + ")");
-  }
-  if (!j.is_object()) throw Error(usage_json.string() + ": not a usage.json (not an object)");
+namespace {
+
+// the totals of one usage object (a usage.json, a ledger line); `source` names it.
+UsageTotals UsageOf(const json& j, const std::string& source) {
+  if (!j.is_object()) throw Error(source + ": not a usage.json (not an object)");
   // a count outside [0, kMaxSavedCount] (written by older code from an endpoint's numbers)
   // is clamped with a warning instead of stopping every later run on this file.
   auto count = [&](const char* key) -> long long {
@@ -95,7 +98,7 @@ UsageTotals ReadUsage(const fs::path& usage_json) {
     const long long kept =
         std::isnan(d) ? 0 : static_cast<long long>(std::clamp(d, 0.0, double(kMaxSavedCount)));
     std::fprintf(stderr, "warning: %s: '%s' = %s is not a count in [0, %lld]; counted %lld\n",
-                 usage_json.c_str(), key, v.dump().substr(0, 40).c_str(), kMaxSavedCount, kept);
+                 source.c_str(), key, v.dump().substr(0, 40).c_str(), kMaxSavedCount, kept);
     return kept;
   };
   UsageTotals u;
@@ -109,27 +112,108 @@ UsageTotals ReadUsage(const fs::path& usage_json) {
       u.usd = usd;
     } else {
       std::fprintf(stderr, "warning: %s: 'usd' = %s is not a non-negative number; counted 0\n",
-                   usage_json.c_str(), j["usd"].dump().substr(0, 40).c_str());
+                   source.c_str(), j["usd"].dump().substr(0, 40).c_str());
     }
   }
   return u;
 }
 
-std::string UsageJson(const UsageTotals& u) {
+// the usage.json files of generation g summed; `files` gets how many.
+UsageTotals FileUsage(const RunTree& tree, int generation, int* files) {
+  UsageTotals sum;
+  const std::vector<fs::path> found = UsageFiles(tree, generation);
+  for (const fs::path& f : found) AddTo(&sum, ReadUsage(f));
+  if (files) *files = static_cast<int>(found.size());
+  return sum;
+}
+
+json UsageObject(const UsageTotals& u) {
   json j = json::object();
   j["calls"] = u.calls;
   j["prompt_tokens"] = u.prompt_tokens;
   j["completion_tokens"] = u.completion_tokens;
   j["total_tokens"] = u.total_tokens;
   j["usd"] = u.usd;
-  return j.dump(2) + "\n";
+  return j;
 }
 
+// appends `line` and a newline to `file` in one write (O_APPEND: lines of parallel
+// proposals do not interleave), then fsyncs; `create` makes the file, false when it exists.
+bool AppendLine(const fs::path& file, const std::string& line, bool create) {
+  const int flags = O_WRONLY | O_APPEND | O_CLOEXEC | (create ? O_CREAT | O_EXCL : 0);
+  const int fd = ::open(file.c_str(), flags, 0644);
+  if (fd < 0) {
+    if (create && errno == EEXIST) return false;
+    throw Error(file.string() + ": cannot open the LLM call ledger: " + std::strerror(errno));
+  }
+  const std::string text = line + "\n";
+  const ssize_t n = ::write(fd, text.data(), text.size());
+  const int write_errno = errno;
+  const bool synced = ::fsync(fd) == 0;
+  ::close(fd);
+  if (n != static_cast<ssize_t>(text.size()) || !synced) {
+    throw Error(file.string() + ": cannot append to the LLM call ledger: " +
+                std::strerror(n < 0 ? write_errno : errno));
+  }
+  return true;
+}
+
+}  // namespace
+
+UsageTotals ReadUsage(const fs::path& usage_json) {
+  json j;
+  try {
+    j = json::parse(ReadFile(usage_json));
+  } catch (const json::exception& e) {
+    throw Error(usage_json.string() + ": not a usage.json (" + e.what() + ")");
+  }
+  return UsageOf(j, usage_json.string());
+}
+
+fs::path CallLedger(const RunTree& tree, int generation) {
+  return tree.gen(generation) / "llm_calls.jsonl";
+}
+
+void AppendCallUsage(const RunTree& tree, int generation, const std::string& where,
+                     const UsageTotals& call) {
+  const fs::path file = CallLedger(tree, generation);
+  std::error_code ec;
+  fs::create_directories(file.parent_path(), ec);
+  if (!fs::exists(file, ec)) {
+    // a new ledger starts with what older code's usage.json files of this generation hold.
+    json earlier = UsageObject(FileUsage(tree, generation, nullptr));
+    earlier["where"] = "earlier calls (usage.json files)";
+    AppendLine(file, earlier.dump(), /*create=*/true);
+  }
+  json line = UsageObject(call);
+  line["where"] = where;
+  AppendLine(file, line.dump(), /*create=*/false);
+}
+
+std::string UsageJson(const UsageTotals& u) { return UsageObject(u).dump(2) + "\n"; }
+
 UsageTotals GenerationUsage(const RunTree& tree, int generation, int* files) {
+  const fs::path ledger = CallLedger(tree, generation);
+  std::error_code ec;
+  if (!fs::is_regular_file(ledger, ec)) return FileUsage(tree, generation, files);
   UsageTotals sum;
-  const std::vector<fs::path> found = UsageFiles(tree, generation);
-  for (const fs::path& f : found) AddTo(&sum, ReadUsage(f));
-  if (files) *files = static_cast<int>(found.size());
+  const std::vector<std::string> lines = text::SplitLines(ReadFile(ledger));
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const std::string where = ledger.string() + ":" + std::to_string(i + 1);
+    // a line cut short by a crash mid-append is the last one: it counts as nothing.
+    if (i + 1 == lines.size() && !json::accept(lines[i])) {
+      std::fprintf(stderr, "warning: %s: an incomplete line; counted 0\n", where.c_str());
+      continue;
+    }
+    json j;
+    try {
+      j = json::parse(lines[i]);
+    } catch (const json::exception& e) {
+      throw Error(where + ": not a usage line (" + e.what() + ")");
+    }
+    AddTo(&sum, UsageOf(j, where));
+  }
+  if (files) *files = 1;
   return sum;
 }
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/llm/local_chat_server.h"
+#include "engine/llm/reply.h"
 #include "jobs/stages/stage.h"
 #include "tests/jobs/llm_fixtures.h"
 
@@ -116,6 +117,72 @@ TEST_CASE("llm usage: the budget cap is the run's and raising it resumes", "[fas
   CHECK(Json(tree.gen(1) / "usage.json")["total_tokens"] == 330);
   CHECK(Json(tree.gen(1) / "usage.json")["calls"] == 2);
   CHECK(Json(run / "usage.json")["total_tokens"] == 360);
+  CHECK(FilesContaining(run, kKey).empty());
+  fs::remove_all(run);
+}
+
+TEST_CASE("llm usage: reruns accumulate, an oversized compaction is cut, and the cap fires",
+          "[fast]") {
+  const fs::path run = Scratch("reruns");
+  RealFileSystem files;
+  const RunTree tree(run);
+  LocalChatServer server;
+  RunConfig config = Config();
+  const DesignerInput parent = WriteDesign(run, 0, "d03");
+  WritePlan(&files, tree, PlanOf(1, "ga+log", CandidateOf(parent), {"g001_o0"}));
+  files.Write(tree.design_log(0), "- five sectors: J 287\n");
+  SummaryContext sc;
+  sc.task = &GetTaskInfo("point-to-disk");
+  sc.config = &config;
+  sc.generation = 0;
+  sc.save_dir = tree.gen(0) / "summary";
+  const std::string huge = "# Design log\n\n" + std::string(300 << 10, 'x') + "\n";
+
+  // each rerun of a failing compaction is a new process, seeded with what the run spent:
+  // 30 tokens a call under a cap of 70 stops after the third call (90 >= 70).
+  for (int rerun = 0; rerun < 4; ++rerun) {
+    Endpoint env(server.base_url(), {{"LEMCA_LLM_BUDGET_TOKENS", "70"}});
+    auto designer = MakeDesigner(config, nullptr, run);
+    if (rerun < 3) server.Push(Completion(huge, "stop", 20, 10));
+    INFO("rerun " << rerun);
+    CHECK_THROWS_WITH(designer->Summarize(sc),
+                      Catch::Contains(rerun < 3 ? "more than the 262144-byte limit"
+                                                : "llm usage budget reached while compacting"));
+    if (rerun == 2) {
+      // the reply is stored once, cut to the limit.
+      const std::string stored = ReadFile(tree.gen(0) / "summary" / "call_1.reply.md");
+      CHECK(stored.size() < kMaxReplyBytes + 200);
+      CHECK_THAT(stored, Catch::Contains("reply truncated here: it was 307215 bytes"));
+    }
+  }
+  CHECK(server.requests().size() == 3);
+  CHECK(RunUsage(tree).calls == 3);
+  CHECK(RunUsage(tree).total_tokens == 90);
+
+  // a proposal that is redone (its proposal/ folder cleared) still counts its first call.
+  {
+    Endpoint env(server.base_url(), {{"LEMCA_LLM_BUDGET_TOKENS", "1000"}});
+    auto designer = MakeDesigner(config, nullptr, run);
+    StageContext ctx;
+    ctx.tree = tree;
+    ctx.config = &config;
+    ctx.task = &GetTaskInfo("point-to-disk");
+    ctx.fs = &files;
+    ctx.designer = designer.get();
+    ctx.generation = 1;
+    ctx.design = "g001_o0";
+    const Stage& propose = GetStage("propose");
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      server.Push(Completion(kGood, "stop", 100, 80));
+      CHECK(RunJob(&files, propose.Spec(ctx), [&]() { return propose.Run(ctx); }, true)
+                .record.outcome == Outcome::kOk);
+    }
+  }
+  CHECK(ReadUsage(tree.design(1, "g001_o0") / "proposal" / "usage.json").total_tokens == 180);
+  WriteUsageTotals(tree, 1);
+  CHECK(Json(tree.gen(1) / "usage.json")["total_tokens"] == 360);
+  CHECK(Json(run / "usage.json")["total_tokens"] == 450);
+  CHECK(Json(run / "usage.json")["calls"] == 5);
   CHECK(FilesContaining(run, kKey).empty());
   fs::remove_all(run);
 }

@@ -274,6 +274,11 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
       throw Error(msg);
     }
 
+    // archive.h5 is derived: a deleted or edited one is remade from every summarized
+    // generation, with no job rerun.
+    if (const std::string note = RebuildArchive(fs, tree, config.target); !note.empty()) {
+      progress.Note(note);
+    }
     GenerationOutcome outcome;
     outcome.generation = g;
     for (const PlanEntry& e : plan.designs)

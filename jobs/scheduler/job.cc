@@ -165,10 +165,8 @@ Freshness CheckJob(const FileSystem& fs, const JobSpec& spec) {
     return {false, "fingerprint changed"};
   }
   if (record->outcome == Outcome::kOk) {
-    for (const auto* list : {&spec.outputs, &spec.shared_outputs}) {
-      for (const auto& output : *list) {
-        if (!fs.Exists(output)) return {false, "output " + output.filename().string() + " missing"};
-      }
+    for (const auto& output : spec.outputs) {
+      if (!fs.Exists(output)) return {false, "output " + output.filename().string() + " missing"};
     }
     // a finished output that no longer holds what was published (truncated, replaced) means
     // the job is not done.
@@ -227,9 +225,7 @@ JobRun RunJob(FileSystem* fs, const JobSpec& spec, const JobBody& body, bool for
     record.outcome = result.outcome;
     record.message = result.message;
     if (record.outcome == Outcome::kOk) {
-      std::vector<fs::path> all = spec.outputs;
-      all.insert(all.end(), spec.shared_outputs.begin(), spec.shared_outputs.end());
-      for (const auto& output : all) {
+      for (const auto& output : spec.outputs) {
         if (!fs->Exists(output)) {
           throw Error(spec.Label() + ": finished without writing " + output.string());
         }

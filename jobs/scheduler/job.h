@@ -37,9 +37,6 @@ struct JobSpec {
   std::vector<fs::path> upstream;
   std::vector<std::pair<std::string, std::string>> config;  // settings the result depends on
   std::vector<fs::path> outputs;                            // must all exist when the outcome is ok
-  // outputs shared with other jobs and updated in place (archive.h5): must exist, but are
-  // never removed before a rerun.
-  std::vector<fs::path> shared_outputs;
   std::vector<fs::path> scratch;  // removed before a run (partial outputs, temp folders)
   // outputs a user may edit by hand (propose's design.yaml, an input of everything after
   // it): only their existence is checked, not their content hash.

@@ -60,6 +60,12 @@ DesignResult LoadDesignResult(const FileSystem& fs, const RunTree& tree, const P
 std::vector<DesignResult> LoadResults(const FileSystem& fs, const RunTree& tree,
                                       int last_generation);
 
+// Makes archive.h5 hold one row per design of every summarized generation (and of
+// generation `including`, being summarized), rewriting it only when it is missing,
+// unreadable or its results differ. Returns what was done ("" when nothing was).
+std::string RebuildArchive(const FileSystem& fs, const RunTree& tree, double target,
+                           int including = -1);
+
 // A result as selection sees it (status must be ok).
 Candidate ToCandidate(const DesignResult& result);
 

@@ -1,7 +1,9 @@
 // summarize: the generation's archive rows and the designer's compacted design log.
+#include <algorithm>
 #include <cmath>
 
 #include "engine/core/check.h"
+#include "engine/core/environment_error.h"
 #include "engine/core/yaml_io.h"
 #include "engine/io/artifacts.h"
 #include "jobs/stages/stages.h"
@@ -41,6 +43,21 @@ io::ArchiveRow RowOf(const DesignResult& r, double target) {
   return row;
 }
 
+// the columns of a row that come from the design's results (its wall time aside: a
+// re-evaluation with the same numbers does not change the archive).
+bool SameResults(const io::ArchiveRow& a, const io::ArchiveRow& b) {
+  const auto same = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };
+  if (a.extra.size() != b.extra.size()) return false;
+  for (const auto& [name, value] : a.extra) {
+    const auto it = b.extra.find(name);
+    if (it == b.extra.end() || !same(value, it->second)) return false;
+  }
+  return a.generation == b.generation && a.design_id == b.design_id &&
+         a.parent_id == b.parent_id && same(a.J_mean, b.J_mean) && same(a.J_std, b.J_std) &&
+         same(a.R_per_step, b.R_per_step) && same(a.R_per_episode, b.R_per_episode) &&
+         a.feasible == b.feasible && a.valid == b.valid && a.status == b.status;
+}
+
 class SummarizeStep : public Stage {
  public:
   std::string_view name() const override { return "summarize"; }
@@ -58,8 +75,9 @@ class SummarizeStep : public Stage {
       s.upstream.push_back(RunTree::Record(c.tree.gen(c.generation - 1), "summarize"));
       s.inputs.push_back(c.tree.design_log(c.generation - 1));
     }
+    // archive.h5 is derived from every summarized generation (RebuildArchive): the driver
+    // remakes it when it is missing or damaged, without redoing a compaction.
     s.outputs = {c.tree.design_log(c.generation)};
-    s.shared_outputs = {c.tree.archive()};  // rows of this generation replaced in place
     s.config = {{"designer", c.designer ? std::string(c.designer->kind()) : "?"},
                 {"designer.fingerprint", c.designer ? c.designer->Fingerprint() : "?"},
                 {"target", FormatNumber(c.config->target)},
@@ -75,21 +93,53 @@ class SummarizeStep : public Stage {
     sc.generation = c.generation;
     if (c.generation > 0) sc.previous_log = c.fs->Read(c.tree.design_log(c.generation - 1));
     sc.archive = LoadResults(*c.fs, c.tree, c.generation);
-    std::vector<io::ArchiveRow> rows;
     for (const DesignResult& r : sc.archive) {
-      if (r.generation != c.generation) continue;
-      sc.new_designs.push_back(r);
-      rows.push_back(RowOf(r, c.config->target));
+      if (r.generation == c.generation) sc.new_designs.push_back(r);
     }
     sc.save_dir = c.tree.gen(c.generation) / "summary";
-    // the archive first (rows of this generation replaced), then the log.
-    io::AppendArchive(c.tree.archive(), rows);
+    // the archive first (this generation's rows with every summarized one's), then the log.
+    RebuildArchive(*c.fs, c.tree, c.config->target, c.generation);
     c.fs->Write(c.tree.design_log(c.generation), c.designer->Summarize(sc));
     return {};
   }
 };
 
 }  // namespace
+
+std::string RebuildArchive(const FileSystem& fs, const RunTree& tree, double target,
+                           int including) {
+  std::vector<io::ArchiveRow> rows;
+  for (int g = 0; fs.IsFile(tree.plan(g)); ++g) {
+    const std::optional<JobRecord> summarized =
+        ReadRecord(fs, RunTree::Record(tree.gen(g), "summarize"));
+    if (g != including && !(summarized && summarized->outcome == Outcome::kOk)) continue;
+    for (const PlanEntry& e : LoadPlan(fs, tree, g).designs) {
+      rows.push_back(RowOf(LoadDesignResult(fs, tree, e, g), target));
+    }
+  }
+  // the archive on disk, compared row by row; one that cannot be read is remade.
+  const fs::path file = tree.archive();
+  std::string why;
+  if (!fs.IsFile(file)) {
+    why = "missing";
+  } else {
+    try {
+      const std::vector<io::ArchiveRow> old = io::ReadArchive(file);
+      const bool same = old.size() == rows.size() &&
+                        std::equal(old.begin(), old.end(), rows.begin(), SameResults);
+      if (same) return "";
+      why = "its rows differ from the run's results";
+    } catch (const EnvironmentError&) {
+      throw;
+    } catch (const Error& e) {
+      why = std::string("unreadable: ") + e.what();
+    }
+  }
+  if (rows.empty()) return "";
+  io::WriteArchive(file, rows);
+  return file.string() + " rebuilt from " + std::to_string(rows.size()) +
+         " rows of the summarized generations (" + why + ")";
+}
 
 const Stage& SummarizeStage() {
   static const SummarizeStep stage;

@@ -179,6 +179,32 @@ TEST_CASE("a smoke run writes the SPEC tree and reruns and single stages and the
   CHECK(seen_invalid);
   CHECK(Slurp(tree.population(1)).find("g001_o1") == std::string::npos);
 
+  // archive.h5 is derived from every summarized generation: an edited J_mean is put back and
+  // a deleted archive is remade with generation 1's rows too, and no job reruns.
+  {
+    std::vector<io::ArchiveRow> rows = io::ReadArchive(tree.archive());
+    REQUIRE(rows.size() == 5);
+    const double j = rows[0].J_mean;
+    rows[0].J_mean = 999.0;
+    io::WriteArchive(tree.archive(), rows);
+    const Snapshot edited = Snap(run, {"report/", "archive.h5"});
+    const RunResult fixed = Lemca(args, dir / "archive_edited.log");
+    INFO(fixed.output);
+    REQUIRE(fixed.rc == 0);
+    CHECK_THAT(fixed.output, Catch::Contains("archive.h5 rebuilt from 5 rows") &&
+                                 Catch::Contains("its rows differ from the run's results"));
+    CHECK(io::ReadArchive(tree.archive())[0].J_mean == j);
+    fs::remove(tree.archive());
+    const RunResult remade = Lemca(args, dir / "archive_deleted.log");
+    INFO(remade.output);
+    REQUIRE(remade.rc == 0);
+    CHECK_THAT(remade.output, Catch::Contains("rebuilt from 5 rows") && Catch::Contains("missing"));
+    int gen1 = 0;
+    for (const auto& row : io::ReadArchive(tree.archive())) gen1 += row.generation == 1;
+    CHECK(gen1 == 2);
+    CHECK(Changed(edited, Snap(run, {"report/", "archive.h5"})).empty());
+  }
+
   // the report: an offline page with the plots beside it.
   const RunResult report = Lemca({"report", run.string()}, dir / "report.log");
   INFO(report.output);

@@ -246,28 +246,6 @@ TEST_CASE("a body that throws leaves no record so the job reruns", "[fast]") {
                     Catch::Contains("finished without writing out.txt"));
 }
 
-TEST_CASE("a shared output must exist but is never removed by a rerun", "[fast]") {
-  MemoryFileSystem fs;
-  fs.Write("in", "1");
-  JobSpec spec;
-  spec.stage = "summarize";
-  spec.record = ".lemca/summarize.json";
-  spec.inputs = {"in"};
-  spec.outputs = {"log.md"};
-  spec.shared_outputs = {"archive.h5"};
-  const JobBody body = [&]() {
-    fs.Write("log.md", "x");
-    fs.Write("archive.h5", fs.IsFile("archive.h5") ? fs.Read("archive.h5") + "+row" : "row");
-    return BodyResult{};
-  };
-  RunJob(&fs, spec, body, false);
-  fs.Write("in", "2");
-  RunJob(&fs, spec, body, false);
-  CHECK(fs.Read("archive.h5") == "row+row");
-  fs.Remove("archive.h5");
-  CHECK(CheckJob(fs, spec).reason == "output archive.h5 missing");
-}
-
 TEST_CASE("a rerun removes the temp files of a killed write", "[fast]") {
   MemoryFileSystem fs;
   fs.Write("in", "1");

@@ -187,7 +187,7 @@ TEST_CASE("a smoke run writes the SPEC tree and reruns and single stages and the
     const double j = rows[0].J_mean;
     rows[0].J_mean = 999.0;
     io::WriteArchive(tree.archive(), rows);
-    const Snapshot edited = Snap(run, {"report/", "archive.h5"});
+    const Snapshot edited = Snap(run, {"report/", "archive."});
     const RunResult fixed = Lemca(args, dir / "archive_edited.log");
     INFO(fixed.output);
     REQUIRE(fixed.rc == 0);
@@ -202,7 +202,7 @@ TEST_CASE("a smoke run writes the SPEC tree and reruns and single stages and the
     int gen1 = 0;
     for (const auto& row : io::ReadArchive(tree.archive())) gen1 += row.generation == 1;
     CHECK(gen1 == 2);
-    CHECK(Changed(edited, Snap(run, {"report/", "archive.h5"})).empty());
+    CHECK(Changed(edited, Snap(run, {"report/", "archive."})).empty());
   }
 
   // the report: an offline page with the plots beside it.

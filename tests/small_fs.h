@@ -1,5 +1,6 @@
-// A tiny tmpfs mounted for one test, so a full disk can be reproduced: a filesystem of a few
-// hundred KiB that fills up when a test writes past it. Needs root (CI runs as root).
+// A tiny tmpfs mounted for one test, so a full disk (or a read-only medium) can be
+// reproduced: a filesystem of a few hundred KiB that fills up when a test writes past it.
+// Needs root (CI runs as root).
 #pragma once
 
 #include <sys/mount.h>
@@ -23,8 +24,8 @@ class SmallFs {
             ("lemca_smallfs_" + name + "_" + std::to_string(::getpid()) + "_" +
              std::to_string(counter++));
     std::filesystem::create_directories(path_);
-    const std::string options = "size=" + std::to_string(kib) + "k";
-    if (::mount("tmpfs", path_.c_str(), "tmpfs", 0, options.c_str()) != 0) {
+    options_ = "size=" + std::to_string(kib) + "k";
+    if (::mount("tmpfs", path_.c_str(), "tmpfs", 0, options_.c_str()) != 0) {
       throw std::runtime_error("cannot mount a tmpfs on " + path_.string() + ": " +
                                std::strerror(errno) + " (the full-disk tests need root)");
     }
@@ -40,6 +41,14 @@ class SmallFs {
   const std::filesystem::path& path() const { return path_; }
   std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
 
+  // remounts it read-only (a run on a read-only medium; root ignores file modes) or back.
+  void SetReadOnly(bool read_only) const {
+    const unsigned long flags = MS_REMOUNT | (read_only ? MS_RDONLY : 0);
+    if (::mount("tmpfs", path_.c_str(), "tmpfs", flags, options_.c_str()) != 0) {
+      throw std::runtime_error("cannot remount " + path_.string() + ": " + std::strerror(errno));
+    }
+  }
+
   // writes a file of `bytes` zeros, to leave (almost) no space.
   void Fill(const std::string& name, size_t bytes) const {
     std::ofstream out(path_ / name, std::ios::binary);
@@ -49,6 +58,7 @@ class SmallFs {
 
  private:
   std::filesystem::path path_;
+  std::string options_;
 };
 
 }  // namespace lemca::testing

@@ -1,5 +1,6 @@
-// lemca report DIR...: one run's report (SPEC §9), or the comparison page of several runs
-// (several DIRs, or a folder of runs such as lemca ablation's); prints the page's path. A
+// lemca report DIR... [--out DIR]: one run's report (SPEC §9), or the comparison page of
+// several runs (several DIRs, or a folder of runs such as lemca ablation's), in --out when
+// given; prints the page's path. A
 // clutter-nav sweep (--sweep SWEEP_DIR, else DIR/sweep when it exists) is drawn in a run's
 // report with its designs.
 #include <CLI/CLI.hpp>
@@ -26,8 +27,8 @@ const Registrar kReport(
           ->required()
           ->transform(AbsoluteFolder);
       sub->add_option("--out", a->out,
-                      "comparison folder (default: <folder of runs>/report, or the first run's "
-                      "parent folder /comparison)")
+                      "report folder (one run: default <run>/report; a comparison: default "
+                      "<folder of runs>/report, or the first run's parent folder /comparison)")
           ->transform(AbsoluteFolder);
       sub->add_option("--sweep", a->sweep,
                       "a lemca sweep output folder to draw under a run's designs")
@@ -35,7 +36,8 @@ const Registrar kReport(
       return [a]() {
         namespace fs = std::filesystem;
         if (a->dirs.size() == 1 && fs::is_regular_file(fs::path(a->dirs[0]) / "run.yaml")) {
-          std::cout << (jobs::WriteReport(a->dirs[0], a->sweep) / "index.html").string() << "\n";
+          std::cout << (jobs::WriteReport(a->dirs[0], a->sweep, a->out) / "index.html").string()
+                    << "\n";
           return 0;
         }
         std::vector<fs::path> runs;

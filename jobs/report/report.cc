@@ -325,11 +325,11 @@ std::string DesignSection(const FileSystem& fs, const ReportModel& m, const Repo
 
 }  // namespace
 
-fs::path WriteReport(const fs::path& run_dir, const fs::path& sweep_dir) {
+fs::path WriteReport(const fs::path& run_dir, const fs::path& sweep_dir, const fs::path& out_dir) {
   RealFileSystem fs;
   const RunTree tree(run_dir);
   const ReportModel m = LoadReportModel(fs, tree);
-  const fs::path out = tree.report_dir();
+  const fs::path out = out_dir.empty() ? tree.report_dir() : out_dir;
   fs.MakeDirs(out);
   const double target = m.config.target;
 

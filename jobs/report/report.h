@@ -8,10 +8,12 @@
 
 namespace lemca::jobs {
 
-// Writes the report of the run at `run_dir` and returns the report folder. Without
+// Writes the report of the run at `run_dir` into `out_dir` (default <run>/report) and
+// returns that folder; the run itself is only read, so it may be read-only. Without
 // matplotlib the page is still written, with a note where the plots would be. A clutter-nav
 // sweep (`sweep_dir`, else <run>/sweep when it exists) adds its section (sweep_section.h).
 std::filesystem::path WriteReport(const std::filesystem::path& run_dir,
-                                  const std::filesystem::path& sweep_dir = {});
+                                  const std::filesystem::path& sweep_dir = {},
+                                  const std::filesystem::path& out_dir = {});
 
 }  // namespace lemca::jobs

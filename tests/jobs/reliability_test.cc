@@ -167,6 +167,18 @@ TEST_CASE("a run survives being moved, damaged outputs, a full disk and careless
   CHECK(page.find("hunter2") == std::string::npos);
   CHECK_THAT(page, Catch::Contains("design.yaml is not shown: it has not validated"));
   CHECK_THAT(page, Catch::Contains("sector10_sigma0.2"));
+
+  // 11 (issue 28). `lemca report RUN --out DIR` writes there, also from a read-only run.
+  const fs::path elsewhere = logs / "ro_report";
+  disk.SetReadOnly(true);
+  r = lemca({"report", copy.string(), "--out", elsewhere.string()});
+  disk.SetReadOnly(false);
+  {
+    INFO(r.output);
+    CHECK(r.rc == 0);
+    CHECK(r.output == (elsewhere / "index.html").string() + "\n");
+    CHECK(fs::is_regular_file(elsewhere / "plane.png"));
+  }
   fs::remove_all(logs);
 }
 

@@ -211,9 +211,8 @@ fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out)
   fs.Write(out / "compare.json", data.dump(1) + "\n");
   std::string plot_note;
   for (const char* png : {"plane.png", "ablation.png", "bo.png"}) fs.Remove(out / png);
-  const Captured plot =
-      RunAndCapture({"/usr/bin/python3", (report_util::ScriptsDir() / "plot_compare.py").string(),
-                     (out / "compare.json").string(), out.string()});
+  const Captured plot = report_util::DrawPlots(report_util::ScriptsDir() / "plot_compare.py",
+                                               out / "compare.json", out);
   if (!plot.result.ok())
     plot_note = "plots could not be drawn (" + plot.result.Describe() + "): " + plot.output;
 

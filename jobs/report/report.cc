@@ -358,9 +358,8 @@ fs::path WriteReport(const fs::path& run_dir, const fs::path& sweep_dir, const f
 
   // plots: the script draws them from data.json.
   std::string plot_html;
-  const fs::path script = ScriptsDir() / "plot_report.py";
-  const Captured plot = RunAndCapture(
-      {"/usr/bin/python3", script.string(), (out / "data.json").string(), out.string()});
+  const Captured plot =
+      report_util::DrawPlots(ScriptsDir() / "plot_report.py", out / "data.json", out);
   if (!plot.result.ok()) {
     plot_html =
         "<p class=bad>" +

@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 
+#include "jobs/scheduler/command_runner.h"
 #include "jobs/scheduler/file_system.h"
 #include "jobs/tree.h"
 
@@ -45,6 +46,11 @@ inline fs::path ScriptsDir() {
   if (const char* env = std::getenv("LEMCA_SCRIPTS_DIR"); env && *env) return env;
   return LEMCA_SCRIPTS_DIR;
 }
+
+// Runs `script DATA FOLDER` (python3) with FOLDER a fresh hidden folder in `out`, then
+// renames every file it drew into `out`: a reader (or a killed lemca) never leaves a PNG
+// half-written there. The folders of killed runs are removed first.
+Captured DrawPlots(const fs::path& script, const fs::path& data, const fs::path& out);
 
 inline int LastGeneration(const FileSystem& fs, const RunTree& tree) {
   int last = -1;

@@ -64,8 +64,9 @@ class SubprocessRunner : public CommandRunner {
   std::map<int, Child> running_;  // pid -> child
 };
 
-// Runs a short command (sbatch, squeue) to completion, looking argv[0] up on PATH; stdout
-// and stderr are captured together. Throws when it cannot be started.
+// Runs a short command (sbatch, squeue, a plot script) to completion, looking argv[0] up on
+// PATH; stdout and stderr are captured together, and the command is killed when this process
+// dies. Throws when it cannot be started.
 struct Captured {
   CommandResult result;
   std::string output;

@@ -6,7 +6,10 @@
 #include <sys/statvfs.h>
 
 #include <catch2/catch.hpp>
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "engine/io/artifacts.h"
@@ -22,6 +25,28 @@ namespace {
 
 using namespace lemca::jobs::testing;
 using lemca::testing::SmallFs;
+
+// a child process of `parent` (its first one in /proc), or -1.
+pid_t ChildOf(pid_t parent) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string stat = Slurp(e.path() / "stat");
+    const size_t close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    char state = 0;
+    int ppid = 0;
+    if (std::sscanf(stat.c_str() + close + 1, " %c %d", &state, &ppid) == 2 && ppid == parent) {
+      return static_cast<pid_t>(std::stoi(e.path().filename().string()));
+    }
+  }
+  return -1;
+}
+
+// whether `pid` is a process that is not a zombie.
+bool Running(pid_t pid) {
+  const std::string stat = Slurp(fs::path("/proc") / std::to_string(pid) / "stat");
+  const size_t close = stat.rfind(')');
+  return close != std::string::npos && stat.size() > close + 2 && stat[close + 2] != 'Z';
+}
 
 // the outcome of a job record ("" when there is none).
 std::string OutcomeOf(const fs::path& record) {
@@ -178,6 +203,40 @@ TEST_CASE("a run survives being moved, damaged outputs, a full disk and careless
     CHECK(r.rc == 0);
     CHECK(r.output == (elsewhere / "index.html").string() + "\n");
     CHECK(fs::is_regular_file(elsewhere / "plane.png"));
+  }
+
+  // 7 (issue 28). a killed `lemca report` takes its plot script with it (SIGKILL or SIGTERM),
+  // and no plot is ever half-written in the report folder: plots are published by rename.
+  const fs::path drawn = logs / "killed_report";
+  for (const int sig : {SIGKILL, SIGTERM}) {
+    INFO("signal " << sig);
+    const Child report = Spawn({LemcaBinary().string(), "report", copy.string(), "--out",
+                                drawn.string()},
+                               logs / ("killed_report_" + std::to_string(sig) + ".log"));
+    pid_t plotter = -1;
+    for (int i = 0; i < 2000 && plotter < 0; ++i) {
+      plotter = ChildOf(report.pid);
+      if (plotter < 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    REQUIRE(plotter > 0);
+    ::kill(report.pid, sig);
+    Wait(report);
+    bool gone = false;
+    for (int i = 0; i < 200 && !gone; ++i) {
+      gone = !Running(plotter);
+      if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    CHECK(gone);
+    if (!gone) ::kill(plotter, SIGKILL);
+    std::this_thread::sleep_for(std::chrono::seconds(2));  // a plotter left would draw now
+    for (const auto& e : fs::directory_iterator(drawn)) CHECK(e.path().extension() != ".png");
+  }
+  // the next report clears what the killed ones left and draws every plot.
+  r = lemca({"report", copy.string(), "--out", drawn.string()});
+  CHECK(r.rc == 0);
+  CHECK(fs::is_regular_file(drawn / "plane.png"));
+  for (const auto& e : fs::directory_iterator(drawn)) {
+    CHECK(e.path().filename().string().rfind(".plots.", 0) == std::string::npos);
   }
   fs::remove_all(logs);
 }

@@ -5,6 +5,7 @@
 #include "engine/core/check.h"
 #include "engine/core/text.h"
 #include "jobs/scheduler/executor.h"
+#include "jobs/scheduler/file_lock.h"
 #include "jobs/scheduler/progress.h"
 
 namespace lemca::jobs {
@@ -43,6 +44,10 @@ void RunSweepRowJob(const fs::path& sweep_file, const fs::path& out_dir, int ind
 
 std::vector<nav::SweepRow> RunSweepJobs(const fs::path& sweep_file, const fs::path& out_dir,
                                         const SweepRunOptions& options) {
+  // one driver per output folder, as for a run: a second one would compute every row again.
+  fs::create_directories(out_dir / ".lemca");
+  const FileLock lock(out_dir / ".lemca" / "driver.lock", "sweep " + out_dir.string(),
+                      /*wait_s=*/1.0);
   if (options.executor == "local") return nav::RunSweep(sweep_file, out_dir, options.sweep);
   LEMCA_CHECK(options.executor == "slurm",
               "unknown executor '" + options.executor + "' (local or slurm)");

@@ -34,7 +34,8 @@ struct SweepRunOptions {
 JobSpec SweepRowSpec(const fs::path& out_dir, int index, const nav::Configuration& config,
                      const nav::SweepOptions& options);
 
-// Evaluates every row not done (locally or as one Slurm array), then writes the table.
+// Evaluates every row not done (locally or as one Slurm array), then writes the table, under
+// the output folder's driver lock (.lemca/driver.lock: a second sweep on it is refused).
 // Throws naming every row that did not finish (its Slurm task and log); finished rows stay.
 std::vector<nav::SweepRow> RunSweepJobs(const fs::path& sweep_file, const fs::path& out_dir,
                                         const SweepRunOptions& options);

@@ -241,6 +241,39 @@ TEST_CASE("a run survives being moved, damaged outputs, a full disk and careless
   fs::remove_all(logs);
 }
 
+TEST_CASE("a second lemca sweep on the same --out is refused while the first runs",
+          "[e2e][faults]") {
+  const fs::path dir = ScratchDir("sweep_lock");
+  {
+    // the first row of the paper's sweep, one episode.
+    std::ifstream in(SourceDir() / "tasks" / "clutter-nav" / "sweeps" / "monolith768.csv");
+    std::ofstream out(dir / "one.csv");
+    std::string line;
+    for (int data = 0; data < 2 && std::getline(in, line);) {
+      out << line << "\n";
+      data += !line.empty() && line[0] != '#';
+    }
+  }
+  const std::vector<std::string> sweep = {"sweep",      (dir / "one.csv").string(),
+                                          "--out",      (dir / "out").string(),
+                                          "--episodes", "1",
+                                          "--quiet"};
+  fs::create_directories(dir / "out" / ".lemca");
+  {
+    const FileLock first(dir / "out" / ".lemca" / "driver.lock", "test sweep", 0.0);
+    const RunResult second = Lemca(sweep, dir / "second.log");
+    INFO(second.output);
+    CHECK(second.rc == 2);
+    CHECK_THAT(second.output, Catch::Contains("is busy"));
+    CHECK_FALSE(fs::exists(dir / "out" / "sweep.h5"));
+  }
+  const RunResult alone = Lemca(sweep, dir / "alone.log");
+  INFO(alone.output);
+  CHECK(alone.rc == 0);
+  CHECK(fs::is_regular_file(dir / "out" / "sweep.h5"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("LEMCA_THREADS is read strictly and capped", "[fast]") {
   CHECK(cli::ParseThreadCount("1") == 1);
   CHECK(cli::ParseThreadCount("16") == 16);

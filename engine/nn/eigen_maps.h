@@ -1,5 +1,5 @@
 // Eigen views over the library's raw row-major buffers. Included only by this folder's .cc
-// files (they are compiled with the host's vector units, see CMakeLists.txt), never by a
+// files (they are compiled once per x86-64 level, see CMakeLists.txt), never by a
 // public header.
 #pragma once
 

@@ -81,8 +81,4 @@ eval::EvaluationResult EvaluateDesign(const fs::path& dir, const eval::Evaluatio
                         eval::LoadOracleReference(entry.oracle_file()));
 }
 
-std::optional<eval::OracleReference> OracleReferenceOf(std::string_view task) {
-  return eval::LoadOracleReference(GetTask(task).oracle_file());
-}
-
 }  // namespace lemca::jobs

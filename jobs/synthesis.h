@@ -33,7 +33,4 @@ SynthesisResult SynthesizeOracle(std::string_view task, const std::filesystem::p
 eval::EvaluationResult EvaluateDesign(const std::filesystem::path& dir,
                                       const eval::EvaluationOptions& options);
 
-// J_oracle of a task (its oracle.yaml), if recorded.
-std::optional<eval::OracleReference> OracleReferenceOf(std::string_view task);
-
 }  // namespace lemca::jobs

@@ -106,7 +106,6 @@ void MppiController::ActOne(const BatchEnv& env, int i, Scratch* scratch, float*
     s.since = 0;
     s.planned = true;
     rollout_steps_ += stats.rollout_steps;
-    ++replans_;
   }
   PlanAction(s.plan, s.since * model_.dt, action);
   ++s.since;

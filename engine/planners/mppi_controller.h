@@ -44,7 +44,6 @@ class MppiController : public Controller {
   const std::vector<MppiSettings>& settings() const { return settings_; }
   uint64_t seed() const { return seed_; }
   int64_t rollout_steps() const { return rollout_steps_.load(); }  // since construction
-  int64_t replans() const { return replans_.load(); }
 
  private:
   struct EnvState {
@@ -71,7 +70,7 @@ class MppiController : public Controller {
   std::vector<EnvState> state_;
   std::vector<uint8_t> idle_;  // (E)
   tbb::enumerable_thread_specific<Scratch> scratch_;
-  std::atomic<int64_t> rollout_steps_{0}, replans_{0};
+  std::atomic<int64_t> rollout_steps_{0};
 };
 
 }  // namespace lemca::planners

@@ -1,10 +1,13 @@
 #include "jobs/scheduler/file_system.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <optional>
 #include <system_error>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
+#include "engine/core/environment_error.h"
 
 namespace lemca::jobs {
 
@@ -34,6 +37,12 @@ void RealFileSystem::MakeDirs(const fs::path& path) {
   std::error_code ec;
   fs::create_directories(path, ec);
   if (ec) throw Error(path.string() + ": cannot create folder: " + ec.message());
+}
+
+void RealFileSystem::Rename(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  fs::rename(from, to, ec);
+  if (ec) throw EnvironmentError(to.string(), ec.value(), "cannot move " + from.string() + " here");
 }
 
 std::vector<std::string> RealFileSystem::List(const fs::path& dir) const {
@@ -92,6 +101,23 @@ void MemoryFileSystem::Remove(const fs::path& path) {
 }
 
 void MemoryFileSystem::MakeDirs(const fs::path& path) { dirs_.insert(Key(path)); }
+
+// a file or a folder's whole subtree moves; like rename(2), the source must exist.
+void MemoryFileSystem::Rename(const fs::path& from, const fs::path& to) {
+  const std::string src = Key(from), dst = Key(to);
+  if (!Exists(from)) throw EnvironmentError(to.string(), ENOENT, "cannot move " + src + " here");
+  auto moved = [&](const std::string& key) -> std::optional<std::string> {
+    if (key == src) return dst;
+    if (key.compare(0, src.size() + 1, src + "/") == 0) return dst + key.substr(src.size());
+    return std::nullopt;
+  };
+  std::map<std::string, std::string> files;
+  for (auto& [key, contents] : files_) files[moved(key).value_or(key)] = std::move(contents);
+  std::set<std::string> dirs;
+  for (const std::string& key : dirs_) dirs.insert(moved(key).value_or(key));
+  files_ = std::move(files);
+  dirs_ = std::move(dirs);
+}
 
 std::vector<std::string> MemoryFileSystem::List(const fs::path& dir) const {
   const std::string prefix = Key(dir) + "/";

@@ -29,6 +29,9 @@ class FileSystem {
   // removes a file or a whole folder; a missing path is fine.
   virtual void Remove(const fs::path& path) = 0;
   virtual void MakeDirs(const fs::path& path) = 0;
+  // moves a file or folder to `to` (same filesystem, replacing a file there); throws
+  // lemca::EnvironmentError naming `to` when it cannot.
+  virtual void Rename(const fs::path& from, const fs::path& to) = 0;
   // names of the entries of a folder, sorted; empty when it does not exist.
   virtual std::vector<std::string> List(const fs::path& dir) const = 0;
 };
@@ -42,6 +45,7 @@ class RealFileSystem : public FileSystem {
   void Write(const fs::path& path, std::string_view contents) override;
   void Remove(const fs::path& path) override;
   void MakeDirs(const fs::path& path) override;
+  void Rename(const fs::path& from, const fs::path& to) override;
   std::vector<std::string> List(const fs::path& dir) const override;
 };
 
@@ -54,6 +58,7 @@ class MemoryFileSystem : public FileSystem {
   void Write(const fs::path& path, std::string_view contents) override;
   void Remove(const fs::path& path) override;
   void MakeDirs(const fs::path& path) override;
+  void Rename(const fs::path& from, const fs::path& to) override;
   std::vector<std::string> List(const fs::path& dir) const override;
 
   int writes(const fs::path& path) const;  // times `path` was written

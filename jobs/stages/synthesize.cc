@@ -2,8 +2,6 @@
 // (jobs/synthesis.h): MSC-PPO's checkpoint.h5 and train.h5, or a planner's controller file.
 // The synthesizer writes into a scratch folder first and its files are renamed into the
 // design folder, so a design folder never holds a half-trained checkpoint.
-#include <system_error>
-
 #include "engine/core/check.h"
 #include "engine/core/environment_error.h"
 #include "engine/core/yaml_io.h"
@@ -72,9 +70,7 @@ class Synthesize : public Stage {
     }
     // publish: same-filesystem renames in the synthesizer's order (the controller file last).
     for (const std::string& file : SynthesizerOf(GetTask(c.config->task)).outputs()) {
-      std::error_code ec;
-      fs::rename(tmp / file, dir / file, ec);
-      if (ec) throw EnvironmentError((dir / file).string(), ec.value(), "cannot move into place");
+      c.fs->Rename(tmp / file, dir / file);
     }
     c.fs->Remove(tmp);
     return {};

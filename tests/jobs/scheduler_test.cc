@@ -12,6 +12,7 @@
 #include <set>
 
 #include "engine/core/check.h"
+#include "engine/core/environment_error.h"
 #include "jobs/scheduler/executor.h"
 #include "jobs/scheduler/file_lock.h"
 #include "jobs/scheduler/file_system.h"
@@ -489,6 +490,34 @@ TEST_CASE("a held lock makes a second holder fail with a clear message", "[fast]
   }
   CHECK_NOTHROW(FileLock(path, "run r", 0.0));
   fs::remove(path);
+}
+
+TEST_CASE("Rename moves a file or a folder on both filesystems and names a failed target",
+          "[fast]") {
+  MemoryFileSystem mem;
+  mem.Write("tmp/a.h5", "a");
+  mem.Write("tmp/sub/b.txt", "b");
+  mem.Rename("tmp/a.h5", "out/a.h5");
+  CHECK_FALSE(mem.Exists("tmp/a.h5"));
+  CHECK(mem.Read("out/a.h5") == "a");
+  mem.Rename("tmp/sub", "out/sub");
+  CHECK(mem.Read("out/sub/b.txt") == "b");
+  CHECK(mem.List("tmp").empty());
+  CHECK_THROWS_AS(mem.Rename("tmp/none", "out/none"), EnvironmentError);
+
+  RealFileSystem real;
+  const fs::path dir = fs::temp_directory_path() / ("lemca_rename_" + std::to_string(getpid()));
+  real.Remove(dir);
+  real.Write(dir / "tmp" / "a.h5", "a");
+  real.Write(dir / "out" / "a.h5", "old");
+  real.Rename(dir / "tmp" / "a.h5", dir / "out" / "a.h5");
+  CHECK(real.Read(dir / "out" / "a.h5") == "a");
+  CHECK_FALSE(real.Exists(dir / "tmp" / "a.h5"));
+  // a target folder that does not exist: an environment fault naming the target.
+  CHECK_THROWS_WITH(real.Rename(dir / "out" / "a.h5", dir / "missing" / "a.h5"),
+                    Catch::StartsWith((dir / "missing" / "a.h5").string() + ": cannot move"));
+  CHECK_THROWS_AS(real.Rename(dir / "out" / "a.h5", dir / "missing" / "a.h5"), EnvironmentError);
+  real.Remove(dir);
 }
 
 }  // namespace lemca::jobs

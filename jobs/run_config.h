@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "jobs/scheduler/slurm_params.h"
 #include "tasks/task_registry.h"
 
 namespace lemca::jobs {
@@ -24,14 +25,6 @@ struct GaParams {
   int inspirations = 3;        // K
   double explore = 0.2;        // rho: probability of the explore objective
   int validation_retries = 1;  // max_retries of the LLM designer
-};
-
-struct SlurmParams {
-  std::string partition;  // "" = the cluster's default
-  int cpus_per_task = 2;
-  std::string mem = "4G";  // --mem per task
-  std::string time = "04:00:00";
-  std::vector<std::string> extra;  // more sbatch options, e.g. "--account=x"
 };
 
 struct ExecutorParams {

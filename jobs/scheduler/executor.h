@@ -11,8 +11,8 @@
 
 #include "jobs/scheduler/file_system.h"
 #include "jobs/scheduler/progress.h"
-#include "jobs/run_config.h"
 #include "jobs/scheduler/scheduler.h"
+#include "jobs/scheduler/slurm_params.h"
 
 namespace lemca::jobs {
 

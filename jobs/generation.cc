@@ -164,6 +164,7 @@ PlanRun RunPlan(const StageContext& base,
   const int designs = static_cast<int>(out.plan.designs.size());
   base.progress->BeginGeneration(g, 2 * designs, executor->Parallelism(designs));
   out.errors = executor->Run(build(out.plan, executor->ThreadsPerJob(designs)));
+  out.limit_reached = executor->limit_reached();
   return out;
 }
 
@@ -259,11 +260,7 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
     WriteUsageTotals(tree, g, llm);
     if (!errors.empty()) {
       std::string msg = UnfinishedJobs("generation " + std::to_string(g), errors);
-      bool budget = false;
-      for (const auto& e : errors) {
-        budget = budget || e.find("llm usage budget reached") != std::string::npos;
-      }
-      if (budget) {
+      if (done.limit_reached) {
         msg += "\nthe run's LLM usage budget is spent (" + DescribeUsage(RunUsage(tree)) +
                ", see " + (tree.run() / "usage.json").string() +
                "); raise LEMCA_LLM_BUDGET_TOKENS or LEMCA_LLM_BUDGET_USD and rerun the same "

@@ -63,6 +63,7 @@ std::unique_ptr<Executor> MakeExecutor(FileSystem* fs, const ExecutorParams& par
 struct PlanRun {
   GenerationPlan plan;
   std::vector<std::string> errors;
+  bool limit_reached = false;  // a job stopped on a run-wide limit (the LLM usage budget)
 };
 PlanRun RunPlan(const StageContext& base,
                 const std::function<std::vector<Job>(const GenerationPlan&, int threads)>& build);

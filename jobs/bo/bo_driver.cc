@@ -155,6 +155,7 @@ std::vector<BoRoundOutcome> RunBo(const BoOptions& o) {
     base.generation = r;
     base.fs = &fs;
     base.progress = &progress;
+    base.planner = &Planner();
     // select is the optimiser on a BO run: its plan names the round's candidates.
     const PlanRun done = RunPlan(base, [&](const GenerationPlan& plan, int threads) {
       return CandidateJobs(base, plan, o.lemca_binary, threads);

@@ -258,4 +258,25 @@ std::vector<double> BestFeasibleCurve(const std::vector<DesignResult>& designs, 
   return curve;
 }
 
+namespace {
+
+class BoPlanner : public RoundPlanner {
+ public:
+  JobSpec PlanSpec(const StageContext& c) const override { return RoundSpec(c); }
+  BodyResult Plan(const StageContext& c) const override { return PlanRound(c); }
+  void CandidateInputs(const StageContext& c, std::vector<fs::path>* inputs) const override {
+    ProposeCandidate(c, inputs);
+  }
+  BodyResult WriteCandidate(const StageContext& c) const override {
+    return bo::WriteCandidate(c);
+  }
+};
+
+}  // namespace
+
+const RoundPlanner& Planner() {
+  static const BoPlanner planner;
+  return planner;
+}
+
 }  // namespace lemca::jobs::bo

@@ -60,6 +60,9 @@ BodyResult PlanRound(const StageContext& c);
 void ProposeCandidate(const StageContext& c, std::vector<fs::path>* inputs);  // Spec inputs
 BodyResult WriteCandidate(const StageContext& c);
 
+// The select and propose steps above as the round planner of a BO run's StageContext.
+const RoundPlanner& Planner();
+
 struct BoOptions {
   fs::path run_dir;
   std::string template_name;  // T1..T4 or a file

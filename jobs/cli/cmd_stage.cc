@@ -10,6 +10,7 @@
 
 #include "engine/core/check.h"
 #include "engine/core/spellcheck.h"
+#include "jobs/bo/bo_run.h"
 #include "jobs/cli/command.h"
 #include "jobs/generation.h"
 #include "jobs/scheduler/file_lock.h"
@@ -54,6 +55,7 @@ int RunStage(const StageArgs& a) {
   base.fs = &fs;
   base.designer = designer.get();
   base.quiet = a.quiet;
+  if (jobs::bo::IsBoRun(fs, tree)) base.planner = &jobs::bo::Planner();
 
   std::vector<std::string> designs = {""};
   if (stage.per_design()) {

@@ -26,6 +26,11 @@ class Executor {
   // TBB threads each training child gets (LEMCA_THREADS).
   virtual int ThreadsPerJob(int heavy_jobs) const = 0;
   virtual int Parallelism(int heavy_jobs) const = 0;
+  // After Run: whether a job stopped on a run-wide limit (LimitReached, the LLM budget).
+  bool limit_reached() const { return limit_reached_; }
+
+ protected:
+  bool limit_reached_ = false;
 };
 
 class LocalExecutor : public Executor {

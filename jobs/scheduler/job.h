@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/core/check.h"
 #include "jobs/scheduler/file_system.h"
 
 namespace lemca::jobs {
@@ -98,6 +99,14 @@ struct BodyResult {
   std::string message;
 };
 using JobBody = std::function<BodyResult()>;
+
+// Thrown by a body that stops because a run-wide limit is spent (the LLM usage budget):
+// neither a verdict on the design nor a fault of the machine. The job is not recorded, and
+// the driver says which limit to raise before the same command resumes the run.
+class LimitReached : public Error {
+ public:
+  using Error::Error;
+};
 
 struct JobRun {
   bool ran = false;  // false: it was fresh and skipped

@@ -65,6 +65,7 @@ std::vector<std::string> LocalExecutor::Run(std::vector<Job> jobs) {
     }
   });
   scheduler.Run();
+  limit_reached_ = scheduler.StoppedOnLimit();
   return scheduler.Errors();
 }
 

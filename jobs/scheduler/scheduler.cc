@@ -73,6 +73,9 @@ void Scheduler::StartOrSkip(int i) {
       };
       JobRun run = RunJob(fs_, job.spec, job.body ? job.body : unreachable, /*force=*/true);
       Finish(i, {JobResult::State::kRan, run.record.outcome, run.record.message}, "done");
+    } catch (const LimitReached& e) {
+      Finish(i, {JobResult::State::kError, Outcome::kOk, e.what(), /*limit_reached=*/true},
+             "error");
     } catch (const Error& e) {
       Finish(i, {JobResult::State::kError, Outcome::kOk, e.what()}, "error");
     }
@@ -170,6 +173,13 @@ std::vector<std::string> Scheduler::Errors() const {
     }
   }
   return errors;
+}
+
+bool Scheduler::StoppedOnLimit() const {
+  for (const JobResult& r : results_) {
+    if (r.state == JobResult::State::kError && r.limit_reached) return true;
+  }
+  return false;
 }
 
 }  // namespace lemca::jobs

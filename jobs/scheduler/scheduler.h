@@ -30,6 +30,7 @@ struct JobResult {
   State state = State::kPending;
   Outcome outcome = Outcome::kOk;  // kFresh / kRan: the recorded outcome
   std::string message;             // outcome message, or the error
+  bool limit_reached = false;      // kError: the body threw LimitReached
 };
 
 struct SchedulerOptions {
@@ -53,6 +54,8 @@ class Scheduler {
   const std::vector<JobResult>& results() const { return results_; }
   // "gen 1 g001_o0 synthesize: killed by signal 9 (Killed); log: ..." per errored job.
   std::vector<std::string> Errors() const;
+  // Whether some job stopped on a run-wide limit (LimitReached).
+  bool StoppedOnLimit() const;
   void set_on_event(EventCallback callback) { on_event_ = std::move(callback); }
 
  private:

@@ -203,6 +203,7 @@ std::vector<std::string> SlurmExecutor::Run(std::vector<Job> jobs) {
       index[i] = local.Add(std::move(j));
     }
     local.Run();
+    limit_reached_ = local.StoppedOnLimit();
     if (auto errors = local.Errors(); !errors.empty()) return errors;
   }
 

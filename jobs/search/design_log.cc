@@ -5,8 +5,8 @@
 #include <map>
 
 #include "jobs/search/offline_designer.h"
+#include "jobs/search/results.h"
 #include "jobs/search/selection.h"
-#include "jobs/stages/stage.h"
 
 namespace lemca::jobs {
 namespace {

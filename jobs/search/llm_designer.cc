@@ -19,8 +19,9 @@
 #include "engine/llm/feedback_table.h"
 #include "engine/llm/refine.h"
 #include "engine/llm/reply.h"
+#include "jobs/scheduler/job.h"
 #include "jobs/search/llm_usage.h"
-#include "jobs/stages/stage.h"
+#include "jobs/search/results.h"
 #include "tasks/task_registry.h"
 
 namespace lemca::jobs {
@@ -361,9 +362,10 @@ Proposal LlmDesigner::Propose(const ProposalContext& c) {
   if (!out.llm_error.empty()) {
     outcome += "endpoint error: " + out.llm_error + "\n";
     WriteFileAtomic(c.proposal_dir / "outcome.md", Scrub(outcome, config_.api_key));
-    throw Error(
-        std::string(out.budget_exceeded ? "llm usage budget reached" : "llm endpoint failed") +
-        " while proposing " + c.offspring_id + ": " + Scrub(out.llm_error, config_.api_key));
+    const std::string why = " while proposing " + c.offspring_id + ": " +
+                            Scrub(out.llm_error, config_.api_key);
+    if (out.budget_exceeded) throw LimitReached("llm usage budget reached" + why);
+    throw Error("llm endpoint failed" + why);
   }
 
   Proposal p;

@@ -8,7 +8,6 @@
 #include "engine/core/rng.h"
 #include "engine/core/yaml_io.h"
 #include "engine/design/validate.h"
-#include "jobs/bo/bo_run.h"
 #include "jobs/stages/stages.h"
 #include "tasks/task_registry.h"
 
@@ -95,8 +94,8 @@ class Propose : public Stage {
       s.inputs = {fs::path(TaskDir(c.config->task)) / e.seed};
       return s;
     }
-    if (e.objective == "bo") {
-      bo::ProposeCandidate(c, &s.inputs);
+    if (c.planner != nullptr) {
+      c.planner->CandidateInputs(c, &s.inputs);
       return s;
     }
     s.inputs = {c.tree.plan(c.generation)};
@@ -149,7 +148,7 @@ class Propose : public Stage {
       c.fs->Write(dir / "design.yaml", c.fs->Read(fs::path(TaskDir(c.config->task)) / e.seed));
       return {};
     }
-    if (e.objective == "bo") return bo::WriteCandidate(c);
+    if (c.planner != nullptr) return c.planner->WriteCandidate(c);
     LEMCA_CHECK(c.designer != nullptr, "stage propose needs a designer");
     const GenerationPlan plan = LoadPlan(*c.fs, c.tree, c.generation);
     uint64_t k = 0;

@@ -1,12 +1,11 @@
 // select: gen 0 lists the seed designs; gen g >= 1 plans the offspring from the previous
-// population (feasible-first tournaments, or the variant's parent rule). In a BO-MSC run
-// (jobs/bo/bo_run.h) the optimiser plans each round instead.
+// population (feasible-first tournaments, or the variant's parent rule). A run with a round
+// planner (a BO-MSC run, jobs/bo/bo_run.h) has the planner plan each round instead.
 #include <algorithm>
 #include <cctype>
 
 #include "engine/core/check.h"
 #include "engine/core/yaml_io.h"
-#include "jobs/bo/bo_run.h"
 #include "jobs/stages/stages.h"
 #include "tasks/task_registry.h"
 
@@ -29,7 +28,7 @@ class Select : public Stage {
   bool per_design() const override { return false; }
 
   JobSpec Spec(const StageContext& c) const override {
-    if (bo::IsBoRun(*c.fs, c.tree)) return bo::RoundSpec(c);  // BO-MSC: the optimiser plans
+    if (c.planner != nullptr) return c.planner->PlanSpec(c);
     JobSpec s = stage_util::GenerationJob(c, "select");
     s.outputs = {c.tree.plan(c.generation)};
     const RunConfig& rc = *c.config;
@@ -51,7 +50,7 @@ class Select : public Stage {
   }
 
   BodyResult Run(const StageContext& c) const override {
-    if (bo::IsBoRun(*c.fs, c.tree)) return bo::PlanRound(c);
+    if (c.planner != nullptr) return c.planner->Plan(c);
     GenerationPlan plan;
     plan.generation = c.generation;
     plan.variant = c.config->variant;

@@ -15,9 +15,12 @@
 #include "jobs/scheduler/progress.h"
 #include "jobs/search/designer.h"
 #include "jobs/search/plan_io.h"
+#include "jobs/search/results.h"
 #include "jobs/tree.h"
 
 namespace lemca::jobs {
+
+class RoundPlanner;
 
 struct StageContext {
   RunTree tree{""};
@@ -29,6 +32,22 @@ struct StageContext {
   Designer* designer = nullptr;  // propose and summarize only
   bool quiet = false;            // no progress lines from training
   Progress* progress = nullptr;  // the driver's live lines (in-process jobs; may be null)
+  const RoundPlanner* planner = nullptr;  // select and propose: null = the GA's (designer)
+};
+
+// Plans the rounds of a run whose designs do not come from the GA's designers: BO-MSC
+// (jobs/bo) plans each round with its optimiser. The select stage and the propose stage of a
+// planned candidate hand over to it; the driver of such a run (and `lemca stage` on one) sets
+// StageContext::planner, so the stages know nothing of the planner's folder.
+class RoundPlanner {
+ public:
+  virtual ~RoundPlanner() = default;
+  // select: round c.generation's plan.yaml (and what the planner keeps beside it).
+  virtual JobSpec PlanSpec(const StageContext& c) const = 0;
+  virtual BodyResult Plan(const StageContext& c) const = 0;
+  // propose: the inputs of candidate c.design (added to `inputs`), then its design.yaml.
+  virtual void CandidateInputs(const StageContext& c, std::vector<fs::path>* inputs) const = 0;
+  virtual BodyResult WriteCandidate(const StageContext& c) const = 0;
 };
 
 class Stage {
@@ -49,24 +68,10 @@ const std::vector<const Stage*>& Stages();
 // The stage called `name`; throws lemca::Error with did-you-mean.
 const Stage& GetStage(std::string_view name);
 
-// The plan of generation g (plan.yaml, written by select); throws when it is missing.
-GenerationPlan LoadPlan(const FileSystem& fs, const RunTree& tree, int generation);
-
-// What is known about design `id` of generation g: status from its job records, name and
-// rationale from its design file, metrics from metrics.h5.
-DesignResult LoadDesignResult(const FileSystem& fs, const RunTree& tree, const PlanEntry& entry,
-                              int generation);
-// Every design of generations 0..g, in order.
-std::vector<DesignResult> LoadResults(const FileSystem& fs, const RunTree& tree,
-                                      int last_generation);
-
 // Makes archive.h5 hold one row per design of every summarized generation (and of
 // generation `including`, being summarized), rewriting it only when it is missing,
 // unreadable or its results differ. Returns what was done ("" when nothing was).
 std::string RebuildArchive(const FileSystem& fs, const RunTree& tree, double target,
                            int including = -1);
-
-// A result as selection sees it (status must be ok).
-Candidate ToCandidate(const DesignResult& result);
 
 }  // namespace lemca::jobs

@@ -247,6 +247,25 @@ TEST_CASE("a body that throws leaves no record so the job reruns", "[fast]") {
                     Catch::Contains("finished without writing out.txt"));
 }
 
+TEST_CASE("a body stopped on a run-wide limit is told apart by its type, not its message",
+          "[fast]") {
+  MemoryFileSystem fs;
+  FakeCommandRunner runner(1);
+  const auto run_one = [&](const JobBody& body) {
+    fs.Write("in.txt", "a");
+    Scheduler sched(&fs, &runner);
+    sched.Add(Job{SpecOf(FakeStage{"in.txt", "out.txt", ".lemca/s.json", "s"}), {}, body});
+    CHECK_FALSE(sched.Run());
+    REQUIRE(sched.Errors().size() == 1);
+    CHECK_FALSE(fs.Exists(".lemca/s.json"));  // not recorded: the rerun resumes
+    return sched.StoppedOnLimit();
+  };
+  CHECK(run_one([]() -> BodyResult { throw LimitReached("the budget is spent"); }));
+  // an error that merely says so is no limit.
+  CHECK_FALSE(
+      run_one([]() -> BodyResult { throw Error("llm usage budget reached while proposing x"); }));
+}
+
 TEST_CASE("a rerun removes the temp files of a killed write", "[fast]") {
   MemoryFileSystem fs;
   fs.Write("in", "1");

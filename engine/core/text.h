@@ -36,4 +36,12 @@ size_t Indent(std::string_view line);       // leading spaces and tabs
 // ASCII lower case; other bytes (UTF-8 included) unchanged.
 std::string Lower(std::string_view s);
 
+// `v` with `decimals` digits after the point ("306.6"), for tables and progress lines. The
+// one other number formatter is FormatNumber (yaml_io.h): the shortest text that reads back
+// as `v`, for files, fingerprints and messages.
+std::string Fixed(double v, int decimals);
+
+// A duration rounded to the second: "42s", "3m07s", "2h05m"; "?" when negative or not finite.
+std::string Duration(double seconds);
+
 }  // namespace lemca::text

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/core/text.h"
+
 namespace lemca::rl {
 namespace {
 
@@ -12,20 +14,6 @@ constexpr double kTtyPeriod = 0.25;  // second between in-place updates
 constexpr double kLogPeriod = 5.0;   // second between lines when stderr is not a terminal
 
 }  // namespace
-
-std::string FormatDuration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const long s = std::lround(seconds);
-  char buf[32];
-  if (s >= 3600) {
-    std::snprintf(buf, sizeof(buf), "%ldh%02ldm", s / 3600, (s / 60) % 60);
-  } else if (s >= 60) {
-    std::snprintf(buf, sizeof(buf), "%ldm%02lds", s / 60, s % 60);
-  } else {
-    std::snprintf(buf, sizeof(buf), "%lds", s);
-  }
-  return buf;
-}
 
 Progress::Progress(bool quiet, int64_t total_batches)
     : quiet_(quiet),
@@ -58,7 +46,7 @@ void Progress::Update(const std::string& stage, int iter, int total, int64_t env
   }
   std::fprintf(stderr, "%s%s %d/%d  env steps %.3gM  eval J %s  elapsed %s  eta %s%s",
                tty_ ? "\r\033[K" : "", stage.c_str(), iter, total, env_steps / 1e6, j,
-               FormatDuration(elapsed).c_str(), FormatDuration(eta).c_str(), tty_ ? "" : "\n");
+               text::Duration(elapsed).c_str(), text::Duration(eta).c_str(), tty_ ? "" : "\n");
   std::fflush(stderr);
   pending_cr_ = tty_;
 }

@@ -30,7 +30,4 @@ class Progress {
   Clock::time_point last_print_;
 };
 
-// "1m05s" style duration.
-std::string FormatDuration(double seconds);
-
 }  // namespace lemca::rl

@@ -4,21 +4,12 @@
 
 #include <cstdio>
 
+#include "engine/core/text.h"
+
 namespace lemca::jobs {
 namespace {
 
-std::string Duration(double s) {
-  char buf[32];
-  if (s < 60) {
-    std::snprintf(buf, sizeof(buf), "%.0fs", s);
-  } else if (s < 3600) {
-    std::snprintf(buf, sizeof(buf), "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
-  } else {
-    std::snprintf(buf, sizeof(buf), "%dh%02dm", static_cast<int>(s) / 3600,
-                  (static_cast<int>(s) % 3600) / 60);
-  }
-  return buf;
-}
+using text::Duration;
 
 constexpr int kWidth = 160;  // live lines are cut to this many characters
 

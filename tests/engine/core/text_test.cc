@@ -3,6 +3,7 @@
 #include "engine/core/text.h"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <string>
 
 #include "engine/core/hash.h"
@@ -53,6 +54,18 @@ TEST_CASE("lines, blanks, case and joins", "[core]") {
   CHECK(text::Utf8Prefix("ab\xc3\xa9", 4) == "ab\xc3\xa9");
   CHECK(text::Utf8Prefix("ab\xc3\xa9z", 4) == "ab\xc3\xa9");
   CHECK(text::Utf8Prefix("\xf0\x9f\x98\x80", 3).empty());
+}
+
+TEST_CASE("one fixed-point and one duration formatter for tables and progress lines", "[core]") {
+  CHECK(text::Fixed(306.5625, 1) == "306.6");
+  CHECK(text::Fixed(0.0434961766, 5) == "0.04350");
+  CHECK(text::Fixed(-2.0, 0) == "-2");
+  CHECK(text::Duration(0.4) == "0s");
+  CHECK(text::Duration(59.6) == "1m00s");  // rounded to the second, then split
+  CHECK(text::Duration(65) == "1m05s");
+  CHECK(text::Duration(7500) == "2h05m");
+  CHECK(text::Duration(-1) == "?");
+  CHECK(text::Duration(std::nan("")) == "?");
 }
 
 TEST_CASE("the 64-bit hash is FNV-1a (stored fingerprints keep their values)", "[core]") {

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "engine/core/check.h"
+#include "engine/core/text.h"
 #include "engine/core/yaml_io.h"
 #include "jobs/scheduler/executor.h"
 #include "jobs/scheduler/file_lock.h"
@@ -20,11 +21,7 @@
 namespace lemca::jobs {
 namespace {
 
-std::string Fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
+using text::Fixed;
 
 std::string Pad(const std::string& s, size_t width) {
   return s.size() >= width ? s + " " : s + std::string(width - s.size(), ' ');
@@ -33,8 +30,10 @@ std::string Pad(const std::string& s, size_t width) {
 size_t MetricWidth(const std::string& name) { return std::max<size_t>(13, name.size() + 2); }
 
 // the jobs of one generation after select: four per design, then summarize and survive.
+// the round's jobs: propose -> validate -> synthesize -> evaluate per design, then (the GA's
+// generations) summarize -> survive.
 std::vector<Job> BuildJobs(const StageContext& base, const GenerationPlan& plan,
-                           const fs::path& lemca, int threads) {
+                           const fs::path& lemca, int threads, bool generation_stages) {
   const fs::path run_abs = fs::absolute(base.tree.run());
   std::vector<Job> jobs;
   auto add = [&](const Stage& stage, const std::string& design, std::vector<int> deps) {
@@ -56,7 +55,7 @@ std::vector<Job> BuildJobs(const StageContext& base, const GenerationPlan& plan,
   };
   std::vector<int> evaluations;
   // single-chat: offspring k is proposed after k-1 (its conversation holds k-1's exchange).
-  const bool chain = base.config->variant == "single-chat";
+  const bool chain = base.planner == nullptr && base.config->variant == "single-chat";
   int previous_propose = -1;
   for (const PlanEntry& e : plan.designs) {
     std::vector<int> propose_deps;
@@ -67,8 +66,10 @@ std::vector<Job> BuildJobs(const StageContext& base, const GenerationPlan& plan,
     prev = add(GetStage("synthesize"), e.id, {prev});
     evaluations.push_back(add(GetStage("evaluate"), e.id, {prev}));
   }
-  const int summarize = add(GetStage("summarize"), "", evaluations);
-  add(GetStage("survive"), "", {summarize});
+  if (generation_stages) {
+    const int summarize = add(GetStage("summarize"), "", evaluations);
+    add(GetStage("survive"), "", {summarize});
+  }
   return jobs;
 }
 
@@ -237,54 +238,72 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
                 "], target J >= " + FormatNumber(config.target) + ", budget " + config.budget +
                 ", executor " + config.executor.kind + ", generations 0.." + std::to_string(last));
 
-  std::vector<GenerationOutcome> outcomes;
-  for (int g = 0; g <= last; ++g) {
-    const auto start = std::chrono::steady_clock::now();
-    StageContext base;
-    base.tree = tree;
-    base.config = &config;
-    base.task = &task;
-    base.generation = g;
-    base.fs = &fs;
-    base.designer = designer.get();
-    base.progress = &progress;
-
-    // select runs here: the plan names the designs every later job is about.
-    const PlanRun done = RunPlan(base, [&](const GenerationPlan& plan, int threads) {
-      return BuildJobs(base, plan, options.lemca_binary, threads);
-    });
-    const GenerationPlan& plan = done.plan;
-    const std::vector<std::string>& errors = done.errors;
-    // what the designer's calls cost, also when some job stopped (a budget stop says so).
-    const bool llm = designer->kind() == "llm";
-    WriteUsageTotals(tree, g, llm);
-    if (!errors.empty()) {
-      std::string msg = UnfinishedJobs("generation " + std::to_string(g), errors);
-      if (done.limit_reached) {
-        msg += "\nthe run's LLM usage budget is spent (" + DescribeUsage(RunUsage(tree)) +
-               ", see " + (tree.run() / "usage.json").string() +
-               "); raise LEMCA_LLM_BUDGET_TOKENS or LEMCA_LLM_BUDGET_USD and rerun the same "
-               "command to resume (finished work is kept)";
-      } else {
-        msg += "\nrerun the same command to resume (finished work is kept)";
-      }
-      throw Error(msg);
-    }
-
+  StageContext run;
+  run.tree = tree;
+  run.config = &config;
+  run.task = &task;
+  run.fs = &fs;
+  run.progress = &progress;
+  RoundSource ga;
+  ga.noun = "generation";
+  ga.designer = designer.get();
+  // what the designer's calls cost, also when some job stopped (a budget stop says so).
+  ga.after_jobs = [&](int g) { WriteUsageTotals(tree, g, designer->kind() == "llm"); };
+  ga.limit_note = [&] {
+    return "the run's LLM usage budget is spent (" + DescribeUsage(RunUsage(tree)) + ", see " +
+           (tree.run() / "usage.json").string() +
+           "); raise LEMCA_LLM_BUDGET_TOKENS or LEMCA_LLM_BUDGET_USD and rerun the same "
+           "command to resume (finished work is kept)";
+  };
+  ga.finished = [&](const GenerationOutcome& outcome) {
     // archive.h5 is derived: a deleted or edited one is remade from every summarized
     // generation, with no job rerun.
     if (const std::string note = RebuildArchive(fs, tree, config.target); !note.empty()) {
       progress.Note(note);
     }
+    progress.Note("generation " + std::to_string(outcome.generation) + " (" +
+                  Fixed(outcome.wall_s, 1) + " s):\n" +
+                  SummaryTable(outcome.designs, config.target));
+    return true;
+  };
+  return RunRounds(run, last, options.lemca_binary, ga);
+}
+
+std::vector<GenerationOutcome> RunRounds(const StageContext& run, int last,
+                                         const fs::path& lemca_binary, const RoundSource& source) {
+  std::vector<GenerationOutcome> outcomes;
+  for (int g = 0; g <= last; ++g) {
+    const auto start = std::chrono::steady_clock::now();
+    StageContext base = run;
+    base.generation = g;
+    base.designer = source.designer;
+    base.planner = source.planner;
+    // select runs here: the plan names the designs every later job is about.
+    const PlanRun done = RunPlan(base, [&](const GenerationPlan& plan, int threads) {
+      return BuildJobs(base, plan, lemca_binary, threads, source.planner == nullptr);
+    });
+    if (source.after_jobs) source.after_jobs(g);
+    if (!done.errors.empty()) {
+      std::string msg = UnfinishedJobs(source.noun + " " + std::to_string(g), done.errors);
+      if (done.limit_reached && source.limit_note) {
+        msg += "\n" + source.limit_note();
+      } else {
+        msg += "\nrerun the same command to resume (finished work is kept)";
+      }
+      throw Error(msg);
+    }
     GenerationOutcome outcome;
     outcome.generation = g;
-    for (const PlanEntry& e : plan.designs)
-      outcome.designs.push_back(LoadDesignResult(fs, tree, e, g));
+    for (const PlanEntry& e : done.plan.designs) {
+      outcome.designs.push_back(LoadDesignResult(*run.fs, run.tree, e, g));
+    }
     outcome.wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    progress.Note("generation " + std::to_string(g) + " (" + Fixed(outcome.wall_s, 1) + " s):\n" +
-                  SummaryTable(outcome.designs, config.target));
+    const bool go_on = source.finished(outcome);
+    // an empty plan: the planner had nothing left to try.
+    if (outcome.designs.empty()) break;
     outcomes.push_back(std::move(outcome));
+    if (!go_on) break;
   }
   return outcomes;
 }

@@ -52,6 +52,30 @@ struct GenerationOutcome {
 // Throws lemca::Error listing the jobs that errored.
 std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options);
 
+// What one kind of round brings to the driver loop (RunRounds): the GA's generations
+// (RunGenerations, a designer proposes, summarize and survive close each generation) and
+// BO-MSC's rounds (bo::RunBo, a planner plans and proposes) differ only here.
+struct RoundSource {
+  std::string noun;                       // "generation", "bo round" (messages)
+  Designer* designer = nullptr;           // the GA's designer
+  const RoundPlanner* planner = nullptr;  // BO-MSC's optimiser; set: no summarize or survive
+  // after the round's jobs ran, also when some did not finish (the LLM usage totals).
+  std::function<void(int round)> after_jobs;
+  // appended to the unfinished-jobs error when a job stopped on a run-wide limit.
+  std::function<std::string()> limit_note;
+  // a finished round (its notes): false stops the loop after it. An empty plan (nothing left
+  // to try) is told here too, then stops the loop and is not returned.
+  std::function<bool(const GenerationOutcome& outcome)> finished;
+};
+
+// The driver loop of both: rounds 0..last of the run in `run` (tree, config, task, fs,
+// progress), each its select job here, then its jobs on the run's executor (children run
+// `lemca_binary`), then its designs' results. Throws lemca::Error listing the jobs that did
+// not finish.
+std::vector<GenerationOutcome> RunRounds(const StageContext& run, int last,
+                                         const std::filesystem::path& lemca_binary,
+                                         const RoundSource& source);
+
 // The executor a run's config asks for: Slurm job arrays (logs under `slurm_logs`) or local
 // children.
 std::unique_ptr<Executor> MakeExecutor(FileSystem* fs, const ExecutorParams& params,

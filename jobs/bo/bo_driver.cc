@@ -1,15 +1,13 @@
 // RunBo: the BO-MSC driver. Freezes the run config (target and budget as asked), the BO
 // settings and the template's text; then per round the select job (the optimiser) here and
 // propose -> validate -> synthesize -> evaluate per candidate on the run's executor.
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 
 #include "engine/core/check.h"
+#include "engine/core/text.h"
 #include "engine/core/yaml_io.h"
 #include "jobs/bo/bo_run.h"
 #include "jobs/generation.h"
-#include "jobs/scheduler/executor.h"
 #include "jobs/scheduler/file_lock.h"
 #include "jobs/scheduler/progress.h"
 #include "tasks/task_registry.h"
@@ -85,42 +83,11 @@ Template ResolveTemplate(FileSystem* fs, const RunTree& tree, const BoOptions& o
   return t;
 }
 
-std::vector<Job> CandidateJobs(const StageContext& base, const GenerationPlan& plan,
-                               const fs::path& lemca, int threads) {
-  const fs::path run_abs = fs::absolute(base.tree.run());
-  std::vector<Job> jobs;
-  for (const PlanEntry& e : plan.designs) {
-    int prev = -1;
-    for (const char* name : {"propose", "validate", "synthesize", "evaluate"}) {
-      const Stage& stage = GetStage(name);
-      StageContext ctx = base;
-      ctx.design = e.id;
-      Job j;
-      j.spec = stage.Spec(ctx);
-      if (prev >= 0) j.deps = {prev};
-      const Stage* s = &stage;
-      j.body = [s, ctx]() { return s->Run(ctx); };
-      j.heavy = stage.heavy();
-      j.command = {lemca.string()};
-      for (const auto& a : StageArgs(j, run_abs)) j.command.push_back(a);
-      j.env = {{"LEMCA_THREADS", std::to_string(threads)}};
-      j.log = base.tree.logs(base.generation) / (e.id + "." + j.spec.stage + ".log");
-      jobs.push_back(std::move(j));
-      prev = static_cast<int>(jobs.size()) - 1;
-    }
-  }
-  return jobs;
-}
-
-std::string Fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
+using text::Fixed;
 
 }  // namespace
 
-std::vector<BoRoundOutcome> RunBo(const BoOptions& o) {
+std::vector<GenerationOutcome> RunBo(const BoOptions& o) {
   LEMCA_CHECK(o.rounds >= 1 && o.per_round >= 1, "lemca bo: --rounds and --per-round must be >= 1");
   RealFileSystem fs;
   const RunTree tree(o.run_dir);
@@ -144,54 +111,40 @@ std::vector<BoRoundOutcome> RunBo(const BoOptions& o) {
                 config.cost_structure + "], target J >= " + FormatNumber(config.target) +
                 ", budget " + config.budget + ", rounds 0.." + std::to_string(o.rounds - 1) +
                 " x " + std::to_string(o.per_round) + ", executor " + config.executor.kind);
-  std::vector<BoRoundOutcome> outcomes;
+  StageContext run;
+  run.tree = tree;
+  run.config = &config;
+  run.task = &task;
+  run.fs = &fs;
+  run.progress = &progress;
   std::vector<DesignResult> all;
-  for (int r = 0; r < o.rounds; ++r) {
-    const auto start = std::chrono::steady_clock::now();
-    StageContext base;
-    base.tree = tree;
-    base.config = &config;
-    base.task = &task;
-    base.generation = r;
-    base.fs = &fs;
-    base.progress = &progress;
-    base.planner = &Planner();
-    // select is the optimiser on a BO run: its plan names the round's candidates.
-    const PlanRun done = RunPlan(base, [&](const GenerationPlan& plan, int threads) {
-      return CandidateJobs(base, plan, o.lemca_binary, threads);
-    });
-    const GenerationPlan& plan = done.plan;
-    if (!done.errors.empty()) {
-      throw Error(UnfinishedJobs("bo round " + std::to_string(r), done.errors) +
-                  "\nrerun the same command to resume (finished work is kept)");
-    }
-    if (plan.designs.empty()) {
+  RoundSource source;
+  source.noun = "bo round";
+  // select is the optimiser on a BO run: its plan names the round's candidates.
+  source.planner = &Planner();
+  source.finished = [&](const GenerationOutcome& outcome) {
+    const int r = outcome.generation;
+    if (outcome.designs.empty()) {
       progress.Note("bo round " + std::to_string(r) + ": the template's space is exhausted (" +
                     std::to_string(all.size()) + " points, all evaluated); stopping");
-      break;
+      return false;
     }
-    BoRoundOutcome outcome;
-    outcome.round = r;
-    for (const PlanEntry& e : plan.designs)
-      outcome.designs.push_back(LoadDesignResult(fs, tree, e, r));
     all.insert(all.end(), outcome.designs.begin(), outcome.designs.end());
-    outcome.wall_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double best = BestFeasibleCurve(all, config.target).back();
     progress.Note("bo round " + std::to_string(r) + " (" + Fixed(outcome.wall_s, 1) + " s), " +
                   std::to_string(all.size()) + " evaluations, best feasible R/step " +
                   (std::isfinite(best) ? FormatNumber(best) : std::string("none yet")) + ":\n" +
                   SummaryTable(outcome.designs, config.target));
-    outcomes.push_back(std::move(outcome));
     // a round that came short, or one that tried the last point: nothing is left to try.
     const size_t points = t.Points(kExhaustiblePoints).size();
-    if (static_cast<int>(plan.designs.size()) < o.per_round || all.size() == points) {
+    if (static_cast<int>(outcome.designs.size()) < o.per_round || all.size() == points) {
       progress.Note("bo: the template's space is exhausted after round " + std::to_string(r) +
                     " (" + std::to_string(all.size()) + " points, all evaluated); stopping");
-      break;
+      return false;
     }
-  }
-  return outcomes;
+    return true;
+  };
+  return RunRounds(run, o.rounds - 1, o.lemca_binary, source);
 }
 
 }  // namespace lemca::jobs::bo

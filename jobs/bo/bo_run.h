@@ -15,6 +15,7 @@
 
 #include "jobs/bo/optimizer.h"
 #include "jobs/bo/template.h"
+#include "jobs/generation.h"
 #include "jobs/scheduler/job.h"
 #include "jobs/stages/stage.h"
 
@@ -76,15 +77,10 @@ struct BoOptions {
   bool progress = true;
 };
 
-struct BoRoundOutcome {
-  int round = 0;
-  std::vector<DesignResult> designs;
-  double wall_s = 0.0;
-};
-
-// Runs rounds 0..rounds-1 as needed (done ones are skipped); throws lemca::Error listing the
-// jobs that did not finish.
-std::vector<BoRoundOutcome> RunBo(const BoOptions& options);
+// Runs rounds 0..rounds-1 as needed (done ones are skipped) through the driver loop
+// (jobs/generation.h, RunRounds; round r is generation r of the run); throws lemca::Error
+// listing the jobs that did not finish.
+std::vector<GenerationOutcome> RunBo(const BoOptions& options);
 
 // best feasible R after each evaluation, in evaluation order (round, then plan order); a
 // non-finite value while nothing is feasible.

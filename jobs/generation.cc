@@ -228,7 +228,6 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
   LEMCA_CHECK(config.executor.kind == "local" || config.executor.kind == "slurm",
               "unknown executor '" + config.executor.kind + "' (local or slurm)");
   const int last = options.generation >= 0 ? options.generation : config.generations;
-  const TaskInfo& task = GetTaskInfo(config.task);
   std::string announcement;
   std::unique_ptr<Designer> designer = MakeDesigner(config, &announcement, tree.run());
 
@@ -238,12 +237,6 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
                 "], target J >= " + FormatNumber(config.target) + ", budget " + config.budget +
                 ", executor " + config.executor.kind + ", generations 0.." + std::to_string(last));
 
-  StageContext run;
-  run.tree = tree;
-  run.config = &config;
-  run.task = &task;
-  run.fs = &fs;
-  run.progress = &progress;
   RoundSource ga;
   ga.noun = "generation";
   ga.designer = designer.get();
@@ -266,15 +259,22 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
                   SummaryTable(outcome.designs, config.target));
     return true;
   };
-  return RunRounds(run, last, options.lemca_binary, ga);
+  return RunRounds(&fs, tree, config, &progress, last, options.lemca_binary, ga);
 }
 
-std::vector<GenerationOutcome> RunRounds(const StageContext& run, int last,
+std::vector<GenerationOutcome> RunRounds(FileSystem* fs, const RunTree& tree,
+                                         const RunConfig& config, Progress* progress, int last,
                                          const fs::path& lemca_binary, const RoundSource& source) {
+  const TaskInfo& task = GetTaskInfo(config.task);
   std::vector<GenerationOutcome> outcomes;
   for (int g = 0; g <= last; ++g) {
     const auto start = std::chrono::steady_clock::now();
-    StageContext base = run;
+    StageContext base;
+    base.tree = tree;
+    base.config = &config;
+    base.task = &task;
+    base.fs = fs;
+    base.progress = progress;
     base.generation = g;
     base.designer = source.designer;
     base.planner = source.planner;
@@ -295,7 +295,7 @@ std::vector<GenerationOutcome> RunRounds(const StageContext& run, int last,
     GenerationOutcome outcome;
     outcome.generation = g;
     for (const PlanEntry& e : done.plan.designs) {
-      outcome.designs.push_back(LoadDesignResult(*run.fs, run.tree, e, g));
+      outcome.designs.push_back(LoadDesignResult(*fs, tree, e, g));
     }
     outcome.wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -68,11 +68,11 @@ struct RoundSource {
   std::function<bool(const GenerationOutcome& outcome)> finished;
 };
 
-// The driver loop of both: rounds 0..last of the run in `run` (tree, config, task, fs,
-// progress), each its select job here, then its jobs on the run's executor (children run
-// `lemca_binary`), then its designs' results. Throws lemca::Error listing the jobs that did
-// not finish.
-std::vector<GenerationOutcome> RunRounds(const StageContext& run, int last,
+// The driver loop of both: rounds 0..last of the run (its tree and resolved config), each its
+// select job here, then its jobs on the run's executor (children run `lemca_binary`), then
+// its designs' results. Throws lemca::Error listing the jobs that did not finish.
+std::vector<GenerationOutcome> RunRounds(FileSystem* fs, const RunTree& tree,
+                                         const RunConfig& config, Progress* progress, int last,
                                          const std::filesystem::path& lemca_binary,
                                          const RoundSource& source);
 

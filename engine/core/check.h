@@ -19,16 +19,16 @@ class MujocoError : public Error {
   using Error::Error;
 };
 
-// Returns the code version stamped at configure time (git describe).
+// Returns the code version stamped at every build (git describe; scripts/write_version.cmake).
 const char* CodeVersion();
 
 }  // namespace lemca
 
 // throws lemca::Error with the file position of the check and the message when cond is false.
-#define LEMCA_CHECK(cond, msg)                                                        \
-  do {                                                                                \
-    if (!(cond)) {                                                                    \
-      throw ::lemca::Error(std::string(__FILE__) + ":" + std::to_string(__LINE__) +   \
-                           ": check failed: " #cond ": " + std::string(msg));         \
-    }                                                                                 \
+#define LEMCA_CHECK(cond, msg)                                                      \
+  do {                                                                              \
+    if (!(cond)) {                                                                  \
+      throw ::lemca::Error(std::string(__FILE__) + ":" + std::to_string(__LINE__) + \
+                           ": check failed: " #cond ": " + std::string(msg));       \
+    }                                                                               \
   } while (0)

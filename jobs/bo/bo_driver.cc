@@ -103,7 +103,6 @@ std::vector<GenerationOutcome> RunBo(const BoOptions& o) {
   if (!o.executor.empty()) config.executor.kind = o.executor;
   LEMCA_CHECK(config.executor.kind == "local" || config.executor.kind == "slurm",
               "unknown executor '" + config.executor.kind + "' (local or slurm)");
-  const TaskInfo& task = GetTaskInfo(config.task);
 
   Progress progress(o.progress);
   progress.Note("bo run " + tree.run().string() + ": template " + t.name + " (" +
@@ -111,12 +110,6 @@ std::vector<GenerationOutcome> RunBo(const BoOptions& o) {
                 config.cost_structure + "], target J >= " + FormatNumber(config.target) +
                 ", budget " + config.budget + ", rounds 0.." + std::to_string(o.rounds - 1) +
                 " x " + std::to_string(o.per_round) + ", executor " + config.executor.kind);
-  StageContext run;
-  run.tree = tree;
-  run.config = &config;
-  run.task = &task;
-  run.fs = &fs;
-  run.progress = &progress;
   std::vector<DesignResult> all;
   RoundSource source;
   source.noun = "bo round";
@@ -144,7 +137,7 @@ std::vector<GenerationOutcome> RunBo(const BoOptions& o) {
     }
     return true;
   };
-  return RunRounds(run, o.rounds - 1, o.lemca_binary, source);
+  return RunRounds(&fs, tree, config, &progress, o.rounds - 1, o.lemca_binary, source);
 }
 
 }  // namespace lemca::jobs::bo

@@ -267,9 +267,7 @@ class BoPlanner : public RoundPlanner {
   void CandidateInputs(const StageContext& c, std::vector<fs::path>* inputs) const override {
     ProposeCandidate(c, inputs);
   }
-  BodyResult WriteCandidate(const StageContext& c) const override {
-    return bo::WriteCandidate(c);
-  }
+  BodyResult WriteCandidate(const StageContext& c) const override { return bo::WriteCandidate(c); }
 };
 
 }  // namespace

@@ -362,8 +362,8 @@ Proposal LlmDesigner::Propose(const ProposalContext& c) {
   if (!out.llm_error.empty()) {
     outcome += "endpoint error: " + out.llm_error + "\n";
     WriteFileAtomic(c.proposal_dir / "outcome.md", Scrub(outcome, config_.api_key));
-    const std::string why = " while proposing " + c.offspring_id + ": " +
-                            Scrub(out.llm_error, config_.api_key);
+    const std::string why =
+        " while proposing " + c.offspring_id + ": " + Scrub(out.llm_error, config_.api_key);
     if (out.budget_exceeded) throw LimitReached("llm usage budget reached" + why);
     throw Error("llm endpoint failed" + why);
   }
@@ -441,11 +441,12 @@ std::string LlmDesigner::Summarize(const SummaryContext& c) {
   } catch (const LlmError& e) {
     call.error = e.what();
     SaveCall(c.save_dir, 1, call, config_.api_key);
-    throw Error(std::string(dynamic_cast<const LlmBudgetExceeded*>(&e)
-                                ? "llm usage budget reached"
-                                : "llm endpoint failed") +
-                " while compacting the design log of generation " + std::to_string(c.generation) +
-                ": " + Scrub(e.what(), config_.api_key));
+    const std::string why = " while compacting the design log of generation " +
+                            std::to_string(c.generation) + ": " + Scrub(e.what(), config_.api_key);
+    if (dynamic_cast<const LlmBudgetExceeded*>(&e)) {
+      throw LimitReached("llm usage budget reached" + why);
+    }
+    throw Error("llm endpoint failed" + why);
   }
   // an oversized reply is stored once, truncated, like a proposal's (refine.h).
   const size_t reply_bytes = call.reply.content.size();

@@ -29,9 +29,9 @@ struct StageContext {
   int generation = 0;
   std::string design;  // per-design stages
   FileSystem* fs = nullptr;
-  Designer* designer = nullptr;  // propose and summarize only
-  bool quiet = false;            // no progress lines from training
-  Progress* progress = nullptr;  // the driver's live lines (in-process jobs; may be null)
+  Designer* designer = nullptr;           // propose and summarize only
+  bool quiet = false;                     // no progress lines from training
+  Progress* progress = nullptr;           // the driver's live lines (in-process jobs; may be null)
   const RoundPlanner* planner = nullptr;  // select and propose: null = the GA's (designer)
 };
 

@@ -100,6 +100,14 @@ TEST_CASE("llm usage: the budget cap is the run's and raising it resumes", "[fas
     ctx.designer = designer.get();
     CHECK_THROWS_WITH(RunStage("propose", ctx, "g001_o1"),
                       Catch::Contains("llm usage budget reached"));
+    // the stop is typed (the driver tells it apart), for a proposal and for the design log.
+    CHECK_THROWS_AS(RunStage("propose", ctx, "g001_o1"), LimitReached);
+    SummaryContext sc;
+    sc.task = ctx.task;
+    sc.config = &config;
+    sc.generation = 1;
+    sc.save_dir = tree.gen(1) / "summary";
+    CHECK_THROWS_AS(designer->Summarize(sc), LimitReached);
     CHECK(server.requests().size() == 2);
   }
 

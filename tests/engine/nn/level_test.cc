@@ -12,9 +12,8 @@ namespace lemca::nn {
 namespace {
 
 std::string HighestLevel() {
-  const bool v3 = CPU_FEATURE_ACTIVE(AVX) && CPU_FEATURE_ACTIVE(AVX2) &&
-                  CPU_FEATURE_ACTIVE(BMI1) && CPU_FEATURE_ACTIVE(BMI2) &&
-                  CPU_FEATURE_ACTIVE(F16C) && CPU_FEATURE_ACTIVE(FMA) &&
+  const bool v3 = CPU_FEATURE_ACTIVE(AVX) && CPU_FEATURE_ACTIVE(AVX2) && CPU_FEATURE_ACTIVE(BMI1) &&
+                  CPU_FEATURE_ACTIVE(BMI2) && CPU_FEATURE_ACTIVE(F16C) && CPU_FEATURE_ACTIVE(FMA) &&
                   CPU_FEATURE_ACTIVE(LZCNT) && CPU_FEATURE_ACTIVE(MOVBE) &&
                   CPU_FEATURE_ACTIVE(OSXSAVE);
   const bool v4 = v3 && CPU_FEATURE_ACTIVE(AVX512F) && CPU_FEATURE_ACTIVE(AVX512BW) &&
@@ -28,8 +27,7 @@ TEST_CASE("the process runs the kernels of the highest x86-64 level the cpu supp
   CHECK(std::string(KernelLevel()) == HighestLevel());
 }
 
-TEST_CASE("Eigen's GEMM blocking uses the pinned cache sizes, not the cpu's",
-          "[nn][level]") {
+TEST_CASE("Eigen's GEMM blocking uses the pinned cache sizes, not the cpu's", "[nn][level]") {
   // loading lemca_nn pinned them; this process shares Eigen's one setting with the library.
   CHECK(Eigen::l1CacheSize() == kL1CacheBytes);
   CHECK(Eigen::l2CacheSize() == kL2CacheBytes);

@@ -31,14 +31,6 @@ std::pair<std::string, std::string> SplitKey(const std::string& file, const std:
   return {slash == 0 ? "/" : key.substr(0, slash), key.substr(slash + 1)};
 }
 
-std::string Component(std::string_view name, const char* what) {
-  if (name.empty() || name.find('/') != std::string_view::npos || name == "." || name == "..") {
-    throw Error("invalid " + std::string(what) + " name '" + std::string(name) +
-                "' for a checkpoint path");
-  }
-  return std::string(name);
-}
-
 // applies `set(object, name)` to the attribute owner of `key`, creating a group if needed.
 template <typename Set>
 void SetAttr(h5::Group& root, const std::string& key, Set set) {
@@ -121,20 +113,6 @@ const std::vector<int64_t>& Checkpoint::IntList(std::string_view key) const {
   return Get(*this, int_lists, key, "integer list");
 }
 
-std::string Checkpoint::design_fingerprint() const {
-  const auto it = strings.find(ckpt::kDesignFingerprint);
-  return it == strings.end() ? std::string() : it->second;
-}
-
-void Checkpoint::RequireDesign(std::string_view fingerprint) const {
-  const std::string have = design_fingerprint();
-  if (have == fingerprint) return;
-  throw Error(Source(*this) + ": checkpoint was trained for design " +
-              (have.empty() ? std::string("(no fingerprint)") : have) + ", not " +
-              std::string(fingerprint) +
-              " (retrain it, or use it with the design it was trained for)");
-}
-
 void WriteCheckpoint(const std::filesystem::path& path, const Checkpoint& checkpoint) {
   h5::File::Publish(path, kCheckpointFormat, [&](h5::Group& root) {
     // datasets first: attribute keys may name a dataset as their owner.
@@ -168,33 +146,4 @@ Checkpoint ReadCheckpoint(const std::filesystem::path& path) {
   return checkpoint;
 }
 
-namespace ckpt {
-
-std::string ActorParams(std::string_view mode) {
-  return "/modes/" + Component(mode, "mode") + "/actor/params";
-}
-std::string MonitorParams(std::string_view mode) {
-  return "/modes/" + Component(mode, "mode") + "/monitor/params";
-}
-std::string LayerSizes(std::string_view params_key) {
-  const size_t slash = params_key.rfind('/');
-  if (slash == std::string_view::npos || slash == 0) {
-    throw Error("invalid params key '" + std::string(params_key) + "'");
-  }
-  return std::string(params_key.substr(0, slash)) + "/layer_sizes";
-}
-std::string OptimM(std::string_view net) { return "/optim/" + Component(net, "net") + "/m"; }
-std::string OptimV(std::string_view net) { return "/optim/" + Component(net, "net") + "/v"; }
-std::string OptimStep(std::string_view net) { return "/optim/" + Component(net, "net") + "/step"; }
-std::string NormalizerMean(std::string_view mode) {
-  return "/normalizer/" + Component(mode, "mode") + "/mean";
-}
-std::string NormalizerVar(std::string_view mode) {
-  return "/normalizer/" + Component(mode, "mode") + "/var";
-}
-std::string NormalizerCount(std::string_view mode) {
-  return "/normalizer/" + Component(mode, "mode") + "/count";
-}
-
-}  // namespace ckpt
 }  // namespace lemca::io

@@ -21,7 +21,7 @@ std::vector<int64_t> LayerSizes(const nn::Mlp& net) {
 
 void PutNet(io::Checkpoint* c, const std::string& key, const nn::Mlp& net) {
   c->buffers[key].assign(net.params().begin(), net.params().end());
-  c->int_lists[io::ckpt::LayerSizes(key)] = LayerSizes(net);
+  c->int_lists[ckpt::LayerSizes(key)] = LayerSizes(net);
 }
 
 // "8-16-16-2 (452 parameters)".
@@ -32,7 +32,7 @@ std::string ShapeText(const std::vector<int64_t>& sizes, size_t params) {
 }
 
 void GetNet(const io::Checkpoint& c, const std::string& key, nn::Mlp* net) {
-  const auto& sizes = c.IntList(io::ckpt::LayerSizes(key));
+  const auto& sizes = c.IntList(ckpt::LayerSizes(key));
   const auto& params = c.Buffer(key);
   // say what differs: the layer sizes (which layer), or the parameter count of equal layers.
   const std::vector<int64_t> want = LayerSizes(*net);
@@ -96,16 +96,16 @@ std::string DesignFingerprint(const Design& design, const TaskInfo& task) {
 io::Checkpoint ToCheckpoint(const MscPolicy& policy, const Design& design, const MscMeta& meta) {
   io::Checkpoint c;
   const PolicyShape& shape = policy.shape();
-  c.strings[io::ckpt::kDesignYaml] = meta.design_yaml;
-  c.strings[io::ckpt::kDesignFingerprint] = meta.fingerprint;
-  c.strings[io::ckpt::kConfigYaml] = meta.budget.ToYaml();
+  c.strings[ckpt::kDesignYaml] = meta.design_yaml;
+  c.strings[ckpt::kDesignFingerprint] = meta.fingerprint;
+  c.strings[ckpt::kConfigYaml] = meta.budget.ToYaml();
   c.strings["/task"] = meta.task;
   c.strings["/budget"] = meta.budget.name;
   c.strings["/cost_structure"] = meta.cost_structure;
-  c.integers[io::ckpt::kSeed] = meta.seed;
+  c.integers[ckpt::kSeed] = meta.seed;
   c.integers["/base_seed"] = meta.base_seed;
-  c.integers[io::ckpt::kStage] = meta.stage;
-  c.integers[io::ckpt::kIteration] = meta.iteration;
+  c.integers[ckpt::kStage] = meta.stage;
+  c.integers[ckpt::kIteration] = meta.iteration;
   c.integers["/oracle"] = meta.oracle ? 1 : 0;
   c.integers["/rl_format_version"] = kRlFormatVersion;
   c.integers["/obs_dim"] = shape.obs_dim;
@@ -118,12 +118,12 @@ io::Checkpoint ToCheckpoint(const MscPolicy& policy, const Design& design, const
   // networks and statistics, by mode name.
   for (int m = 0; m < shape.num_modes; ++m) {
     const std::string& name = design.modes[m].name;
-    PutNet(&c, io::ckpt::ActorParams(name), policy.actors()[m]);
-    if (policy.has_monitors()) PutNet(&c, io::ckpt::MonitorParams(name), policy.monitors()[m]);
-    PutNorm(&c, io::ckpt::NormalizerMean(name), io::ckpt::NormalizerVar(name),
-            io::ckpt::NormalizerCount(name), policy.obs_norms()[m]);
+    PutNet(&c, ckpt::ActorParams(name), policy.actors()[m]);
+    if (policy.has_monitors()) PutNet(&c, ckpt::MonitorParams(name), policy.monitors()[m]);
+    PutNorm(&c, ckpt::NormalizerMean(name), ckpt::NormalizerVar(name), ckpt::NormalizerCount(name),
+            policy.obs_norms()[m]);
   }
-  PutNet(&c, io::ckpt::kCriticParams, policy.critic());
+  PutNet(&c, ckpt::kCriticParams, policy.critic());
   PutNorm(&c, "/critic/norm_mean", "/critic/norm_var", "/critic/norm_count", policy.priv_norm());
   if (policy.privileged_monitors()) {
     PutNorm(&c, "/monitor_norm/mean", "/monitor_norm/var", "/monitor_norm/count",
@@ -162,16 +162,16 @@ LoadedMsc FromCheckpoint(const io::Checkpoint& c, const TaskInfo& task) {
     throw Error(src + ": checkpoint is for task '" + meta.task + "', not '" +
                 std::string(task.name()) + "'");
   }
-  meta.design_yaml = c.String(io::ckpt::kDesignYaml);
-  meta.fingerprint = c.String(io::ckpt::kDesignFingerprint);
+  meta.design_yaml = c.String(ckpt::kDesignYaml);
+  meta.fingerprint = c.String(ckpt::kDesignFingerprint);
   meta.budget =
-      ParseBudget(c.String(io::ckpt::kConfigYaml), src + ":/config_yaml", c.String("/budget"));
+      ParseBudget(c.String(ckpt::kConfigYaml), src + ":/config_yaml", c.String("/budget"));
   meta.cost_structure = c.String("/cost_structure");
   meta.oracle = c.Integer("/oracle") != 0;
-  meta.seed = c.Integer(io::ckpt::kSeed);
+  meta.seed = c.Integer(ckpt::kSeed);
   meta.base_seed = c.Integer("/base_seed");
-  meta.stage = c.Integer(io::ckpt::kStage);
-  meta.iteration = c.Integer(io::ckpt::kIteration);
+  meta.stage = c.Integer(ckpt::kStage);
+  meta.iteration = c.Integer(ckpt::kIteration);
   meta.J_eval = c.Number("/J_eval");
 
   // the design it was trained for must be the one its fingerprint names.
@@ -201,14 +201,14 @@ LoadedMsc FromCheckpoint(const io::Checkpoint& c, const TaskInfo& task) {
   out.policy = MscPolicy(shape, meta.budget, 0);
   for (int m = 0; m < shape.num_modes; ++m) {
     const std::string& name = out.design.modes[m].name;
-    GetNet(c, io::ckpt::ActorParams(name), &out.policy.actors()[m]);
+    GetNet(c, ckpt::ActorParams(name), &out.policy.actors()[m]);
     if (out.policy.has_monitors()) {
-      GetNet(c, io::ckpt::MonitorParams(name), &out.policy.monitors()[m]);
+      GetNet(c, ckpt::MonitorParams(name), &out.policy.monitors()[m]);
     }
-    GetNorm(c, io::ckpt::NormalizerMean(name), io::ckpt::NormalizerVar(name),
-            io::ckpt::NormalizerCount(name), &out.policy.obs_norms()[m]);
+    GetNorm(c, ckpt::NormalizerMean(name), ckpt::NormalizerVar(name), ckpt::NormalizerCount(name),
+            &out.policy.obs_norms()[m]);
   }
-  GetNet(c, io::ckpt::kCriticParams, &out.policy.critic());
+  GetNet(c, ckpt::kCriticParams, &out.policy.critic());
   GetNorm(c, "/critic/norm_mean", "/critic/norm_var", "/critic/norm_count",
           &out.policy.priv_norm());
   if (out.policy.privileged_monitors()) {
@@ -238,6 +238,63 @@ LoadedMsc FromCheckpoint(const io::Checkpoint& c, const TaskInfo& task) {
     }
   }
   return out;
+}
+
+namespace {
+
+std::string Component(std::string_view name, const char* what) {
+  if (name.empty() || name.find('/') != std::string_view::npos || name == "." || name == "..") {
+    throw Error("invalid " + std::string(what) + " name '" + std::string(name) +
+                "' for a checkpoint path");
+  }
+  return std::string(name);
+}
+
+}  // namespace
+
+namespace ckpt {
+
+std::string ActorParams(std::string_view mode) {
+  return "/modes/" + Component(mode, "mode") + "/actor/params";
+}
+std::string MonitorParams(std::string_view mode) {
+  return "/modes/" + Component(mode, "mode") + "/monitor/params";
+}
+std::string LayerSizes(std::string_view params_key) {
+  const size_t slash = params_key.rfind('/');
+  if (slash == std::string_view::npos || slash == 0) {
+    throw Error("invalid params key '" + std::string(params_key) + "'");
+  }
+  return std::string(params_key.substr(0, slash)) + "/layer_sizes";
+}
+std::string OptimM(std::string_view net) { return "/optim/" + Component(net, "net") + "/m"; }
+std::string OptimV(std::string_view net) { return "/optim/" + Component(net, "net") + "/v"; }
+std::string OptimStep(std::string_view net) { return "/optim/" + Component(net, "net") + "/step"; }
+std::string NormalizerMean(std::string_view mode) {
+  return "/normalizer/" + Component(mode, "mode") + "/mean";
+}
+std::string NormalizerVar(std::string_view mode) {
+  return "/normalizer/" + Component(mode, "mode") + "/var";
+}
+std::string NormalizerCount(std::string_view mode) {
+  return "/normalizer/" + Component(mode, "mode") + "/count";
+}
+
+}  // namespace ckpt
+
+std::string DesignFingerprintOf(const io::Checkpoint& checkpoint) {
+  const auto it = checkpoint.strings.find(ckpt::kDesignFingerprint);
+  return it == checkpoint.strings.end() ? std::string() : it->second;
+}
+
+void RequireDesign(const io::Checkpoint& checkpoint, std::string_view fingerprint) {
+  const std::string have = DesignFingerprintOf(checkpoint);
+  if (have == fingerprint) return;
+  throw Error((checkpoint.source.empty() ? std::string("checkpoint") : checkpoint.source) +
+              ": checkpoint was trained for design " +
+              (have.empty() ? std::string("(no fingerprint)") : have) + ", not " +
+              std::string(fingerprint) +
+              " (retrain it, or use it with the design it was trained for)");
 }
 
 }  // namespace lemca::rl

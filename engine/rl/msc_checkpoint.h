@@ -2,11 +2,12 @@
 // actor and monitor parameters, the critic, every running normaliser, and what a reader
 // needs to trust it (task, design yaml and fingerprint, budget, seeds, stage).
 //
-// Keys (besides the standard ones of engine/io/checkpoint.h):
+// Keys (ckpt:: below names the shared ones):
 //   /modes/<mode>/actor/params, /modes/<mode>/monitor/params (+ layer_sizes)
 //   /critic/params (+ layer_sizes), /critic/norm_mean, /critic/norm_var, /critic/norm_count
-//   /normalizer/<mode>/{mean,var,count}
-//   root attributes: task, budget, cost_structure, oracle, obs_dim, act_dim, priv_dim,
+//   /normalizer/<mode>/{mean,var,count}, /optim/<net>/{m,v,step}
+//   root attributes: config_yaml, design_yaml, design_fingerprint, seed, stage, iteration,
+//   task, budget, cost_structure, oracle, obs_dim, act_dim, priv_dim,
 //   num_modes, rl_format_version, J_eval, base_seed, seeds, monitor_input ("observation" |
 //   "privileged"; absent = observation); /monitor_norm/{mean,var,count} for privileged ones
 //   /per_seed/{seed,J_mean,J_std,R_per_step_mean,best_iter,best_stage} (double buffers)
@@ -14,6 +15,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/design/design.h"
@@ -29,6 +31,32 @@ class TaskInfo;
 namespace lemca::rl {
 
 inline constexpr int64_t kRlFormatVersion = 1;
+
+// The checkpoint's key names. Modes and nets are single path components (no '/').
+namespace ckpt {
+inline constexpr const char* kCriticParams = "/critic/params";
+inline constexpr const char* kConfigYaml = "/config_yaml";
+inline constexpr const char* kDesignYaml = "/design_yaml";
+inline constexpr const char* kDesignFingerprint = "/design_fingerprint";
+inline constexpr const char* kSeed = "/seed";
+inline constexpr const char* kStage = "/stage";
+inline constexpr const char* kIteration = "/iteration";
+std::string ActorParams(std::string_view mode);    // /modes/<mode>/actor/params
+std::string MonitorParams(std::string_view mode);  // /modes/<mode>/monitor/params
+// layer sizes of a net as an int list beside its params: <net group>/layer_sizes.
+std::string LayerSizes(std::string_view params_key);
+std::string OptimM(std::string_view net);            // /optim/<net>/m
+std::string OptimV(std::string_view net);            // /optim/<net>/v
+std::string OptimStep(std::string_view net);         // /optim/<net>/step (integer)
+std::string NormalizerMean(std::string_view mode);   // /normalizer/<mode>/mean (double buffer)
+std::string NormalizerVar(std::string_view mode);    // /normalizer/<mode>/var (double buffer)
+std::string NormalizerCount(std::string_view mode);  // /normalizer/<mode>/count (number)
+}  // namespace ckpt
+
+// The design a checkpoint was trained for (ckpt::kDesignFingerprint), or "" when absent.
+std::string DesignFingerprintOf(const io::Checkpoint& checkpoint);
+// Throws "SOURCE: checkpoint was trained for design <have>, not <want> (...)" on a mismatch.
+void RequireDesign(const io::Checkpoint& checkpoint, std::string_view fingerprint);
 
 struct SeedSummary {
   int64_t seed = 0;

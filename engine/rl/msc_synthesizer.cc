@@ -177,7 +177,7 @@ LoadedController MscSynthesizer::Load(const TaskHandle& task, const Design& desi
     throw Error((dir / "design.yaml").string() + ": design is for task '" + design.task +
                 "', but " + ckpt_path.string() + " was trained for task '" + trained_for + "'");
   }
-  ckpt.RequireDesign(DesignFingerprint(design, info));
+  RequireDesign(ckpt, DesignFingerprint(design, info));
   LoadedMsc msc = FromCheckpoint(ckpt, info);
   const int num_modes = static_cast<int>(msc.design.modes.size());
   if (msc.meta.stage == 1 && num_modes > 1) {

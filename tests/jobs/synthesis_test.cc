@@ -14,6 +14,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
 #include "engine/io/artifacts.h"
+#include "engine/rl/msc_checkpoint.h"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::WithinAbs;
@@ -99,7 +100,7 @@ TEST_CASE("smoke synthesis writes design, checkpoint and train log", "[rl][synth
   CHECK(c.Integer("/stage") == 3);
   CHECK(c.Integer("/num_modes") == 2);
   CHECK(c.String("/budget") == "smoke");
-  CHECK(c.design_fingerprint().size() == 16);
+  CHECK(lemca::rl::DesignFingerprintOf(c).size() == 16);
   CHECK(c.Buffer("/modes/approach/actor/params").size() > 0);
   CHECK(c.Buffer("/modes/near/monitor/params").size() > 0);
   CHECK(c.Buffer("/critic/params").size() > 0);

@@ -285,23 +285,23 @@ TEST_CASE("checkpoint.h5 round-trips buffers and attributes by path", "[io]") {
   Checkpoint c;
   std::vector<float> actor(3 * 64 + 64 + 64 * 4 + 4);
   for (size_t i = 0; i < actor.size(); ++i) actor[i] = 0.001f * static_cast<float>(i);
-  c.buffers[ckpt::ActorParams("approach")] = actor;
-  c.buffers[ckpt::ActorParams("inside")] = {1, 2, 3};
-  c.buffers[ckpt::MonitorParams("approach")] = {4, 5};
-  c.buffers[ckpt::kCriticParams] = std::vector<float>(1000, 0.5f);
-  c.buffers[ckpt::OptimM("critic")] = std::vector<float>(1000, 0.0f);
-  c.buffers[ckpt::OptimV("critic")] = std::vector<float>(1000, 1e-8f);
-  c.double_buffers[ckpt::NormalizerMean("approach")] = {0.1, 0.2, 0.3};
-  c.double_buffers[ckpt::NormalizerVar("approach")] = {1.0, 2.0, 3.0};
-  c.numbers[ckpt::NormalizerCount("approach")] = 123456789.0;
-  c.integers[ckpt::OptimStep("critic")] = 977;
-  c.int_lists[ckpt::LayerSizes(ckpt::ActorParams("approach"))] = {3, 64, 64, 4};
-  c.strings[ckpt::kConfigYaml] = "lr: 3e-4\n";
-  c.strings[ckpt::kDesignYaml] = "task: point-to-disk\n";
-  c.strings[ckpt::kDesignFingerprint] = "abc123";
-  c.integers[ckpt::kSeed] = 7;
-  c.integers[ckpt::kStage] = 3;
-  c.integers[ckpt::kIteration] = 250;
+  c.buffers["/modes/approach/actor/params"] = actor;
+  c.buffers["/modes/inside/actor/params"] = {1, 2, 3};
+  c.buffers["/modes/approach/monitor/params"] = {4, 5};
+  c.buffers["/critic/params"] = std::vector<float>(1000, 0.5f);
+  c.buffers["/optim/critic/m"] = std::vector<float>(1000, 0.0f);
+  c.buffers["/optim/critic/v"] = std::vector<float>(1000, 1e-8f);
+  c.double_buffers["/normalizer/approach/mean"] = {0.1, 0.2, 0.3};
+  c.double_buffers["/normalizer/approach/var"] = {1.0, 2.0, 3.0};
+  c.numbers["/normalizer/approach/count"] = 123456789.0;
+  c.integers["/optim/critic/step"] = 977;
+  c.int_lists["/modes/approach/actor/layer_sizes"] = {3, 64, 64, 4};
+  c.strings["/config_yaml"] = "lr: 3e-4\n";
+  c.strings["/design_yaml"] = "task: point-to-disk\n";
+  c.strings["/design_fingerprint"] = "abc123";
+  c.integers["/seed"] = 7;
+  c.integers["/stage"] = 3;
+  c.integers["/iteration"] = 250;
   c.strings["/modes/approach/actor/params/activation"] = "silu";  // on a dataset
   WriteCheckpoint(path, c);
 
@@ -315,12 +315,6 @@ TEST_CASE("checkpoint.h5 round-trips buffers and attributes by path", "[io]") {
   CHECK(r.source == path.string());
   CHECK(r.Integer("/optim/critic/step") == 977);
   CHECK(r.IntList("/modes/approach/actor/layer_sizes") == std::vector<int64_t>{3, 64, 64, 4});
-  CHECK(r.design_fingerprint() == "abc123");
-  CHECK_NOTHROW(r.RequireDesign("abc123"));
-  CHECK(ErrorOf([&] { r.RequireDesign("fff999"); }) ==
-        path.string() +
-            ": checkpoint was trained for design abc123, not fff999 (retrain it, or use it "
-            "with the design it was trained for)");
   CHECK(ErrorOf([&] { r.Buffer("/modes/brake/actor/params"); }) ==
         path.string() + ": checkpoint has no buffer '/modes/brake/actor/params'");
   CHECK(ErrorOf([&] { r.Integer("/seed2"); }) ==
@@ -330,9 +324,7 @@ TEST_CASE("checkpoint.h5 round-trips buffers and attributes by path", "[io]") {
   reserved.strings["/format"] = "mine";
   CHECK(ErrorOf([&] { WriteCheckpoint(path, reserved); }) ==
         path.string() + ": checkpoint key '/format' is a reserved root attribute");
-  CHECK(ErrorOf([] { ckpt::ActorParams("a/b"); }) ==
-        "invalid mode name 'a/b' for a checkpoint path");
-  CHECK(ReadCheckpoint(path).Integer(ckpt::kIteration) == 250);  // the old file stays
+  CHECK(ReadCheckpoint(path).Integer("/iteration") == 250);  // the old file stays
 }
 
 ArchiveRow Row(int64_t generation, const std::string& id, double j) {

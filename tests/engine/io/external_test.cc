@@ -139,10 +139,10 @@ void WriteSamples(const TempDir& dir) {
   WriteArchive(dir / "archive.h5", {a, b});
 
   Checkpoint c;
-  c.buffers[ckpt::ActorParams("approach")] = {0.5f, -0.5f, 0.25f};
-  c.int_lists[ckpt::LayerSizes(ckpt::ActorParams("approach"))] = {3, 64, 64, 4};
-  c.integers[ckpt::OptimStep("critic")] = 977;
-  c.strings[ckpt::kDesignFingerprint] = "abc123";
+  c.buffers["/modes/approach/actor/params"] = {0.5f, -0.5f, 0.25f};
+  c.int_lists["/modes/approach/actor/layer_sizes"] = {3, 64, 64, 4};
+  c.integers["/optim/critic/step"] = 977;
+  c.strings["/design_fingerprint"] = "abc123";
   WriteCheckpoint(dir / "checkpoint.h5", c);
 }
 

@@ -194,8 +194,8 @@ TEST_CASE("a checkpoint whose network does not fit says which layer differs", "[
   const rl::MscSynthesizer msc;
   msc.Synthesize(task, TwoMode(info), Tiny(), dir / "run");
   const io::Checkpoint good = io::ReadCheckpoint(dir / "run" / "checkpoint.h5");
-  const std::string actor = io::ckpt::ActorParams("far");
-  const std::vector<int64_t> sizes = good.IntList(io::ckpt::LayerSizes(actor));
+  const std::string actor = rl::ckpt::ActorParams("far");
+  const std::vector<int64_t> sizes = good.IntList(rl::ckpt::LayerSizes(actor));
   REQUIRE(sizes.size() == 3);  // in, one hidden layer of 16, out
   REQUIRE(sizes[1] == 16);
   REQUIRE_NOTHROW(rl::FromCheckpoint(good, info));
@@ -203,7 +203,7 @@ TEST_CASE("a checkpoint whose network does not fit says which layer differs", "[
   // other layer sizes with as many parameters: the message names the layer, not two
   // equal counts ("has 1540 parameters, the budget's network needs 1540").
   io::Checkpoint reshaped = good;
-  reshaped.int_lists[io::ckpt::LayerSizes(actor)][1] = 17;
+  reshaped.int_lists[rl::ckpt::LayerSizes(actor)][1] = 17;
   const std::string n = std::to_string(good.Buffer(actor).size());
   const std::string shape = std::to_string(sizes[0]) + "-16-" + std::to_string(sizes[2]);
   const std::string other = std::to_string(sizes[0]) + "-17-" + std::to_string(sizes[2]);
@@ -259,6 +259,25 @@ TEST_CASE("monitors read what the task declares or the run asks, and the checkpo
   bad.monitor_input = "lidar";
   CHECK_THROWS_WITH(msc.Synthesize(task, design, bad, dir / "bad"),
                     "unknown monitor input 'lidar'; known: observation, privileged");
+}
+
+TEST_CASE("MSC-PPO names its checkpoint keys and checks the design a checkpoint is for",
+          "[rl]") {
+  CHECK(rl::ckpt::ActorParams("approach") == "/modes/approach/actor/params");
+  CHECK(rl::ckpt::LayerSizes(rl::ckpt::ActorParams("approach")) ==
+        "/modes/approach/actor/layer_sizes");
+  CHECK(rl::ckpt::OptimStep("critic") == "/optim/critic/step");
+  CHECK(rl::ckpt::NormalizerCount("far") == "/normalizer/far/count");
+  CHECK_THROWS_WITH(rl::ckpt::ActorParams("a/b"), "invalid mode name 'a/b' for a checkpoint path");
+  io::Checkpoint c;
+  c.source = "x/checkpoint.h5";
+  CHECK(rl::DesignFingerprintOf(c).empty());
+  c.strings[rl::ckpt::kDesignFingerprint] = "abc123";
+  CHECK(rl::DesignFingerprintOf(c) == "abc123");
+  CHECK_NOTHROW(rl::RequireDesign(c, "abc123"));
+  CHECK_THROWS_WITH(rl::RequireDesign(c, "fff999"),
+                    "x/checkpoint.h5: checkpoint was trained for design abc123, not fff999 "
+                    "(retrain it, or use it with the design it was trained for)");
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "engine/core/check.h"
 #include "engine/io/artifacts.h"
 #include "engine/io/csv.h"
+#include "engine/io/field_docs.h"
 #include "engine/io/table.h"
 
 namespace lemca::io {
@@ -101,6 +102,7 @@ void WriteArchive(const std::filesystem::path& path, const std::vector<ArchiveRo
   h5::File::Publish(path, kArchiveFormat, [&](h5::Group& root) {
     root.SetInt("rows", static_cast<int64_t>(rows.size()));
     h5::WriteTable(root, "/designs", table, {.title = "evaluated designs"});
+    DescribeValues(root, "archive.h5");
   });
   std::filesystem::path csv = path;
   WriteTableCsv(csv.replace_extension(".csv"), table);

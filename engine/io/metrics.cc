@@ -2,6 +2,7 @@
 // /feedback (feedback.cc) when computed.
 #include "engine/core/check.h"
 #include "engine/io/artifacts.h"
+#include "engine/io/field_docs.h"
 #include "engine/io/table.h"
 
 namespace lemca::io {
@@ -62,6 +63,7 @@ void WriteMetrics(const std::filesystem::path& path, const MetricsSummary& m) {
         .AddInts("best_iter", best_iter);
     h5::WriteTable(root, "/per_seed", table, {.title = "per-seed metrics"});
     if (m.feedback) WriteFeedbackGroup(root, *m.feedback);
+    DescribeValues(root, "metrics.h5");
   });
 }
 

@@ -10,6 +10,7 @@
 #include "engine/core/environment_error.h"
 #include "engine/design/limits.h"
 #include "engine/io/artifacts.h"
+#include "engine/io/field_docs.h"
 
 namespace lemca::io {
 namespace {
@@ -140,6 +141,7 @@ void WriteRollouts(const std::filesystem::path& path, const RolloutsInfo& info,
     root.SetInt("obs_width", info.obs_width);
     if (!info.variable_names.empty()) root.SetStrings("variable_names", info.variable_names);
     root.SetInt("learned_switching", info.learned_switching ? 1 : 0);
+    DescribeValues(root, "rollouts.h5", /*deep=*/false);
     for (const EpisodeRecord& e : episodes) WriteEpisode(root, info, e);
   });
 }

@@ -5,6 +5,7 @@
 #include "engine/core/check.h"
 #include "engine/io/artifacts.h"
 #include "engine/io/csv.h"
+#include "engine/io/field_docs.h"
 #include "engine/io/table.h"
 
 namespace lemca::io {
@@ -107,6 +108,7 @@ void WriteTrainLog(const std::filesystem::path& path, const TrainLog& log) {
                    {.chunk_rows = 256, .title = "training iterations"});
     h5::WriteTable(root, "/evaluations", evaluations,
                    {.chunk_rows = 256, .title = "evaluations during training"});
+    DescribeValues(root, "train.h5");
   });
   WriteTableCsv(Beside(path, ".csv"), iterations);
   WriteTableCsv(Beside(path, "_eval.csv"), evaluations);

@@ -77,6 +77,19 @@ TEST_CASE("artifacts/README.md documents a smoke run's files, and its examples r
   CHECK_THAT(wrong.output, Catch::Contains("train.h5: /iterations.entropy is not documented") &&
                                Catch::Contains("train.h5: has no /iterations.entropy_x"));
 
+  // ... and on one whose units are not the files'
+  std::string units = text;
+  const std::string j_mean = "| `/summary@J_mean` | f8 | J |";
+  REQUIRE(units.find(j_mean) != std::string::npos);
+  units.replace(units.find(j_mean), j_mean.size(), "| `/summary@J_mean` | f8 | steps |");
+  { std::ofstream(dir / "units.md") << units; }
+  const auto unit_check =
+      Python({checker, run.string(), (dir / "units.md").string()}, dir, dir / "units.log");
+  CHECK(unit_check.rc == 1);
+  CHECK_THAT(unit_check.output,
+             Catch::Contains("metrics.h5: /summary@J_mean has units 'J' and description 'mean "
+                             "performance J over the evaluation episodes'"));
+
   // every python example of the README, as written, from the folder holding artifacts/smoke
   const std::vector<std::string> examples = PythonExamples(text);
   REQUIRE(examples.size() >= 2);

@@ -4,11 +4,13 @@ JOBS ?= $(shell nproc)
 RUN ?= default
 CONFIG ?=
 EXECUTOR ?=
-G ?= 3
+G ?=
 LEMCA := $(BUILD)/lemca
 RUN_DIR := artifacts/$(RUN)
 CONFIG_FLAG := $(if $(CONFIG),--config $(CONFIG),)
 DESIGN_FLAG := $(if $(D),--design $(D),)
+# without G, lemca generation runs the config's `generations`.
+GEN_FLAG := $(if $(G),--gen $(G),)
 EXECUTOR_FLAG := $(if $(EXECUTOR),--executor $(EXECUTOR),)
 
 .PHONY: deps build test bench generation grid stage report format clean
@@ -29,13 +31,15 @@ bench: build
 	$(BUILD)/lemca_bench
 
 generation: build
-	$(LEMCA) generation --run $(RUN_DIR) --gen $(G) $(EXECUTOR_FLAG) $(CONFIG_FLAG)
+	$(LEMCA) generation --run $(RUN_DIR) $(GEN_FLAG) $(EXECUTOR_FLAG) $(CONFIG_FLAG)
 
 # the paper's point-to-disk experiment grid (6 cells, 8 generations each): scripts/run_grid.sh.
 grid: build
 	LEMCA=$(LEMCA) bash scripts/run_grid.sh $(if $(filter command line,$(origin G)),$(G),8) $(EXECUTOR)
 
 stage: build
+	$(if $(S),,$(error make stage needs S=<stage> (select, propose, validate, synthesize, evaluate, summarize or survive), e.g. make stage S=evaluate RUN=smoke G=0))
+	$(if $(G),,$(error make stage needs G=<generation>, e.g. make stage S=$(S) RUN=$(RUN) G=0))
 	$(LEMCA) stage $(S) --run $(RUN_DIR) --gen $(G) $(DESIGN_FLAG)
 
 report: build

@@ -83,6 +83,25 @@ fs::path DefaultConfigFile(const fs::path& run_dir) {
   return task.run_file("default");
 }
 
+fs::path NamedRunConfig(const RunTree& tree) {
+  const TaskEntry& task = GetTask(kDefaultTask);
+  const std::string name = tree.run().filename().string();
+  const fs::path file = task.run_file(name);
+  std::error_code ec;
+  if (!name.empty() && fs::is_regular_file(file, ec)) return file;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(file.parent_path(), ec)) {
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw Error(tree.run().string() +
+              ": not a run folder yet, and no --config was given (make: CONFIG=FILE); a new run "
+              "without one takes the config named after its folder, and there is no " +
+              file.string() + " (there are: " + list + ")");
+}
+
 namespace {
 
 // the copy of run.yaml taken when the run started: a hand edit of run.yaml is refused.
@@ -136,7 +155,13 @@ RunConfig ResolveRunConfig(FileSystem* fs, const RunTree& tree,
     if (!fs->IsFile(FrozenCopy(tree))) fs->Write(FrozenCopy(tree), fs->Read(tree.run_yaml()));
     return frozen;
   }
-  const fs::path file = config_file ? *config_file : DefaultConfigFile(tree.run());
+  const fs::path file = config_file ? *config_file : NamedRunConfig(tree);
+  if (!config_file) {
+    std::fprintf(stderr,
+                 "lemca: new run %s: config %s (named after the run folder; --config picks "
+                 "another)\n",
+                 tree.run().c_str(), file.c_str());
+  }
   RunConfig config = LoadRunConfig(file);
   fs->Write(FrozenCopy(tree), SaveRunConfig(config));
   fs->Write(tree.run_yaml(), SaveRunConfig(config));
@@ -214,7 +239,9 @@ std::string SummaryTable(const std::vector<DesignResult>& designs, double target
 std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
   RealFileSystem fs;
   RunTree tree(options.run_dir);
-  if (options.config_file) LoadRunConfig(*options.config_file);  // a bad config: no folder made
+  // a bad config, or none for a new run: no folder made.
+  if (options.config_file) LoadRunConfig(*options.config_file);
+  if (!options.config_file && !fs.IsFile(tree.run_yaml())) NamedRunConfig(tree);
   fs.MakeDirs(tree.run());
   const FileLock lock(tree.run() / ".lemca" / "driver.lock", "run " + tree.run().string(),
                       /*wait_s=*/1.0);

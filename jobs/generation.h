@@ -34,8 +34,15 @@ struct DriverOptions {
 // when it exists (so `make generation RUN=smoke` picks the smoke config), else default.yaml.
 std::filesystem::path DefaultConfigFile(const std::filesystem::path& run_dir);
 
+// The config a new run takes without --config: tasks/point-to-disk/runs/<run name>.yaml;
+// an Error listing the configs there when there is none.
+std::filesystem::path NamedRunConfig(const RunTree& tree);
+
 // The run's config: the frozen run.yaml when there is one (a given config must equal it,
-// else an error lists the differing keys), else the given or default config, frozen now.
+// else an error lists the differing keys), else the given config, frozen now. A new run
+// without a config takes tasks/point-to-disk/runs/<run name>.yaml and says so on stderr;
+// when there is no such file it is an error that lists the configs there (a mistyped
+// `make generation RUN=smok` starts nothing).
 RunConfig ResolveRunConfig(FileSystem* fs, const RunTree& tree,
                            const std::optional<std::filesystem::path>& config_file);
 

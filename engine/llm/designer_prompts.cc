@@ -35,6 +35,18 @@ std::map<std::string, std::string> DesignVars(const PromptDesign& d) {
 
 }  // namespace
 
+std::string TaskCardForRun(const std::string& card, const std::string& cost_structure) {
+  static constexpr std::string_view kHeading = "## Cost model\n";
+  const size_t start = card.rfind(kHeading, 0) == 0 ? 0 : card.find("\n" + std::string(kHeading));
+  if (start == std::string::npos) return card;
+  const size_t body = card.find('\n', start + (start == 0 ? 0 : 1)) + 1;
+  const size_t next = card.find("\n## ", body);
+  const std::string rest = next == std::string::npos ? "" : card.substr(next + 1);
+  return card.substr(0, body) + "This run's cost structure is " + cost_structure +
+         "; its cost model is given in full below, under \"Cost model (" + cost_structure +
+         ")\".\n\n" + rest;
+}
+
 std::string FormatMetrics(const std::vector<std::pair<std::string, double>>& metrics) {
   std::string out;
   for (const auto& [name, value] : metrics) {

@@ -39,6 +39,12 @@ struct TaskBrief {
   std::string target;          // the performance target, e.g. "J >= 300 (steps inside the disk)"
 };
 
+// The task card as a run's prompts show it: its "## Cost model" section (which gives the
+// text of every cost structure) cut down to a pointer at the run's own cost model, which the
+// prompt gives in full under "Cost model (<cost_structure>)". A card without the section is
+// returned as it is.
+std::string TaskCardForRun(const std::string& card, const std::string& cost_structure);
+
 struct ProposalInputs {
   TaskBrief task;
   bool explore = false;  // the "explore" objective instead of "improve"

@@ -34,14 +34,14 @@ const Registrar kAblation(
           ->check(CLI::NonNegativeNumber);
       sub->add_option("--variants", a->variants, "variants to run (default: all five)")
           ->delimiter(',');
-      sub->add_option("--out", a->out, "experiment folder (default runs/ablation)")
+      sub->add_option("--out", a->out, "experiment folder (default artifacts/ablation)")
           ->transform(AbsoluteFolder);
       sub->add_option("--executor", a->executor, "where training runs (default: the config's)")
           ->check(CLI::IsMember({"local", "slurm"}));
       sub->add_flag("--quiet", a->quiet, "no live progress on stderr");
       return [a]() {
         jobs::AblationOptions o;
-        o.out = a->out.empty() ? std::filesystem::absolute("runs/ablation")
+        o.out = a->out.empty() ? std::filesystem::absolute("artifacts/ablation")
                                : std::filesystem::path(a->out);
         o.config_file = a->config;
         o.seeds = a->seeds;

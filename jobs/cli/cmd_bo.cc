@@ -2,6 +2,7 @@
 // BO-MSC (jobs/bo/bo_run.h), every candidate trained and evaluated like a GA design.
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
@@ -10,10 +11,18 @@
 #include "jobs/bo/bo_run.h"
 #include "jobs/cli/command.h"
 #include "jobs/generation.h"
+#include "jobs/report/report_model.h"
 #include "jobs/search/selection.h"
 
 namespace lemca::cli {
 namespace {
+
+// a number as the reports print it: 4 significant digits.
+std::string Short(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
+}
 
 struct BoArgs {
   std::string template_name;
@@ -39,7 +48,7 @@ const Registrar kBo(
       sub->add_option("--per-round", a->per_round, "candidates per round (default 3)")
           ->check(CLI::Range(1, 64));
       sub->add_option("--budget", a->budget, "training budget (default: the config's)");
-      sub->add_option("--out", a->out, "run folder (default runs/bo_<template>_<target>)")
+      sub->add_option("--out", a->out, "run folder (default artifacts/bo_<template>_<target>)")
           ->transform(AbsoluteFolder);
       sub->add_option("--config", a->config, "base run config (default: the task's default.yaml)")
           ->check(CLI::ExistingFile);
@@ -53,8 +62,8 @@ const Registrar kBo(
         o.rounds = a->rounds;
         o.per_round = a->per_round;
         o.budget = a->budget;
-        o.run_dir = a->out.empty() ? std::filesystem::absolute("runs/bo_" + a->template_name + "_" +
-                                                               FormatNumber(a->target))
+        o.run_dir = a->out.empty() ? std::filesystem::absolute("artifacts/bo_" + a->template_name +
+                                                               "_" + FormatNumber(a->target))
                                    : std::filesystem::path(a->out);
         if (!a->config.empty()) o.config_file = a->config;
         o.executor = a->executor;
@@ -67,18 +76,12 @@ const Registrar kBo(
         std::cout << "bo " << a->template_name << " target " << FormatNumber(a->target) << ": "
                   << o.run_dir.string() << "\nevaluations  best feasible R/step\n";
         for (size_t i = 0; i < curve.size(); ++i) {
-          std::cout << (i + 1) << "  " << (std::isfinite(curve[i]) ? FormatNumber(curve[i]) : "-")
-                    << "\n";
+          std::cout << (i + 1) << "  " << (std::isfinite(curve[i]) ? Short(curve[i]) : "-") << "\n";
         }
-        const jobs::DesignResult* best = nullptr;
-        for (const auto& r : all) {
-          if (r.status != "ok" || !r.metrics) continue;
-          if (!best || jobs::RanksBefore(jobs::ToCandidate(r), jobs::ToCandidate(*best), a->target))
-            best = &r;
-        }
+        const jobs::DesignResult* best = jobs::ArchiveArgmin(all, a->target);
         if (best) {
-          std::cout << "best: " << best->id << " J " << best->metrics->J_mean << " R/step "
-                    << best->metrics->R_per_step
+          std::cout << "best: " << best->id << " J " << Short(best->metrics->J_mean) << " R/step "
+                    << Short(best->metrics->R_per_step)
                     << (jobs::Feasible(jobs::ToCandidate(*best), a->target) ? " feasible"
                                                                             : " infeasible")
                     << "\n";

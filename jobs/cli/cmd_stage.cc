@@ -35,14 +35,15 @@ struct StageArgs {
 int RunStage(const StageArgs& a) {
   jobs::RealFileSystem fs;
   const jobs::RunTree tree(a.run);
+  // an unknown stage and a folder that is not a run are refused before anything is written.
+  const jobs::Stage& stage = jobs::GetStage(a.name);
+  const jobs::RunConfig config = jobs::LoadFrozenConfig(fs, tree);
   // run by hand, a stage keeps a running generation off the run (and waits for none).
   std::optional<jobs::FileLock> driver;
   if (!a.as_job) {
     driver.emplace(tree.run() / ".lemca" / "driver.lock", "run " + tree.run().string(),
                    /*wait_s=*/1.0);
   }
-  const jobs::RunConfig config = jobs::LoadFrozenConfig(fs, tree);
-  const jobs::Stage& stage = jobs::GetStage(a.name);
   std::unique_ptr<jobs::Designer> designer;
   if (stage.name() == "propose" || stage.name() == "summarize") {
     designer = jobs::MakeDesigner(config, nullptr, tree.run());

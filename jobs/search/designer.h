@@ -71,6 +71,8 @@ struct SummaryContext {
   std::vector<DesignResult> new_designs;  // this generation's designs, evaluated or not
   std::vector<DesignResult> archive;      // every design so far, this generation included
   std::filesystem::path save_dir;         // gen_<g>/summary/: what the designer saves
+  // a live progress line while the designer waits (the compaction call in flight); may be empty.
+  std::function<void(const std::string& line)> progress;
 };
 
 class Designer {

@@ -64,7 +64,10 @@ PromptDesign PromptOf(const DesignerInput& in) {
 TaskBrief BriefOf(const TaskInfo& task, const RunConfig& config) {
   TaskBrief b;
   b.task_name = config.task;
-  b.task_card = ReadFile(std::filesystem::path(TaskDir(config.task)) / "task_card.md");
+  // the card without the other cost structures' text (the prompt gives the run's own).
+  b.task_card =
+      TaskCardForRun(ReadFile(std::filesystem::path(TaskDir(config.task)) / "task_card.md"),
+                     config.cost_structure);
   b.cost_structure = config.cost_structure;
   b.cost_model = task.CostModelText(config.cost_structure);
   b.target = TargetText(config);
@@ -431,7 +434,8 @@ std::string LlmDesigner::Summarize(const SummaryContext& c) {
   RefineAttempt call;
   call.messages = BuildCompactMessages(prompts_, in);
   std::unique_ptr<LlmClient> owned;
-  LedgerClient recorded(ClientFor(&owned), &meter_, tree, c.generation, "summary");
+  HeartbeatClient watched(ClientFor(&owned), c.progress, config_.timeout_s);
+  LedgerClient recorded(&watched, &meter_, tree, c.generation, "summary");
   MeteredLlmClient llm(&recorded, &meter_);
   std::filesystem::create_directories(c.save_dir);
   try {

@@ -98,6 +98,11 @@ class SummarizeStep : public Stage {
       if (r.generation == c.generation) sc.new_designs.push_back(r);
     }
     sc.save_dir = c.tree.gen(c.generation) / "summary";
+    if (c.progress != nullptr) {
+      sc.progress = [progress = c.progress,
+                     label = stage_util::GenerationJob(c, "summarize").Label()](
+                        const std::string& line) { progress->Update(label, line); };
+    }
     // the archive first (this generation's rows with every summarized one's), then the log.
     RebuildArchive(*c.fs, c.tree, c.config->target, c.generation);
     c.fs->Write(c.tree.design_log(c.generation), c.designer->Summarize(sc));

@@ -69,6 +69,12 @@ TEST_CASE("llm designer: a good diff is accepted and every call is saved", "[fas
   const std::string prompt = ReadFile(c.proposal_dir / "call_1.prompt.md");
   const std::string card = ReadFile(fs::path(TaskDir("point-to-disk")) / "task_card.md");
   CHECK(prompt.find(card.substr(0, 200)) != std::string::npos);
+  // the task card shows no cost structure but the run's, whose text the prompt has once
+  CHECK(prompt.find("cost structure CheapGPS") == std::string::npos);
+  CHECK(prompt.find("Cost model of point-to-disk, cost structure CostlyGPS.") ==
+        prompt.rfind("Cost model of point-to-disk, cost structure CostlyGPS."));
+  CHECK(prompt.find("This run's cost structure is CostlyGPS") != std::string::npos);
+  CHECK(prompt.find("## Predicate variables") != std::string::npos);
   CHECK(prompt.find("287.125") != std::string::npos);
   CHECK(prompt.find("0.0731") != std::string::npos);
   CHECK(prompt.find("36.55") != std::string::npos);
@@ -238,6 +244,17 @@ TEST_CASE("llm designer: the design log is one compaction call, saved", "[fast]"
   CHECK(prompt.find("sigma_theta: 0.2") != std::string::npos);  // the design file itself
   CHECK(fs::exists(c.save_dir / "call_1.json"));
   CHECK(FilesContaining(run, kKey).empty());
+
+  // a slow compaction call is shown while it is in flight, as a proposal's is
+  ScriptedResponse slow = Completion("# Design log\n\n- slow\n");
+  slow.delay_s = 6.0;  // one progress line comes every 5 s
+  server.Push(slow);
+  std::vector<std::string> lines;
+  c.progress = [&](const std::string& line) { lines.push_back(line); };
+  c.save_dir = run / "gen_001" / "summary";
+  CHECK(designer->Summarize(c).find("- slow") != std::string::npos);
+  REQUIRE(lines.size() == 1);
+  CHECK_THAT(lines[0], Catch::StartsWith("llm call 1 in flight: 5 s (timeout "));
   fs::remove_all(run);
 }
 

@@ -144,6 +144,21 @@ TEST_CASE("llm generation: a smoke generation with the llm designer saves every 
   CHECK(total["calls"] == 7);
   CHECK(total["total_tokens"] == 1050);
 
+  // the report shows the run's tokens and each proposal's, linked to its prompts and replies.
+  const RunResult report = Lemca({"report", run.string()}, dir / "report.log");
+  INFO(report.output);
+  REQUIRE(report.rc == 0);
+  const std::string page = Slurp(run / "report" / "index.html");
+  CHECK_THAT(page, Catch::Contains("<h2>LLM usage</h2><p>7 calls, 700 prompt + 350 completion "
+                                   "tokens (1050 in all)"));
+  CHECK_THAT(page, Catch::Contains("<tr><td><a href=\"#g001_o1\">g001_o1</a></td><td>1</td><td>2</"
+                                   "td><td>200</td><td>100</td>"));
+  for (const char* file : {"call_2.prompt.md", "call_2.reply.md"}) {
+    const std::string link = std::string("../gen_001/designs/g001_o1/proposal/") + file;
+    CHECK_THAT(page, Catch::Contains("href=\"" + link + "\""));
+    CHECK(fs::is_regular_file(run / "report" / link));
+  }
+
   // the key went to the server on every call and was written nowhere.
   for (const auto& request : server.requests()) {
     CHECK(request.headers.at("authorization") == "Bearer " + key);

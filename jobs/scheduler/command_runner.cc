@@ -7,8 +7,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <thread>
 
 #include "engine/core/check.h"
 
@@ -114,9 +116,27 @@ bool SubprocessRunner::Pump(Child* child) {
 }
 
 // poll every child's pipe; a child is finished once its pipe closed and it was reaped.
-std::optional<CommandResult> SubprocessRunner::Wait() {
+std::optional<CommandResult> SubprocessRunner::Wait() { return WaitUntil(std::nullopt); }
+
+std::optional<CommandResult> SubprocessRunner::WaitFor(double timeout_s) {
+  return WaitUntil(std::chrono::steady_clock::now() +
+                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                       std::chrono::duration<double>(timeout_s)));
+}
+
+std::optional<CommandResult> SubprocessRunner::WaitUntil(
+    std::optional<std::chrono::steady_clock::time_point> end) {
   if (running_.empty()) return std::nullopt;
   while (true) {
+    if (end && std::chrono::steady_clock::now() >= *end) return std::nullopt;
+    // the poll waits at most until the deadline (200 ms without one).
+    int wait_ms = 200;
+    if (end) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                            *end - std::chrono::steady_clock::now())
+                            .count();
+      wait_ms = static_cast<int>(std::clamp<long long>(left, 0, 200));
+    }
     std::vector<pollfd> fds;
     std::vector<int> pids;
     for (auto& [pid, child] : running_) {
@@ -126,7 +146,7 @@ std::optional<CommandResult> SubprocessRunner::Wait() {
       }
     }
     if (!fds.empty()) {
-      const int n = ::poll(fds.data(), fds.size(), 200);
+      const int n = ::poll(fds.data(), fds.size(), wait_ms);
       if (n < 0 && errno != EINTR) throw Error(std::string("poll failed: ") + std::strerror(errno));
       for (size_t i = 0; i < fds.size(); ++i) {
         if (!(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
@@ -141,7 +161,7 @@ std::optional<CommandResult> SubprocessRunner::Wait() {
       Child& child = it->second;
       if (child.out_fd >= 0) continue;
       int status = 0;
-      const pid_t r = ::waitpid(child.pid, &status, fds.empty() ? 0 : WNOHANG);
+      const pid_t r = ::waitpid(child.pid, &status, fds.empty() && !end ? 0 : WNOHANG);
       if (r != child.pid) continue;
       CommandResult result;
       result.id = child.id;
@@ -154,6 +174,8 @@ std::optional<CommandResult> SubprocessRunner::Wait() {
       running_.erase(it);
       return result;
     }
+    // every child has closed its output but not exited yet: no poll waits for it.
+    if (fds.empty() && end) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
 }
 

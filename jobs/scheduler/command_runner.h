@@ -2,6 +2,7 @@
 // executor starts `lemca stage ...` children through it, and scheduler tests use a fake.
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -34,6 +35,9 @@ class CommandRunner {
   virtual void Start(const Command& command) = 0;
   // blocks until one started command finishes; nullopt when none is running.
   virtual std::optional<CommandResult> Wait() = 0;
+  // as Wait, for at most `timeout_s` seconds: nullopt when none finished in that time. (A
+  // runner whose commands are done as soon as they start may just Wait.)
+  virtual std::optional<CommandResult> WaitFor(double timeout_s) { return Wait(); }
   virtual void Abort() = 0;  // kills what is running
 };
 
@@ -48,9 +52,11 @@ class SubprocessRunner : public CommandRunner {
   int CanRunMore() const override;
   void Start(const Command& command) override;
   std::optional<CommandResult> Wait() override;
+  std::optional<CommandResult> WaitFor(double timeout_s) override;
   void Abort() override;
 
  private:
+  std::optional<CommandResult> WaitUntil(std::optional<std::chrono::steady_clock::time_point> end);
   struct Child {
     int id = 0;
     int pid = -1;

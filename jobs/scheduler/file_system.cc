@@ -64,6 +64,7 @@ std::string MemoryFileSystem::Key(const fs::path& path) {
 }
 
 bool MemoryFileSystem::Exists(const fs::path& path) const {
+  const std::lock_guard<std::mutex> lock(mu_);
   const std::string key = Key(path);
   if (files_.count(key) || dirs_.count(key)) return true;
   const std::string prefix = key + "/";
@@ -71,21 +72,27 @@ bool MemoryFileSystem::Exists(const fs::path& path) const {
   return it != files_.end() && it->first.compare(0, prefix.size(), prefix) == 0;
 }
 
-bool MemoryFileSystem::IsFile(const fs::path& path) const { return files_.count(Key(path)) > 0; }
+bool MemoryFileSystem::IsFile(const fs::path& path) const {
+  const std::lock_guard<std::mutex> lock(mu_);
+  return files_.count(Key(path)) > 0;
+}
 
 std::string MemoryFileSystem::Read(const fs::path& path) const {
+  const std::lock_guard<std::mutex> lock(mu_);
   auto it = files_.find(Key(path));
   if (it == files_.end()) throw Error(path.string() + ": cannot open: No such file or directory");
   return it->second;
 }
 
 void MemoryFileSystem::Write(const fs::path& path, std::string_view contents) {
+  const std::lock_guard<std::mutex> lock(mu_);
   const std::string key = Key(path);
   files_[key] = std::string(contents);
   ++writes_[key];
 }
 
 void MemoryFileSystem::Remove(const fs::path& path) {
+  const std::lock_guard<std::mutex> lock(mu_);
   const std::string key = Key(path);
   files_.erase(key);
   dirs_.erase(key);
@@ -100,7 +107,10 @@ void MemoryFileSystem::Remove(const fs::path& path) {
   }
 }
 
-void MemoryFileSystem::MakeDirs(const fs::path& path) { dirs_.insert(Key(path)); }
+void MemoryFileSystem::MakeDirs(const fs::path& path) {
+  const std::lock_guard<std::mutex> lock(mu_);
+  dirs_.insert(Key(path));
+}
 
 // a file or a folder's whole subtree moves; like rename(2), the source must exist.
 void MemoryFileSystem::Rename(const fs::path& from, const fs::path& to) {
@@ -120,6 +130,7 @@ void MemoryFileSystem::Rename(const fs::path& from, const fs::path& to) {
 }
 
 std::vector<std::string> MemoryFileSystem::List(const fs::path& dir) const {
+  const std::lock_guard<std::mutex> lock(mu_);
   const std::string prefix = Key(dir) + "/";
   std::set<std::string> names;
   auto collect = [&](const std::string& key) {
@@ -133,6 +144,7 @@ std::vector<std::string> MemoryFileSystem::List(const fs::path& dir) const {
 }
 
 int MemoryFileSystem::writes(const fs::path& path) const {
+  const std::lock_guard<std::mutex> lock(mu_);
   auto it = writes_.find(Key(path));
   return it == writes_.end() ? 0 : it->second;
 }

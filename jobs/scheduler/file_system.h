@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <set>
 #include <string>
 #include <string_view>
@@ -69,6 +70,8 @@ class MemoryFileSystem : public FileSystem {
   std::map<std::string, std::string> files_;  // normalised path -> contents
   std::set<std::string> dirs_;
   std::map<std::string, int> writes_;
+  // the scheduler runs an in-process job on a worker thread beside its own reads
+  mutable std::mutex mu_;
 };
 
 }  // namespace lemca::jobs

@@ -1,6 +1,7 @@
 #include "jobs/scheduler/scheduler.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include "engine/core/check.h"
 
@@ -67,18 +68,27 @@ void Scheduler::StartOrSkip(int i) {
   }
   if (job.body || !upstream_ok) {
     if (on_event_) on_event_(job, results_[i], "start: " + why);
-    try {
-      const JobBody unreachable = []() -> BodyResult {
-        throw Error("a skipped job's body was called");
-      };
-      JobRun run = RunJob(fs_, job.spec, job.body ? job.body : unreachable, /*force=*/true);
-      Finish(i, {JobResult::State::kRan, run.record.outcome, run.record.message}, "done");
-    } catch (const LimitReached& e) {
-      Finish(i, {JobResult::State::kError, Outcome::kOk, e.what(), /*limit_reached=*/true},
-             "error");
-    } catch (const Error& e) {
-      Finish(i, {JobResult::State::kError, Outcome::kOk, e.what()}, "error");
+    const JobBody unreachable = []() -> BodyResult {
+      throw Error("a skipped job's body was called");
+    };
+    auto run = [this, spec = job.spec, body = job.body ? job.body : unreachable]() {
+      using Done = std::pair<JobResult, std::string>;
+      try {
+        const JobRun done = RunJob(fs_, spec, body, /*force=*/true);
+        return Done({JobResult::State::kRan, done.record.outcome, done.record.message}, "done");
+      } catch (const LimitReached& e) {
+        return Done({JobResult::State::kError, Outcome::kOk, e.what(), /*limit_reached=*/true},
+                    "error");
+      } catch (const Error& e) {
+        return Done({JobResult::State::kError, Outcome::kOk, e.what()}, "error");
+      }
+    };
+    if (!job.body) {  // recording "skipped" takes no time
+      auto [result, event] = run();
+      Finish(i, std::move(result), event);
+      return;
     }
+    in_process_ = InProcess{i, std::async(std::launch::async, run)};
     return;
   }
   if (on_event_) on_event_(job, results_[i], "start: " + why);
@@ -139,7 +149,7 @@ bool Scheduler::Run() {
   const int n = static_cast<int>(jobs_.size());
   int running = 0;
   while (true) {
-    // start what is ready, in order: in-process jobs at once, children while slots last.
+    // start what is ready, in order: an in-process job on the worker, children while slots last.
     bool progressed = true;
     while (progressed) {
       progressed = false;
@@ -147,10 +157,28 @@ bool Scheduler::Run() {
         if (!Ready(i)) continue;
         const bool child = !jobs_[i].body && DepsOk(i);  // (an upstream-skipped child too)
         if (child && runner_->CanRunMore() <= 0) continue;
+        if (!child && in_process_) continue;  // one in-process job at a time
         StartOrSkip(i);
-        if (results_[i].state == JobResult::State::kPending) ++running;
+        if (child && results_[i].state == JobResult::State::kPending) ++running;
         progressed = true;
       }
+    }
+    if (in_process_) {
+      // the worker's job and the children, whichever finishes first.
+      if (running > 0) {
+        if (auto finished = runner_->WaitFor(0.05)) {
+          --running;
+          Judge(finished->id, *finished);
+        }
+      }
+      const auto wait = running > 0 ? std::chrono::milliseconds(0) : std::chrono::milliseconds(50);
+      if (in_process_->done.wait_for(wait) == std::future_status::ready) {
+        auto [result, event] = in_process_->done.get();
+        const int i = in_process_->index;
+        in_process_.reset();
+        Finish(i, std::move(result), event);
+      }
+      continue;
     }
     if (running == 0) break;
     auto finished = runner_->Wait();

@@ -1,11 +1,15 @@
 // The job graph of a generation and the loop that runs it (ninja's Plan + Builder): a job is
 // ready when its dependencies finished; a ready job that is fresh is skipped; otherwise it
-// runs in this process (cheap text stages) or as a child command (training, evaluation),
-// at most `parallelism` children at once. A child records its own result; the scheduler
-// judges it by the artifacts (record + outputs), never by the exit code alone.
+// runs in this process (text stages, an LLM call) or as a child command (training,
+// evaluation), at most `parallelism` children at once. An in-process job runs on a worker
+// thread, one at a time, while the loop keeps reaping and starting children: a training that
+// finishes during an LLM call is followed by the next at once. A child records its own result; the
+// scheduler judges it by the artifacts (record + outputs), never by the exit code alone.
 #pragma once
 
 #include <functional>
+#include <future>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,6 +67,11 @@ class Scheduler {
   bool DepsOk(int i) const;
   void Finish(int i, JobResult result, const std::string& event);
   void StartOrSkip(int i);
+  // the in-process job on the worker thread, and its result and event once it is done
+  struct InProcess {
+    int index = -1;
+    std::future<std::pair<JobResult, std::string>> done;
+  };
   void Judge(int i, const CommandResult& result);
 
   FileSystem* fs_;
@@ -71,6 +80,7 @@ class Scheduler {
   std::vector<Job> jobs_;
   std::vector<JobResult> results_;
   std::vector<bool> started_;
+  std::optional<InProcess> in_process_;
   EventCallback on_event_;
 };
 

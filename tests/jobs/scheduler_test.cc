@@ -6,10 +6,13 @@
 #include <tbb/info.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <deque>
 #include <map>
 #include <set>
+#include <thread>
 
 #include "engine/core/check.h"
 #include "engine/core/environment_error.h"
@@ -539,4 +542,61 @@ TEST_CASE("Rename moves a file or a folder on both filesystems and names a faile
   real.Remove(dir);
 }
 
+}  // namespace lemca::jobs
+
+namespace lemca::jobs {
+namespace {
+
+TEST_CASE("children finish and start while an in-process job (an LLM call) is running", "[fast]") {
+  MemoryFileSystem fs;
+  fs.Write("a/in", "a");
+  fs.Write("c/in", "c");
+  fs.Write("b/in", "b");
+  const FakeStage a{"a/in", "a/out", "a/.lemca/train.json", "train"};
+  const FakeStage c{"c/in", "c/out", "c/.lemca/train.json", "train"};
+  const FakeStage b{"b/in", "b/out", "b/.lemca/propose.json", "propose"};
+  std::map<std::string, int> runs;
+  std::atomic<bool> c_done{false};
+  FakeCommandRunner runner(1);
+  runner.act = [&](int id) {
+    const FakeStage& s = id == 0 ? a : c;
+    RunJob(&fs, id == 0 ? SpecOf(a) : SpecOf(c, {a.record}), BodyOf(&fs, s, &runs), true);
+    if (id == 2) c_done = true;
+  };
+  Scheduler sched(&fs, &runner);
+  Job first;
+  first.spec = SpecOf(a);
+  first.command = {"lemca", "stage", "train", "a"};
+  first.heavy = true;
+  sched.Add(first);
+  // the slow in-process job: it returns once the child after `first` has run (or after 5 s,
+  // which a loop blocked by it would take).
+  Job slow;
+  slow.spec = SpecOf(b);
+  bool saw_c = false;
+  slow.body = [&] {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (!c_done && std::chrono::steady_clock::now() < end) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    saw_c = c_done;
+    fs.Write(b.output, "b+propose");
+    return BodyResult{};
+  };
+  sched.Add(slow);
+  Job next;
+  next.spec = SpecOf(c, {a.record});
+  next.deps = {0};
+  next.command = {"lemca", "stage", "train", "c"};
+  next.heavy = true;
+  sched.Add(next);
+  const bool ok = sched.Run();
+  INFO((sched.Errors().empty() ? std::string() : sched.Errors().front()));
+  REQUIRE(ok);
+  CHECK(saw_c);
+  CHECK(runner.started == std::vector<std::string>{"a", "c"});
+  for (const auto& r : sched.results()) CHECK(r.state == JobResult::State::kRan);
+}
+
+}  // namespace
 }  // namespace lemca::jobs

@@ -53,7 +53,7 @@ std::vector<Job> BuildJobs(const StageContext& base, const GenerationPlan& plan,
     jobs.push_back(std::move(j));
     return static_cast<int>(jobs.size()) - 1;
   };
-  std::vector<int> evaluations;
+  std::vector<int> evaluations, validations, syntheses;
   // single-chat: offspring k is proposed after k-1 (its conversation holds k-1's exchange).
   const bool chain = base.planner == nullptr && base.config->variant == "single-chat";
   int previous_propose = -1;
@@ -63,7 +63,22 @@ std::vector<Job> BuildJobs(const StageContext& base, const GenerationPlan& plan,
     int prev = add(GetStage("propose"), e.id, propose_deps);
     previous_propose = prev;
     prev = add(GetStage("validate"), e.id, {prev});
-    prev = add(GetStage("synthesize"), e.id, {prev});
+    // a design is synthesized once every earlier one is validated, and after the training of
+    // an earlier one that is the same controller, whose training it then reuses.
+    std::vector<int> synth_deps = validations;
+    synth_deps.push_back(prev);
+    validations.push_back(prev);
+    prev = add(GetStage("synthesize"), e.id, synth_deps);
+    StageContext ctx = base;
+    ctx.design = e.id;
+    jobs[prev].late_deps = [ctx, earlier = syntheses, plan]() {
+      std::vector<int> twins;
+      for (size_t k = 0; k < earlier.size(); ++k) {
+        if (SameControllerAs(ctx, plan.designs[k].id)) twins.push_back(earlier[k]);
+      }
+      return twins;
+    };
+    syntheses.push_back(prev);
     evaluations.push_back(add(GetStage("evaluate"), e.id, {prev}));
   }
   if (generation_stages) {

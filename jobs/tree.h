@@ -71,6 +71,7 @@ struct DesignResult {
   int parent_generation = -1;
   std::string status = "pending";  // ok | invalid | failed | pending
   std::string reason;              // why invalid/failed
+  std::string note;                // ok: what its synthesize said ("trained once: ...")
   std::string name;                // from the design file
   std::string rationale;
   std::optional<DesignMetrics> metrics;  // when status is ok

@@ -18,14 +18,24 @@ int Scheduler::Add(Job job) {
   jobs_.push_back(std::move(job));
   results_.emplace_back();
   started_.push_back(false);
+  waits_.emplace_back();
   return static_cast<int>(jobs_.size()) - 1;
 }
 
-bool Scheduler::Ready(int i) const {
+bool Scheduler::Ready(int i) {
   if (started_[i]) return false;
   for (int dep : jobs_[i].deps) {
     const auto state = results_[dep].state;
     if (state == JobResult::State::kPending) return false;
+  }
+  // late dependencies are waited for, but do not block the job when they error.
+  if (jobs_[i].late_deps) {
+    waits_[i] = jobs_[i].late_deps();
+    jobs_[i].late_deps = nullptr;
+    for (int dep : waits_[i]) LEMCA_CHECK(dep >= 0 && dep < i, "a late dependency on a later job");
+  }
+  for (int dep : waits_[i]) {
+    if (results_[dep].state == JobResult::State::kPending) return false;
   }
   return true;
 }

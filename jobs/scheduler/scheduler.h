@@ -27,6 +27,10 @@ struct Job {
   std::vector<std::pair<std::string, std::string>> env;  // extra child environment
   fs::path log;                                          // child output (command jobs)
   bool heavy = false;  // training/evaluation: a child (local) or a Slurm task
+  // jobs to wait for, known only once `deps` have finished (asked once, when they have); one
+  // that errors does not block this job. A design's synthesize waits for an earlier
+  // identical design's (jobs/generation.cc).
+  std::function<std::vector<int>()> late_deps;
 };
 
 struct JobResult {
@@ -63,7 +67,7 @@ class Scheduler {
   void set_on_event(EventCallback callback) { on_event_ = std::move(callback); }
 
  private:
-  bool Ready(int i) const;
+  bool Ready(int i);
   bool DepsOk(int i) const;
   void Finish(int i, JobResult result, const std::string& event);
   void StartOrSkip(int i);
@@ -80,6 +84,7 @@ class Scheduler {
   std::vector<Job> jobs_;
   std::vector<JobResult> results_;
   std::vector<bool> started_;
+  std::vector<std::vector<int>> waits_;  // each job's late dependencies, once asked
   std::optional<InProcess> in_process_;
   EventCallback on_event_;
 };

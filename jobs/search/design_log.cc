@@ -111,7 +111,8 @@ std::string DeterministicDesignLog(const SummaryContext& c) {
           Num(r.metrics->R_per_step - pm.R_per_step, 3) + ")";
     }
     log += "| " + r.id + " | " + (r.parent.empty() ? "seed" : r.parent) + " | " +
-           (ops.empty() ? "-" : ops) + " | " + r.status + " | " +
+           (ops.empty() ? "-" : ops) + " | " + r.status +
+           (r.note.empty() ? "" : " (" + r.note + ")") + " | " +
            (r.metrics ? Num(r.metrics->J_mean) : "") + " | " +
            (r.metrics ? Num(r.metrics->R_per_step) : "") + " | " + verdict + " |\n";
   }

@@ -425,6 +425,7 @@ std::string LlmDesigner::Summarize(const SummaryContext& c) {
     if (std::filesystem::exists(yaml)) d.yaml = ReadFile(yaml);
     if (r.metrics) {
       d.metrics = MetricsText(*r.metrics, r.metrics->J_mean >= c.config->target);
+      if (!r.note.empty()) d.metrics += "- note: " + r.note + "\n";
     } else {
       d.metrics = "- status: " + r.status + (r.reason.empty() ? "" : " (" + r.reason + ")") + "\n";
     }

@@ -41,6 +41,7 @@ DesignResult LoadDesignResult(const FileSystem& fs, const RunTree& tree, const P
   const auto synthesize = ReadRecord(fs, RunTree::Record(dir, "synthesize"));
   const auto evaluate = ReadRecord(fs, RunTree::Record(dir, "evaluate"));
   if (synthesize) r.wall_s += synthesize->wall_s;
+  if (synthesize && synthesize->outcome == Outcome::kOk) r.note = synthesize->message;
   if (evaluate) r.wall_s += evaluate->wall_s;
   if (validate && validate->outcome != Outcome::kOk) {
     r.status = "invalid";

@@ -74,4 +74,10 @@ const Stage& GetStage(std::string_view name);
 std::string RebuildArchive(const FileSystem& fs, const RunTree& tree, double target,
                            int including = -1);
 
+// Whether design `other` of generation c.generation is the same controller as c.design (the
+// same design file but for name and rationale, both validated) and the task trains its
+// controllers (MSC-PPO: training is deterministic in the design and the run's settings, so
+// the two trainings would be identical). synthesize then reuses the earlier one's training.
+bool SameControllerAs(const StageContext& c, const std::string& other);
+
 }  // namespace lemca::jobs

@@ -5,11 +5,25 @@
 #include "engine/core/check.h"
 #include "engine/core/environment_error.h"
 #include "engine/core/yaml_io.h"
+#include "engine/design/design_yaml.h"
+#include "engine/design/validate.h"
+#include "engine/io/artifacts.h"
+#include "engine/io/checkpoint.h"
+#include "engine/rl/msc_checkpoint.h"
+#include "jobs/search/offline_designer.h"
 #include "jobs/stages/stages.h"
 #include "jobs/synthesis.h"
 
 namespace lemca::jobs {
 namespace {
+
+const TaskInfo& Lookup(std::string_view name) { return GetTaskInfo(name); }
+
+bool Validated(const StageContext& c, const std::string& id) {
+  const auto record =
+      ReadRecord(*c.fs, RunTree::Record(c.tree.design(c.generation, id), "validate"));
+  return record && record->outcome == Outcome::kOk;
+}
 
 class Synthesize : public Stage {
  public:
@@ -40,11 +54,50 @@ class Synthesize : public Stage {
     return s;
   }
 
+  // the earliest design before this one in the plan that is the same controller and whose
+  // training is done and ok; its outputs, with this design's identity, are this one's.
+  std::optional<std::string> TrainedTwin(const StageContext& c) const {
+    for (const PlanEntry& e : LoadPlan(*c.fs, c.tree, c.generation).designs) {
+      if (e.id == c.design) break;
+      if (!SameControllerAs(c, e.id)) continue;
+      StageContext twin = c;
+      twin.design = e.id;
+      const JobSpec spec = Spec(twin);
+      if (!CheckJob(*c.fs, spec).fresh) continue;
+      const auto record = ReadRecord(*c.fs, spec.record);
+      if (record && record->outcome == Outcome::kOk) return e.id;
+    }
+    return std::nullopt;
+  }
+
+  // the twin's train.h5 and checkpoint.h5 in `tmp`, naming this design as the one trained.
+  void ReuseTraining(const StageContext& c, const std::string& twin, const fs::path& tmp) const {
+    const fs::path from = c.tree.design(c.generation, twin);
+    const fs::path dir = c.tree.design(c.generation, c.design);
+    const TaskInfo* info = nullptr;
+    const Design design = LoadAndValidate(dir / "design.yaml", Lookup, &info);
+    const std::string fingerprint = rl::DesignFingerprint(design, *info);
+    io::TrainLog log = io::ReadTrainLog(from / "train.h5");
+    log.design_fingerprint = fingerprint;
+    io::WriteTrainLog(tmp / "train.h5", log);  // and train.csv, train_eval.csv
+    io::Checkpoint checkpoint = io::ReadCheckpoint(from / "checkpoint.h5");
+    checkpoint.strings[io::ckpt::kDesignYaml] = SaveDesign(design, info);
+    checkpoint.strings[io::ckpt::kDesignFingerprint] = fingerprint;
+    io::WriteCheckpoint(tmp / "checkpoint.h5", checkpoint);
+  }
+
   BodyResult Run(const StageContext& c) const override {
     const fs::path dir = c.tree.design(c.generation, c.design);
     const fs::path tmp = dir / ".lemca" / "synthesize.tmp";
     c.fs->Remove(tmp);
     c.fs->MakeDirs(tmp);
+    // an identical controller earlier in the generation is trained once.
+    if (const std::optional<std::string> twin = TrainedTwin(c)) {
+      ReuseTraining(c, *twin, tmp);
+      Publish(c, dir, tmp);
+      return {Outcome::kOk,
+              "trained once: the same controller as " + *twin + ", its training reused"};
+    }
     SynthesisOptions options;
     options.budget = c.config->budget;
     options.seeds = c.config->synthesis_seeds;
@@ -68,16 +121,34 @@ class Synthesize : public Stage {
       }
       return {Outcome::kFailed, e.what()};
     }
-    // publish: same-filesystem renames in the synthesizer's order (the controller file last).
+    Publish(c, dir, tmp);
+    return {};
+  }
+
+  // same-filesystem renames in the synthesizer's order (the controller file last).
+  static void Publish(const StageContext& c, const fs::path& dir, const fs::path& tmp) {
     for (const std::string& file : SynthesizerOf(GetTask(c.config->task)).outputs()) {
       c.fs->Rename(tmp / file, dir / file);
     }
     c.fs->Remove(tmp);
-    return {};
   }
 };
 
 }  // namespace
+
+bool SameControllerAs(const StageContext& c, const std::string& other) {
+  if (GetTask(c.config->task).synthesizer != kMscPpo) return false;
+  if (!Validated(c, c.design) || !Validated(c, other)) return false;
+  try {
+    const Design mine =
+        LoadAndValidate(c.tree.design(c.generation, c.design) / "design.yaml", Lookup);
+    const Design theirs =
+        LoadAndValidate(c.tree.design(c.generation, other) / "design.yaml", Lookup);
+    return SameController(mine, theirs);
+  } catch (const Error&) {
+    return false;
+  }
+}
 
 const Stage& SynthesizeStage() {
   static const Synthesize stage;

@@ -123,6 +123,18 @@ TEST_CASE("llm generation: a smoke generation with the llm designer saves every 
           std::string::npos);
     CHECK(fs::is_regular_file(tree.design(1, id) / "metrics.h5"));
   }
+  // g001_o1 is the same controller as g001_o0 (the same reply): trained once, reused with its
+  // own identity, and the compaction call is told so.
+  CHECK_THAT(Slurp(tree.design(1, "g001_o1") / ".lemca" / "synthesize.json"),
+             Catch::Contains("trained once: the same controller as g001_o0"));
+  CHECK_THAT(Slurp(tree.design(1, "g001_o0") / ".lemca" / "synthesize.json"),
+             !Catch::Contains("trained once"));
+  CHECK(io::ReadMetrics(tree.design(1, "g001_o1") / "metrics.h5").J_mean ==
+        io::ReadMetrics(tree.design(1, "g001_o0") / "metrics.h5").J_mean);
+  CHECK(io::ReadTrainLog(tree.design(1, "g001_o1") / "train.h5").rows.size() ==
+        io::ReadTrainLog(tree.design(1, "g001_o0") / "train.h5").rows.size());
+  CHECK_THAT(server.requests().back().body,
+             Catch::Contains("note: trained once: the same controller as g001_o0"));
   CHECK(Slurp(tree.design(1, "g001_o2") / "validation.txt") != "ok\n");
   CHECK_FALSE(fs::exists(tree.design(1, "g001_o2") / "checkpoint.h5"));
   const auto archive = io::ReadArchive(tree.archive());

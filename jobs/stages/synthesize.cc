@@ -81,8 +81,8 @@ class Synthesize : public Stage {
     log.design_fingerprint = fingerprint;
     io::WriteTrainLog(tmp / "train.h5", log);  // and train.csv, train_eval.csv
     io::Checkpoint checkpoint = io::ReadCheckpoint(from / "checkpoint.h5");
-    checkpoint.strings[io::ckpt::kDesignYaml] = SaveDesign(design, info);
-    checkpoint.strings[io::ckpt::kDesignFingerprint] = fingerprint;
+    checkpoint.strings[rl::ckpt::kDesignYaml] = SaveDesign(design, info);
+    checkpoint.strings[rl::ckpt::kDesignFingerprint] = fingerprint;
     io::WriteCheckpoint(tmp / "checkpoint.h5", checkpoint);
   }
 

@@ -62,6 +62,14 @@ foreach(module ${LEMCA_MODULES})
   endif()
 endforeach()
 
+# cmake --install: the binary in bin/, the data it reads at run time (engine/core/
+# data_dirs.h) in share/lemca/.
+if(TARGET lemca)
+  install(TARGETS lemca RUNTIME DESTINATION bin)
+  install(DIRECTORY tasks prompts scripts DESTINATION share/lemca USE_SOURCE_PERMISSIONS)
+  install(DIRECTORY jobs/report/templates DESTINATION share/lemca/jobs/report)
+endif()
+
 if(LEMCA_BUILD_TESTS)
   find_package(Catch2 2 CONFIG REQUIRED)
   include(CTest)

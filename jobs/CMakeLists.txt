@@ -15,10 +15,6 @@ file(GLOB LEMCA_JOBS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
 if(LEMCA_JOBS_SOURCES)
   add_library(lemca_jobs STATIC ${LEMCA_JOBS_SOURCES})
   target_link_libraries(lemca_jobs PUBLIC ${LEMCA_LIBS} nlohmann_json::nlohmann_json TBB::tbb)
-  # the report's plot scripts and page templates (LEMCA_SCRIPTS_DIR, LEMCA_TEMPLATES_DIR
-  # override them at run time).
-  target_compile_definitions(lemca_jobs PRIVATE LEMCA_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts"
-    LEMCA_TEMPLATES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/report/templates")
   list(APPEND LEMCA_LIBS lemca_jobs)
 endif()
 

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "engine/core/check.h"
+#include "engine/core/data_dirs.h"
 #include "engine/core/text.h"
 #include "engine/core/yaml_io.h"
 #include "jobs/scheduler/executor.h"
@@ -274,6 +275,7 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
   std::unique_ptr<Designer> designer = MakeDesigner(config, &announcement, tree.run());
 
   Progress progress(options.progress);
+  progress.Note(DescribeDataDirs());
   progress.Note(announcement);
   progress.Note("run " + tree.run().string() + ": " + config.task + " [" + config.cost_structure +
                 "], target J >= " + FormatNumber(config.target) + ", budget " + config.budget +

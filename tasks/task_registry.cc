@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "engine/core/check.h"
+#include "engine/core/data_dirs.h"
 #include "engine/core/spellcheck.h"
 #include "tasks/cartpole-swingup/cartpole_swingup_env.h"
 #include "tasks/cartpole-swingup/cartpole_swingup_info.h"
@@ -63,9 +64,7 @@ std::string BuiltRuntimes() {
 }  // namespace
 
 fs::path TaskEntry::dir() const {
-  const char* env = std::getenv("LEMCA_TASKS_DIR");
-  const fs::path root = (env != nullptr && env[0] != '\0') ? env : LEMCA_TASKS_DIR;
-  return root / std::string(name());
+  return DataDir("LEMCA_TASKS_DIR", "tasks") / std::string(name());
 }
 
 fs::path TaskEntry::budget_file(std::string_view budget) const {

@@ -35,7 +35,8 @@ struct TaskEntry {
 
   std::string_view name() const { return info->name(); }
   bool has_runtime() const { return static_cast<bool>(make_env); }
-  // <tasks dir>/<name>: $LEMCA_TASKS_DIR when set and non-empty, else the source tree's.
+  // <tasks dir>/<name>: $LEMCA_TASKS_DIR when set and non-empty, else the tasks/ folder of
+  // the checkout or install this binary runs from (engine/core/data_dirs.h).
   std::filesystem::path dir() const;
   std::filesystem::path budget_file(std::string_view budget) const;  // budgets/<budget>.yaml
   std::filesystem::path oracle_file() const;                         // oracle.yaml (J_oracle)

@@ -12,5 +12,3 @@ target_include_directories(lemca_llm PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(lemca_llm PUBLIC lemca_core lemca_io CURL::libcurl nlohmann_json::nlohmann_json
                       PkgConfig::LEMCA_CPP_HTTPLIB)
 
-# the checkout's prompts/ folder is the default template folder (LEMCA_PROMPTS_DIR overrides).
-target_compile_definitions(lemca_llm PRIVATE LEMCA_LLM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -6,12 +6,9 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
+#include "engine/core/data_dirs.h"
 #include "engine/core/hash.h"
 #include "engine/core/text.h"
-
-#ifndef LEMCA_LLM_SOURCE_DIR
-#define LEMCA_LLM_SOURCE_DIR "."
-#endif
 
 namespace lemca {
 namespace {
@@ -148,11 +145,6 @@ PromptSet LoadPromptDir(const std::filesystem::path& dir) {
   return set;
 }
 
-std::filesystem::path DefaultPromptDir() {
-  if (const char* env = std::getenv("LEMCA_PROMPTS_DIR"); env != nullptr && *env != '\0') {
-    return env;
-  }
-  return std::filesystem::path(LEMCA_LLM_SOURCE_DIR) / "prompts";
-}
+std::filesystem::path DefaultPromptDir() { return DataDir("LEMCA_PROMPTS_DIR", "prompts"); }
 
 }  // namespace lemca

@@ -40,7 +40,8 @@ const std::set<std::string>& RequiredPromptKinds();
 // when it cannot be read, a required kind is missing, or a file is not UTF-8 text.
 PromptSet LoadPromptDir(const std::filesystem::path& dir);
 
-// The prompts/ folder of this checkout (LEMCA_PROMPTS_DIR overrides).
+// The prompts/ folder of the checkout or install this binary runs from (engine/core/
+// data_dirs.h; LEMCA_PROMPTS_DIR overrides).
 std::filesystem::path DefaultPromptDir();
 
 }  // namespace lemca

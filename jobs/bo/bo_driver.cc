@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/core/check.h"
+#include "engine/core/data_dirs.h"
 #include "engine/core/text.h"
 #include "engine/core/yaml_io.h"
 #include "jobs/bo/bo_run.h"
@@ -105,6 +106,7 @@ std::vector<GenerationOutcome> RunBo(const BoOptions& o) {
               "unknown executor '" + config.executor.kind + "' (local or slurm)");
 
   Progress progress(o.progress);
+  progress.Note(DescribeDataDirs());
   progress.Note("bo run " + tree.run().string() + ": template " + t.name + " (" +
                 std::to_string(t.dims()) + " parameters), " + config.task + " [" +
                 config.cost_structure + "], target J >= " + FormatNumber(config.target) +

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "engine/core/check.h"
+#include "engine/core/data_dirs.h"
 #include "engine/core/mujoco_errors.h"
 #include "engine/core/temp_files.h"
 #include "jobs/cli/command.h"
@@ -25,7 +26,9 @@ int main(int argc, char** argv) {
   lemca::RemoveTempFilesOnSignal();  // a stopped command leaves no .tmp files
   CLI::App app{"lemca: synthesize resource-efficient mode-switching controllers"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("lemca ") + lemca::CodeVersion());
+  // the version, and where this binary reads tasks/, prompts/ and scripts/ from.
+  app.set_version_flag("--version", std::string("lemca ") + lemca::CodeVersion() + "\n" +
+                                        lemca::DescribeDataDirs());
 
   // build sub-commands in a stable (alphabetical) order.
   auto& commands = lemca::cli::Commands();

@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 
+#include "engine/core/data_dirs.h"
 #include "jobs/scheduler/command_runner.h"
 #include "jobs/scheduler/file_system.h"
 #include "jobs/tree.h"
@@ -43,8 +44,7 @@ inline std::string Num(double v, const char* format = "%.4g") {
 }
 
 inline fs::path ScriptsDir() {
-  if (const char* env = std::getenv("LEMCA_SCRIPTS_DIR"); env && *env) return env;
-  return LEMCA_SCRIPTS_DIR;
+  return DataDir("LEMCA_SCRIPTS_DIR", "scripts");
 }
 
 // Runs `script DATA FOLDER` (python3) with FOLDER a fresh hidden folder in `out`, then
@@ -60,8 +60,7 @@ inline int LastGeneration(const FileSystem& fs, const RunTree& tree) {
 
 // the report templates' folder (jobs/report/templates/; LEMCA_TEMPLATES_DIR overrides).
 inline fs::path TemplatesDir() {
-  if (const char* env = std::getenv("LEMCA_TEMPLATES_DIR"); env && *env) return env;
-  return LEMCA_TEMPLATES_DIR;
+  return DataDir("LEMCA_TEMPLATES_DIR", "jobs/report/templates");
 }
 
 // the text of templates/<name>; a missing file is a lemca::Error naming it.

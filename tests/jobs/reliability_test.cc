@@ -274,6 +274,57 @@ TEST_CASE("a second lemca sweep on the same --out is refused while the first run
   fs::remove_all(dir);
 }
 
+TEST_CASE("a copied build reads its own tasks, prompts and scripts, and says which",
+          "[e2e][faults]") {
+  const fs::path dir = ScratchDir("copied_build");
+  const fs::path copy = dir / "copy";
+  fs::create_directories(copy / "build");
+  fs::copy_file(LemcaBinary(), copy / "build" / "lemca");
+  for (const char* sub : {"tasks", "prompts", "scripts", "jobs/report/templates"}) {
+    fs::create_directories(copy / sub);
+    fs::copy(SourceDir() / sub, copy / sub, fs::copy_options::recursive);
+  }
+  // the copy's smoke budget is broken: a run from the copy must read it, not the original's.
+  const fs::path budget = copy / "tasks" / "point-to-disk" / "budgets" / "smoke.yaml";
+  std::string text = Slurp(budget);
+  text.replace(text.find("envs: 256"), 9, "envs: -4");
+  { std::ofstream(budget) << text; }
+  const std::vector<std::string> generation = {
+      "generation", "--run",  (dir / "run").string(), "--gen", "0", "--config",
+      (copy / "tasks" / "point-to-disk" / "runs" / "smoke.yaml").string(), "--quiet"};
+  const auto run = [&](const fs::path& binary, const std::vector<std::string>& args,
+                       const std::string& log) {
+    std::vector<std::string> argv = {binary.string()};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const Child child = Spawn(argv, dir / log);
+    RunResult r;
+    r.rc = Wait(child);
+    r.output = Slurp(child.output);
+    return r;
+  };
+  RunResult r = run(copy / "build" / "lemca", {"--version"}, "version.log");
+  CHECK(r.rc == 0);
+  CHECK_THAT(r.output, Catch::Contains("lemca files: " + copy.string() + " (beside the binary " +
+                                       (copy / "build" / "lemca").string() + ")"));
+  r = run(copy / "build" / "lemca", generation, "copy.log");
+  CHECK(r.rc == 2);
+  CHECK_THAT(r.output, Catch::Contains(budget.string()) && Catch::Contains("envs"));
+  CHECK_FALSE(fs::exists(dir / "run" / "gen_000"));
+  // a binary alone reads the working tree it runs in, and without one says where it looked.
+  fs::copy_file(LemcaBinary(), dir / "lemca");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(copy);
+  r = run(dir / "lemca", {"--version"}, "alone.log");
+  fs::current_path(dir);
+  const RunResult lost = run(dir / "lemca", generation, "lost.log");
+  fs::current_path(cwd);
+  CHECK_THAT(r.output, Catch::Contains("lemca files: " + copy.string() + " (the working tree)"));
+  CHECK(lost.rc == 2);
+  CHECK_THAT(lost.output, Catch::Contains("cannot find lemca's tasks/") &&
+                              Catch::Contains("set LEMCA_TASKS_DIR"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("LEMCA_THREADS is read strictly and capped", "[fast]") {
   CHECK(cli::ParseThreadCount("1") == 1);
   CHECK(cli::ParseThreadCount("16") == 16);

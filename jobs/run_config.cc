@@ -166,8 +166,7 @@ RunConfig ParseRunConfig(std::string_view text, const std::string& path) {
     if (e["episodes"]) {
       // the evaluation limits of engine/design/limits.h, checked now: an evaluation past them
       // would fail every design, a fault of the config recorded as verdicts on the designs.
-      c.eval_episodes =
-          ReadIntIn(e["episodes"], path, "evaluation.episodes", 1, kMaxEvalEpisodes);
+      c.eval_episodes = ReadIntIn(e["episodes"], path, "evaluation.episodes", 1, kMaxEvalEpisodes);
       const int64_t steps = int64_t{c.eval_episodes} * task->horizon();
       if (steps > kMaxEvalSteps) {
         FailAt(path, e["episodes"],

@@ -66,8 +66,10 @@ fs::path DataDir(const char* env_var, std::string_view relative) {
     std::error_code ec;
     throw Error("cannot find lemca's " + std::string(relative) +
                 "/: no folder holding tasks/, prompts/ and scripts/ beside the binary " +
-                fs::read_symlink("/proc/self/exe", ec).string() + " or above the working "
-                "directory " + fs::current_path(ec).string() +
+                fs::read_symlink("/proc/self/exe", ec).string() +
+                " or above the working "
+                "directory " +
+                fs::current_path(ec).string() +
                 "; run from a lemca checkout, install it (cmake --install), or set " + env_var);
   }
   return root->path / relative;
@@ -78,7 +80,8 @@ std::string DescribeDataDirs() {
   std::string line = root ? "lemca files: " + root->path.string() + " (" + root->how + ")"
                           : std::string("lemca files: no checkout or install found");
   for (const auto& [var, folder] : kOverrides) {
-    if (const char* v = Set(var)) line += "; " + std::string(folder) + "/ from " + v + " (" + var + ")";
+    if (const char* v = Set(var))
+      line += "; " + std::string(folder) + "/ from " + v + " (" + var + ")";
   }
   return line;
 }

@@ -9,12 +9,12 @@
 
 namespace lemca {
 
-inline constexpr int kMaxModes = 16;            // modes per design
-inline constexpr int kMaxSensorsPerMode = 8;    // sensors per mode
-inline constexpr int kMaxHistory = 64;          // a sensor's history (readings stacked)
+inline constexpr int kMaxModes = 16;             // modes per design
+inline constexpr int kMaxSensorsPerMode = 8;     // sensors per mode
+inline constexpr int kMaxHistory = 64;           // a sensor's history (readings stacked)
 inline constexpr int kMaxDesignNameBytes = 128;  // a design's name (it enters every prompt)
 inline constexpr int kMaxRationaleBytes = 4096;  // a design's rationale
-inline constexpr int kMaxEvalEpisodes = 16384;  // episodes per evaluation (16x the default)
+inline constexpr int kMaxEvalEpisodes = 16384;   // episodes per evaluation (16x the default)
 inline constexpr int64_t kMaxEvalSteps = int64_t{1} << 23;     // episodes x horizon per evaluation
 inline constexpr int64_t kMaxRolloutBytes = int64_t{1} << 30;  // byte, one rollouts.h5
 

@@ -163,9 +163,9 @@ std::string LlmConfig::ChatUrl() const {
 
 std::string LlmConfig::Describe() const {
   std::ostringstream out;
-  out << "llm " << RedactUrlCredentials(ChatUrl()) << " model=" << model << " key=" << (api_key.empty() ? "none" : "set")
-      << " timeout=" << timeout_s << "s connect=" << connect_timeout_s
-      << "s retries=" << max_retries;
+  out << "llm " << RedactUrlCredentials(ChatUrl()) << " model=" << model
+      << " key=" << (api_key.empty() ? "none" : "set") << " timeout=" << timeout_s
+      << "s connect=" << connect_timeout_s << "s retries=" << max_retries;
   if (temperature) out << " temperature=" << *temperature;
   if (max_tokens) out << " " << max_tokens_field << "=" << *max_tokens;
   if (!reasoning_effort.empty()) out << " reasoning_effort=" << reasoning_effort;

@@ -34,7 +34,7 @@ struct Template {
   std::vector<TemplateParam> params;      // in file order
   std::vector<std::vector<int>> ordered;  // groups of param indices, strictly increasing
   std::string design;                     // the design text with ${name} placeholders
-  Mark design_mark;  // where the design text's first character is
+  Mark design_mark;                       // where the design text's first character is
 
   int dims() const { return static_cast<int>(params.size()); }
   int Index(const std::string& param) const;  // -1 when unknown

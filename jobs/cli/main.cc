@@ -27,8 +27,8 @@ int main(int argc, char** argv) {
   CLI::App app{"lemca: synthesize resource-efficient mode-switching controllers"};
   app.require_subcommand(1);
   // the version, and where this binary reads tasks/, prompts/ and scripts/ from.
-  app.set_version_flag("--version", std::string("lemca ") + lemca::CodeVersion() + "\n" +
-                                        lemca::DescribeDataDirs());
+  app.set_version_flag(
+      "--version", std::string("lemca ") + lemca::CodeVersion() + "\n" + lemca::DescribeDataDirs());
 
   // build sub-commands in a stable (alphabetical) order.
   auto& commands = lemca::cli::Commands();

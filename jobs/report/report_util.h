@@ -43,9 +43,7 @@ inline std::string Num(double v, const char* format = "%.4g") {
   return buf;
 }
 
-inline fs::path ScriptsDir() {
-  return DataDir("LEMCA_SCRIPTS_DIR", "scripts");
-}
+inline fs::path ScriptsDir() { return DataDir("LEMCA_SCRIPTS_DIR", "scripts"); }
 
 // Runs `script DATA FOLDER` (python3) with FOLDER a fresh hidden folder in `out`, then
 // renames every file it drew into `out`: a reader (or a killed lemca) never leaves a PNG
@@ -59,9 +57,7 @@ inline int LastGeneration(const FileSystem& fs, const RunTree& tree) {
 }
 
 // the report templates' folder (jobs/report/templates/; LEMCA_TEMPLATES_DIR overrides).
-inline fs::path TemplatesDir() {
-  return DataDir("LEMCA_TEMPLATES_DIR", "jobs/report/templates");
-}
+inline fs::path TemplatesDir() { return DataDir("LEMCA_TEMPLATES_DIR", "jobs/report/templates"); }
 
 // the text of templates/<name>; a missing file is a lemca::Error naming it.
 std::string ReadTemplate(const std::string& name);

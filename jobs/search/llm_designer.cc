@@ -464,9 +464,9 @@ std::string LlmDesigner::Summarize(const SummaryContext& c) {
   SaveCall(c.save_dir, 1, call, config_.api_key);
   SaveUsage(c.save_dir, {call}, meter_, config_.api_key);
   if (!call.error.empty()) {
-    throw Error("the LLM's design-log reply for generation " + std::to_string(c.generation) +
-                ": " + call.error + " (kept truncated in " +
-                (c.save_dir / "call_1.reply.md").string() + ")");
+    throw Error("the LLM's design-log reply for generation " + std::to_string(c.generation) + ": " +
+                call.error + " (kept truncated in " + (c.save_dir / "call_1.reply.md").string() +
+                ")");
   }
   const std::string log = ParseDesignLog(call.reply.content);
   if (log.empty()) {

@@ -52,11 +52,11 @@ bool SameResults(const io::ArchiveRow& a, const io::ArchiveRow& b) {
     const auto it = b.extra.find(name);
     if (it == b.extra.end() || !same(value, it->second)) return false;
   }
-  return a.generation == b.generation && a.design_id == b.design_id &&
-         a.parent_id == b.parent_id && a.parent_generation == b.parent_generation &&
-         same(a.J_mean, b.J_mean) && same(a.J_std, b.J_std) &&
-         same(a.R_per_step, b.R_per_step) && same(a.R_per_episode, b.R_per_episode) &&
-         a.feasible == b.feasible && a.valid == b.valid && a.status == b.status;
+  return a.generation == b.generation && a.design_id == b.design_id && a.parent_id == b.parent_id &&
+         a.parent_generation == b.parent_generation && same(a.J_mean, b.J_mean) &&
+         same(a.J_std, b.J_std) && same(a.R_per_step, b.R_per_step) &&
+         same(a.R_per_episode, b.R_per_episode) && a.feasible == b.feasible && a.valid == b.valid &&
+         a.status == b.status;
 }
 
 class SummarizeStep : public Stage {

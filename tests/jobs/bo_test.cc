@@ -295,14 +295,27 @@ TEST_CASE("lemca bo runs rounds of smoke trainings, resumes, and refuses another
 TEST_CASE("lemca bo on a space of two points evaluates both and stops, saying so", "[bo][e2e]") {
   const fs::path dir = ScratchDir("bo_small");
   { std::ofstream(dir / "T_small.yaml") << SmallT1(0); }
-  const std::vector<std::string> args = {
-      "bo",      "--template", (dir / "T_small.yaml").string(), "--target", "300", "--rounds", "4",
-      "--per-round", "3", "--budget", "smoke", "--config", testing::SmokeConfig().string(),
-      "--out",   (dir / "run").string(), "--quiet"};
+  const std::vector<std::string> args = {"bo",
+                                         "--template",
+                                         (dir / "T_small.yaml").string(),
+                                         "--target",
+                                         "300",
+                                         "--rounds",
+                                         "4",
+                                         "--per-round",
+                                         "3",
+                                         "--budget",
+                                         "smoke",
+                                         "--config",
+                                         testing::SmokeConfig().string(),
+                                         "--out",
+                                         (dir / "run").string(),
+                                         "--quiet"};
   const auto r = Lemca(args, dir / "bo.log");
   INFO(r.output);
   CHECK(r.rc == 0);
-  CHECK_THAT(r.output, Catch::Contains("space is exhausted after round 0 (2 points, all evaluated)"));
+  CHECK_THAT(r.output,
+             Catch::Contains("space is exhausted after round 0 (2 points, all evaluated)"));
   CHECK(fs::is_regular_file(dir / "run" / "gen_000" / "designs" / "r000_c1" / "metrics.h5"));
   CHECK(!fs::exists(dir / "run" / "gen_000" / "designs" / "r000_c2"));
   CHECK(!fs::exists(dir / "run" / "gen_001"));

@@ -182,7 +182,8 @@ TEST_CASE("llm usage: reruns accumulate, an oversized compaction is cut, and the
     const Stage& propose = GetStage("propose");
     for (int attempt = 0; attempt < 2; ++attempt) {
       server.Push(Completion(kGood, "stop", 100, 80));
-      CHECK(RunJob(&files, propose.Spec(ctx), [&]() { return propose.Run(ctx); }, true)
+      CHECK(RunJob(
+                &files, propose.Spec(ctx), [&]() { return propose.Run(ctx); }, true)
                 .record.outcome == Outcome::kOk);
     }
   }

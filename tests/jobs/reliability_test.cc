@@ -9,8 +9,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <thread>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "engine/io/artifacts.h"
 #include "engine/io/checkpoint.h"
@@ -210,9 +210,9 @@ TEST_CASE("a run survives being moved, damaged outputs, a full disk and careless
   const fs::path drawn = logs / "killed_report";
   for (const int sig : {SIGKILL, SIGTERM}) {
     INFO("signal " << sig);
-    const Child report = Spawn({LemcaBinary().string(), "report", copy.string(), "--out",
-                                drawn.string()},
-                               logs / ("killed_report_" + std::to_string(sig) + ".log"));
+    const Child report =
+        Spawn({LemcaBinary().string(), "report", copy.string(), "--out", drawn.string()},
+              logs / ("killed_report_" + std::to_string(sig) + ".log"));
     pid_t plotter = -1;
     for (int i = 0; i < 2000 && plotter < 0; ++i) {
       plotter = ChildOf(report.pid);
@@ -254,10 +254,9 @@ TEST_CASE("a second lemca sweep on the same --out is refused while the first run
       data += !line.empty() && line[0] != '#';
     }
   }
-  const std::vector<std::string> sweep = {"sweep",      (dir / "one.csv").string(),
-                                          "--out",      (dir / "out").string(),
-                                          "--episodes", "1",
-                                          "--quiet"};
+  const std::vector<std::string> sweep = {
+      "sweep",  (dir / "one.csv").string(), "--out", (dir / "out").string(), "--episodes", "1",
+      "--quiet"};
   fs::create_directories(dir / "out" / ".lemca");
   {
     const FileLock first(dir / "out" / ".lemca" / "driver.lock", "test sweep", 0.0);
@@ -290,8 +289,14 @@ TEST_CASE("a copied build reads its own tasks, prompts and scripts, and says whi
   text.replace(text.find("envs: 256"), 9, "envs: -4");
   { std::ofstream(budget) << text; }
   const std::vector<std::string> generation = {
-      "generation", "--run",  (dir / "run").string(), "--gen", "0", "--config",
-      (copy / "tasks" / "point-to-disk" / "runs" / "smoke.yaml").string(), "--quiet"};
+      "generation",
+      "--run",
+      (dir / "run").string(),
+      "--gen",
+      "0",
+      "--config",
+      (copy / "tasks" / "point-to-disk" / "runs" / "smoke.yaml").string(),
+      "--quiet"};
   const auto run = [&](const fs::path& binary, const std::vector<std::string>& args,
                        const std::string& log) {
     std::vector<std::string> argv = {binary.string()};
@@ -330,9 +335,9 @@ TEST_CASE("LEMCA_THREADS is read strictly and capped", "[fast]") {
   CHECK(cli::ParseThreadCount("16") == 16);
   CHECK(cli::ParseThreadCount("1024") == cli::kMaxThreads);
   for (const char* bad : {"7abc", "1e3", "9999999999999", "1025", " 4", "+4", "0x8", "", "-1"}) {
-    CHECK_THROWS_WITH(cli::ParseThreadCount(bad),
-                      "LEMCA_THREADS must be a whole number in [1, 1024], got '" +
-                          std::string(bad) + "'");
+    CHECK_THROWS_WITH(
+        cli::ParseThreadCount(bad),
+        "LEMCA_THREADS must be a whole number in [1, 1024], got '" + std::string(bad) + "'");
   }
 }
 

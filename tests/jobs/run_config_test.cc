@@ -101,9 +101,9 @@ TEST_CASE("run config errors name the file and line and column and cause", "[fas
 TEST_CASE("config values past the documented caps are refused when the config is loaded",
           "[fast]") {
   // an evaluation larger than engine/design/limits.h allows would fail every design.
-  CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "evaluation: {episodes: 100000}\n", "r.yaml"),
-                    Catch::StartsWith("r.yaml:4:24: evaluation.episodes:") &&
-                        Catch::Contains("16384"));
+  CHECK_THROWS_WITH(
+      ParseRunConfig(kMinimal + "evaluation: {episodes: 100000}\n", "r.yaml"),
+      Catch::StartsWith("r.yaml:4:24: evaluation.episodes:") && Catch::Contains("16384"));
   CHECK(ParseRunConfig(kMinimal + "evaluation: {episodes: 16384}\n", "r.yaml").eval_episodes ==
         16384);
   // 8388 episodes of 1000 steps fit 2^23 steps; 8389 do not.
@@ -140,9 +140,9 @@ TEST_CASE("config values past the documented caps are refused when the config is
 
 TEST_CASE("a seed design must lie inside the task folder, symlinks followed", "[fast]") {
   for (const std::string bad : {"../../../../etc/passwd", "seeds/../../cup-catch/seeds/A.yaml"}) {
-    CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "seeds: [" + bad + "]\n", "r.yaml"),
-                      "r.yaml:4:9: seeds: '" + bad +
-                          "' leaves the task folder ('..'); name a file inside it");
+    CHECK_THROWS_WITH(
+        ParseRunConfig(kMinimal + "seeds: [" + bad + "]\n", "r.yaml"),
+        "r.yaml:4:9: seeds: '" + bad + "' leaves the task folder ('..'); name a file inside it");
   }
   CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "seeds: [/etc/passwd]\n", "r.yaml"),
                     "r.yaml:4:9: seeds: '/etc/passwd' is an absolute path; name a file inside "
@@ -265,11 +265,11 @@ TEST_CASE("every run config a task ships loads, the experiment grids included", 
   CHECK(configs >= 10);
   // the paper's grid: both cost structures x J_target 200, 300, 450.
   CHECK(grid == std::set<std::pair<std::string, double>>{{"CheapGPS", 200},
-                                                          {"CheapGPS", 300},
-                                                          {"CheapGPS", 450},
-                                                          {"CostlyGPS", 200},
-                                                          {"CostlyGPS", 300},
-                                                          {"CostlyGPS", 450}});
+                                                         {"CheapGPS", 300},
+                                                         {"CheapGPS", 450},
+                                                         {"CostlyGPS", 200},
+                                                         {"CostlyGPS", 300},
+                                                         {"CostlyGPS", 450}});
   CHECK(nav_targets == std::set<double>{30, 40, 50});
 }
 

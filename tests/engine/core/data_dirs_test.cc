@@ -18,9 +18,9 @@ void MakeData(const fs::path& root) {
 
 }  // namespace
 
-TEST_CASE("the data root is beside the binary, installed with it, or the working tree",
-          "[fast]") {
-  const fs::path dir = fs::temp_directory_path() / ("lemca_data_dirs_" + std::to_string(::getpid()));
+TEST_CASE("the data root is beside the binary, installed with it, or the working tree", "[fast]") {
+  const fs::path dir =
+      fs::temp_directory_path() / ("lemca_data_dirs_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   MakeData(dir / "checkout");
   fs::create_directories(dir / "checkout" / "build" / "tests");

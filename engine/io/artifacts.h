@@ -131,6 +131,8 @@ struct TrainRow {
   int64_t iter = 0;
   int64_t env_steps = 0;
   double wall_s = 0;     // second since training began
+  // cpu seconds of the training process since training began (user + system, every thread)
+  double cpu_s = kNaN;
   double J_eval = kNaN;  // NaN when this iteration was not evaluated
   double R_per_step = kNaN;
   double policy_loss = kNaN;

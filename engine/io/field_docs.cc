@@ -89,6 +89,9 @@ const FieldDoc kTrainDocs[] = {
      "iteration within the stage; 0 is the evaluation of the stage's starting weights"},
     {"/iterations.env_steps", "steps", "environment steps this seed has taken so far (all stages)"},
     {"/iterations.wall_s", "s", "seconds since the design's training began"},
+    {"/iterations.cpu_s", "s",
+     "cpu seconds (user + system, every thread) of the training process since training began; "
+     "NaN in files written before it existed"},
     {"/iterations.J_eval", "J",
      "J of the iteration's evaluation (budget's eval_episodes episodes); NaN when the iteration "
      "was not evaluated"},
@@ -120,6 +123,9 @@ const FieldDoc kTrainDocs[] = {
     {"/evaluations.env_steps", "steps",
      "environment steps this seed has taken so far (all stages)"},
     {"/evaluations.wall_s", "s", "seconds since the design's training began"},
+    {"/evaluations.cpu_s", "s",
+     "cpu seconds of the training process since training began: J_eval against cpu_s is the "
+     "learning curve per cpu-second"},
     {"/evaluations.J_eval", "J", "J of the evaluation, never NaN"},
     {"/evaluations.R_eval", "R/step", "its resource cost per step"},
     {"/evaluations.occ_drift", "fraction",

@@ -18,6 +18,7 @@ struct RealColumn {
 };
 constexpr RealColumn kRealColumns[] = {
     {"wall_s", &TrainRow::wall_s},
+    {"cpu_s", &TrainRow::cpu_s},
     {"J_eval", &TrainRow::J_eval},
     {"R_per_step", &TrainRow::R_per_step},
     {"policy_loss", &TrainRow::policy_loss},
@@ -35,7 +36,7 @@ constexpr RealColumn kRealColumns[] = {
 // columns added after the first format: absent in older files, read as NaN.
 bool Optional(std::string_view name) {
   return name == "monitor_recall" || name == "monitor_precision" || name == "R_eval" ||
-         name == "occ_drift";
+         name == "occ_drift" || name == "cpu_s";
 }
 
 struct IntColumn {
@@ -49,6 +50,7 @@ constexpr IntColumn kIntColumns[] = {{"seed", &TrainRow::seed},
 
 // the columns an evaluation fills, in /evaluations order after the integer columns.
 constexpr RealColumn kEvalColumns[] = {{"wall_s", &TrainRow::wall_s},
+                                       {"cpu_s", &TrainRow::cpu_s},
                                        {"J_eval", &TrainRow::J_eval},
                                        {"R_eval", &TrainRow::R_eval},
                                        {"occ_drift", &TrainRow::occ_drift}};

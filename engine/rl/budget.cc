@@ -71,14 +71,15 @@ Budget ParseBudget(std::string_view text, const std::string& path, const std::st
   b.minibatch = rollout.Int("minibatch", 1, 1 << 24);
 
   const Section epochs = top.Child("epochs", {"critic", "actor", "monitor"});
-  b.critic_epochs = epochs.Int("critic", 0, 100);
-  b.actor_epochs = epochs.Int("actor", 0, 100);
-  b.monitor_epochs = epochs.Int("monitor", 0, 100);
+  // a stage or a net that never trains is a mistake, not a budget: every count is >= 1.
+  b.critic_epochs = epochs.Int("critic", 1, 100);
+  b.actor_epochs = epochs.Int("actor", 1, 100);
+  b.monitor_epochs = epochs.Int("monitor", 1, 100);
 
   const Section batches = top.Child("batches", {"stage1", "stage2", "stage3"});
-  b.stage1_batches = batches.Int("stage1", 0, 1000000);
-  b.stage2_batches = batches.Int("stage2", 0, 1000000);
-  b.stage3_batches = batches.Int("stage3", 0, 1000000);
+  b.stage1_batches = batches.Int("stage1", 1, 1000000);
+  b.stage2_batches = batches.Int("stage2", 1, 1000000);
+  b.stage3_batches = batches.Int("stage3", 1, 1000000);
 
   // networks.
   const Section nets =

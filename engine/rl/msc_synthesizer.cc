@@ -1,10 +1,19 @@
 #include "engine/rl/msc_synthesizer.h"
 
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
 #include <memory>
+#include <mutex>
+#include <thread>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
+#include "engine/core/clock.h"
 #include "engine/core/yaml_io.h"
 #include "engine/design/design_yaml.h"
 #include "engine/io/artifacts.h"
@@ -35,6 +44,7 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
                                            const SynthesisOptions& options,
                                            const fs::path& out_dir) const {
   const auto start = Clock::now();
+  const double cpu_start = ProcessCpuSeconds();
   const TaskInfo& info = *task.info;
   const TaskEnv* task_env = task.env;
   const Budget budget = LoadBudget(task.dir, options.budget);
@@ -106,11 +116,25 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
   Progress progress(options.quiet, batches_per_seed * seeds);
   int64_t done_batches = 0;
 
-  std::unique_ptr<MscPolicy> best;
-  SynthesisResult result;
-  result.out = out_dir;
-  Score best_score;
-  for (int k = 0; k < seeds; ++k) {
+  // seeds side by side: with T threads, min(seeds, T) seeds train at once, each in a task
+  // arena of its share of the threads. A seed's result does not depend on its thread count
+  // (fixed chunks), so it is the same alone or beside others; results combine in seed order.
+  const int threads = std::max(
+      1, std::min(tbb::this_task_arena::max_concurrency(),
+                  static_cast<int>(tbb::global_control::active_value(
+                      tbb::global_control::max_allowed_parallelism))));
+  const int side_by_side = std::clamp(threads, 1, seeds);
+  std::mutex shared;
+  std::atomic<bool> cancel{false};
+  std::vector<std::vector<io::TrainRow>> seed_rows(seeds);  // (seeds) each seed's log rows
+  auto merged_log = [&] {
+    io::TrainLog all = log;
+    for (const auto& rows : seed_rows) all.rows.insert(all.rows.end(), rows.begin(), rows.end());
+    return all;
+  };
+  std::vector<SeedResult> results(seeds);
+  std::vector<std::exception_ptr> errors(seeds);
+  auto train = [&](int k) {
     const uint64_t seed = options.seed + k;
     TrainContext ctx;
     ctx.design = &design;
@@ -126,19 +150,54 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
     ctx.progress = &progress;
     ctx.done_batches = &done_batches;
     ctx.start = start;
-    ctx.log = &log.rows;
-    ctx.on_best = [&](const MscPolicy& p, int stage, int iter, const Score& score) {
+    ctx.cpu_start_s = cpu_start;
+    ctx.log = &seed_rows[k];
+    ctx.shared = side_by_side > 1 ? &shared : nullptr;
+    ctx.cancel = &cancel;
+    ctx.on_best = [&, seed](const MscPolicy& p, int stage, int iter, const Score& score) {
       publish(p, stage, iter, score, static_cast<int64_t>(seed));
     };
-    ctx.on_eval = [&] { io::WriteTrainLog(train_path, log); };
-    SeedResult r;
+    ctx.on_eval = [&] { io::WriteTrainLog(train_path, merged_log()); };
     try {
-      r = TrainSeed(ctx, seed);
-    } catch (const Error&) {
-      io::WriteTrainLog(train_path, log);  // keep the record of what happened
-      throw;
+      results[k] = TrainSeed(ctx, seed);
+    } catch (const SeedCancelled&) {
+      // stopped because another seed failed: that seed's error is the one to report.
+    } catch (...) {
+      errors[k] = std::current_exception();
+      cancel = true;
     }
+  };
+  for (int first = 0; first < seeds; first += side_by_side) {
+    const int last = std::min(seeds, first + side_by_side);
+    if (last - first == 1) {
+      train(first);
+    } else {
+      std::vector<std::thread> workers;
+      for (int k = first; k < last; ++k) {
+        const int share = std::max(1, threads / (last - first));
+        workers.emplace_back([&, k, share] {
+          tbb::task_arena arena(share);
+          arena.execute([&] { train(k); });
+        });
+      }
+      for (auto& w : workers) w.join();
+    }
+    if (cancel) break;
+  }
+  // a failure keeps the record of what happened; the first seed that failed is the error.
+  for (int k = 0; k < seeds; ++k) {
+    if (!errors[k]) continue;
+    io::WriteTrainLog(train_path, merged_log());
+    std::rethrow_exception(errors[k]);
+  }
 
+  std::unique_ptr<MscPolicy> best;
+  SynthesisResult result;
+  result.out = out_dir;
+  Score best_score;
+  for (int k = 0; k < seeds; ++k) {
+    const uint64_t seed = options.seed + k;
+    SeedResult& r = results[k];
     SeedSummary s;
     s.seed = static_cast<int64_t>(seed);
     s.J_mean = r.best_score.J;
@@ -158,6 +217,7 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
       meta.J_eval = r.best_score.J;
     }
   }
+  log = merged_log();
 
   // the returned controller with the whole per-seed table.
   io::WriteCheckpoint(ckpt_path, ToCheckpoint(*best, design, meta));

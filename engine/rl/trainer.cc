@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "engine/core/check.h"
+#include "engine/core/clock.h"
 #include "engine/rl/label_smoothing.h"
 #include "engine/rl/learner.h"
 #include "engine/rl/monitor_data.h"
@@ -104,6 +105,7 @@ class SeedTrainer {
     row.iter = iter;
     row.env_steps = collector_.env_steps();
     row.wall_s = Seconds();
+    row.cpu_s = ProcessCpuSeconds() - ctx_.cpu_start_s;
     return row;
   }
 
@@ -113,11 +115,27 @@ class SeedTrainer {
     for (size_t m = 0; m < b.mode_steps.size(); ++m) row->occupancy[m] = b.mode_steps[m] / b.rows();
   }
 
+  // the lock on what seeds trained side by side share (a no-op for a lone seed).
+  std::unique_lock<std::mutex> Shared() const {
+    return ctx_.shared != nullptr ? std::unique_lock<std::mutex>(*ctx_.shared)
+                                  : std::unique_lock<std::mutex>();
+  }
+
   void Log(const io::TrainRow& row) {
+    const auto lock = Shared();
     if (ctx_.log != nullptr) ctx_.log->push_back(row);
   }
 
+  void OnEval() {
+    const auto lock = Shared();
+    if (ctx_.on_eval) ctx_.on_eval();
+  }
+
   void Tick(int stage, int iter, int total) {
+    if (ctx_.cancel != nullptr && ctx_.cancel->load()) {
+      throw SeedCancelled("cancelled in " + Where(stage, iter) + ": another seed failed");
+    }
+    const auto lock = Shared();
     if (ctx_.done_batches != nullptr) ++*ctx_.done_batches;
     if (ctx_.progress != nullptr) {
       // the last batch of a stage always prints, so a log shows every stage end.
@@ -155,6 +173,7 @@ class SeedTrainer {
         result_.best_stage = 3;
         result_.best_iter = iter;
       }
+      const auto lock = Shared();
       if (ctx_.on_best) ctx_.on_best(**best, stage, iter, score);
     }
   }
@@ -199,7 +218,7 @@ class SeedTrainer {
     Evaluate(stage, 0, monitors, &best_score, &best, &row0);
     evals.emplace_back(0, row0.J_eval);
     Log(row0);
-    if (ctx_.on_eval) ctx_.on_eval();
+    OnEval();
 
     for (int iter = 1; iter <= total; ++iter) {
       collector_.Collect(*policy_, b_.rollout_steps, PpoOptions(monitors), Where(stage, iter),
@@ -225,7 +244,7 @@ class SeedTrainer {
         evals.emplace_back(iter, row.J_eval);
       }
       Log(row);
-      if (eval && ctx_.on_eval) ctx_.on_eval();
+      if (eval) OnEval();
       Tick(stage, iter, total);
       if (stage == 1 && iter == total && StillImproving(evals, iter)) {
         const int more = std::min(b_.plateau_segment, b_.plateau_max_stage1 - total);

@@ -12,14 +12,17 @@
 //              run's result
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/core/check.h"
 #include "engine/design/design.h"
 #include "engine/design/task_info.h"
 #include "engine/eval/episodes.h"
@@ -45,11 +48,21 @@ struct TrainContext {
   Progress* progress = nullptr;
   int64_t* done_batches = nullptr;  // across seeds, for the ETA
   std::chrono::steady_clock::time_point start;
+  double cpu_start_s = 0.0;  // ProcessCpuSeconds() when training began
   std::vector<io::TrainRow>* log = nullptr;  // rows are appended
+  // seeds trained side by side: `shared` guards progress, done_batches, log and the callbacks
+  // (nullptr when alone); a set `cancel` stops this seed at its next batch (another failed).
+  std::mutex* shared = nullptr;
+  const std::atomic<bool>* cancel = nullptr;
   // called on each new best evaluation: (weights, stage 1 or 3, iteration, its score).
   std::function<void(const MscPolicy&, int, int, const Score&)> on_best;
   // called after each evaluation (e.g. to publish train.h5).
   std::function<void()> on_eval;
+};
+
+// thrown by a seed that stopped because `TrainContext::cancel` was set.
+struct SeedCancelled : Error {
+  using Error::Error;
 };
 
 struct SeedResult {

@@ -17,6 +17,7 @@ namespace {
 constexpr uint64_t kDynamicsStream = 0;
 constexpr uint64_t kSensorStream = 1;
 constexpr uint64_t kResetStream = 2;
+constexpr uint64_t kHistoryStream = 3;
 
 }  // namespace
 
@@ -81,6 +82,13 @@ BatchEnv::BatchEnv(const TaskEnv& task, const TaskInfo& info, const Design& desi
     dyn_rng_.emplace_back(config.seed, i, kDynamicsStream);
     sensor_rng_.emplace_back(config.seed, i, kSensorStream);
     reset_rng_.emplace_back(config.seed, i, kResetStream);
+    history_rng_.emplace_back(config.seed, i, kHistoryStream);
+  }
+  hist_.resize(mode_obs_.size());
+  if (mode_obs_.size() > 1) {
+    for (size_t m = 0; m < mode_obs_.size(); ++m) {
+      if (mode_obs_[m]->keeps_history()) hist_[m].assign(e * mode_widths_[m], 0.0f);
+    }
   }
   action_scratch_.assign(size_t(num_chunks_) * act_dim_, 0.0f);
   obs_.assign(e * obs_dim_, 0.0f);
@@ -205,7 +213,43 @@ void BatchEnv::StepChunk(int chunk, const float* actions, const int32_t* next_mo
                   std::to_string(next));
     }
     modes_[i] = next;
-    if (!reading_vars_ || next != mode) Observe(i, next, next != mode);
+    ObserveStep(i, mode, next);
+  }
+}
+
+void BatchEnv::ObserveStep(int i, int mode, int next) {
+  if (full_state_) {
+    Observe(i, next, false);
+    return;
+  }
+  // a task whose variables read the sensors has pushed σ_t's reading of s_{t+1} already.
+  if (next == mode && !reading_vars_) Observe(i, next, false);
+  for (int m = 0; m < num_modes(); ++m) {
+    if (m == next || hist_[m].empty()) continue;
+    float* fifo = History(i, m);
+    if (m == mode) {
+      // σ_t was left: its FIFO moves out of the observation row.
+      std::copy_n(&obs_[size_t(i) * obs_dim_], mode_widths_[m], fifo);
+      if (reading_vars_) continue;
+    }
+    mode_obs_[m]->Push(*envs_[i], &history_rng_[i], fifo);
+  }
+  if (next == mode) return;
+  if (hist_[next].empty()) {
+    Observe(i, next, true);
+    return;
+  }
+  // σ_{t+1} resumes its FIFO (readings up to s_t) and reads s_{t+1} as the active mode.
+  float* row = &obs_[size_t(i) * obs_dim_];
+  std::fill_n(row, obs_dim_, 0.0f);
+  std::copy_n(History(i, next), mode_widths_[next], row);
+  mode_obs_[next]->Push(*envs_[i], &sensor_rng_[i], row);
+}
+
+void BatchEnv::FillHistories(int i, int active) {
+  for (int m = 0; m < static_cast<int>(hist_.size()); ++m) {
+    if (m == active || hist_[m].empty()) continue;
+    mode_obs_[m]->Enter(*envs_[i], &history_rng_[i], History(i, m), mode_widths_[m]);
   }
 }
 
@@ -235,6 +279,7 @@ void BatchEnv::ResetEnv(int i, ModeMachine* machine) {
   }
   modes_[i] = mode;
   if (!reading_vars_ || mode != 0) Observe(i, mode, true);
+  if (!full_state_) FillHistories(i, mode);
 }
 
 void BatchEnv::Observe(int i, int mode, bool entered) {

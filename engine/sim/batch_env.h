@@ -13,8 +13,17 @@
 // the privileged state of s_{t+1} (final_metrics the task's episode metrics), and the env
 // auto-resets in the same Step: new s_0, new initial mode ν(s_0), fresh observation.
 //
-// Reproducibility: env i draws from three lemca::Rng streams, all keyed by (seed, i):
-// dynamics (seed, i, 0), sensor noise (seed, i, 1) and resets (seed, i, 2). Results are
+// History across mode switches (the paper's fixed-length FIFO buffer): a mode that keeps more
+// than its newest reading (history h > 1) has its FIFO kept current while another mode is
+// active, one reading per step of each of its sensors, so a mode entered mid-episode sees its
+// last h readings (rates included) from its first step. Those readings are not charged (the
+// cost is the active mode's); they only exist in simulation, as in the paper's fixed-shape
+// buffers. A mode whose sensors all have h = 1 needs no FIFO: its entry reads the current
+// reading, as before, and a single-mode design never switches.
+//
+// Reproducibility: env i draws from four lemca::Rng streams, all keyed by (seed, i):
+// dynamics (seed, i, 0), sensor noise (seed, i, 1), resets (seed, i, 2) and the readings of
+// inactive modes' FIFOs (seed, i, 3). Results are
 // bit-identical for any thread count, and two designs run with the same seed see the same
 // initial states and the same actuation noise for the same actions.
 #pragma once
@@ -105,6 +114,14 @@ class BatchEnv {
   void ResetEnv(int i, ModeMachine* machine);
   void StepChunk(int chunk, const float* actions, const int32_t* next_modes);
   void Observe(int i, int mode, bool entered);
+  // after a step of env i from mode σ_t to σ_{t+1}: observes σ_{t+1} (resuming its FIFO when
+  // it was entered) and keeps every inactive mode's FIFO current.
+  void ObserveStep(int i, int mode, int next);
+  // at an episode's start: every inactive mode's FIFO holds its first reading.
+  void FillHistories(int i, int active);
+  float* History(int i, int mode) {  // (W_mode) env i's FIFO of an inactive mode
+    return hist_[mode].data() + size_t(i) * mode_widths_[mode];
+  }
   void ReadingVariables(int i, int mode);
 
   const TaskEnv& task_;
@@ -121,7 +138,10 @@ class BatchEnv {
   std::vector<std::unique_ptr<ModeMachine>> machines_;      // (num_chunks); empty if full state
 
   std::vector<std::unique_ptr<EnvInstance>> envs_;     // (E)
-  std::vector<Rng> dyn_rng_, sensor_rng_, reset_rng_;  // (E) each
+  std::vector<Rng> dyn_rng_, sensor_rng_, reset_rng_, history_rng_;  // (E) each
+  // (num_modes) of (E, W_mode): the FIFOs of modes with history > 1 in a multi-mode design;
+  // empty for every other mode. The active mode's FIFO is its observation row.
+  std::vector<std::vector<float>> hist_;
 
   std::vector<float> action_scratch_;  // (num_chunks, A) clamped actions
   std::vector<float> obs_, priv_, final_priv_, rewards_, costs_;

@@ -48,6 +48,7 @@ ModeObservation::ModeObservation(const TaskEnv& task, const TaskInfo& info, cons
                   std::to_string(expected));
     }
     slot.history = HistoryOf(spec, design_path);
+    keeps_history_ = keeps_history_ || slot.history > 1;
     slot.offset = width_;
     width_ += slot.width * slot.history;
     slots_.push_back(std::move(slot));

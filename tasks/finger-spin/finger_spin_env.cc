@@ -55,7 +55,7 @@ StepOut FingerSpinEnv::Step(EnvInstance* env, const float* action, Rng* rng) con
 
 double FingerSpinEnv::Reward(const mj::MujocoInstance& env) const {
   const double omega = env.data->qvel[hinge_v_];
-  if (env.training) return std::clamp(-omega / kSpinVelocity, 0.0, 1.0);
+  if (env.training) return std::clamp(-omega / kTrainingSpinVelocity, 0.0, 1.0);
   return omega <= -kSpinVelocity ? 1.0 : 0.0;
 }
 

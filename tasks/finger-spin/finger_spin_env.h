@@ -21,6 +21,10 @@
 namespace lemca::finger {
 
 inline constexpr double kSpinVelocity = 15.0;  // rad/s, in the negative direction
+// the training reward saturates a margin above the target ("a rate higher than the target"):
+// a policy that holds exactly 15 rad/s earns the full training reward for a coin flip at
+// evaluation.
+inline constexpr double kTrainingSpinVelocity = 1.2 * kSpinVelocity;  // rad/s
 inline constexpr int kMaxResetTries = 1000;
 
 class FingerSpinEnv final : public rfdmc::RfDmcEnv {

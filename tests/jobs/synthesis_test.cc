@@ -6,6 +6,7 @@
 #include <tbb/global_control.h>
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -213,6 +214,48 @@ TEST_CASE("synthesis is bit-identical on 1 and 2 threads", "[rl][determinism]") 
     CHECK(values == b.DoubleBuffer(key));
   }
   CHECK(a.Number("/J_eval") == b.Number("/J_eval"));
+}
+
+TEST_CASE("two seeds side by side on 2 threads train what one thread trains in turn",
+          "[rl][determinism]") {
+  const fs::path dir = TempDir("side_by_side");
+  const fs::path design = WriteDesign(dir, "d.yaml", kTwoMode);
+  lemca::SynthesisOptions o = Smoke();
+  o.seeds = 2;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    lemca::jobs::SynthesizeDesign(design, o, dir / "one");
+  }
+  {
+    tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+    lemca::jobs::SynthesizeDesign(design, o, dir / "two");
+  }
+  const auto a = lemca::io::ReadCheckpoint(dir / "one" / "checkpoint.h5");
+  const auto b = lemca::io::ReadCheckpoint(dir / "two" / "checkpoint.h5");
+  for (const auto& [key, values] : a.buffers) {
+    INFO(key);
+    CHECK(values == b.Buffer(key));
+  }
+  for (const auto& [key, values] : a.double_buffers) {
+    INFO(key);
+    CHECK(values == b.DoubleBuffer(key));
+  }
+  // the log holds seed 1's rows, then seed 2's, as when trained in turn.
+  const auto la = lemca::io::ReadTrainLog(dir / "one" / "train.h5");
+  const auto lb = lemca::io::ReadTrainLog(dir / "two" / "train.h5");
+  REQUIRE(la.rows.size() == lb.rows.size());
+  for (size_t r = 0; r < la.rows.size(); ++r) {
+    INFO(r);
+    CHECK(la.rows[r].seed == lb.rows[r].seed);
+    CHECK(la.rows[r].iter == lb.rows[r].iter);
+    CHECK(la.rows[r].env_steps == lb.rows[r].env_steps);
+    CHECK((la.rows[r].J_eval == lb.rows[r].J_eval ||
+           (std::isnan(la.rows[r].J_eval) && std::isnan(lb.rows[r].J_eval))));
+    CHECK((la.rows[r].policy_loss == lb.rows[r].policy_loss ||
+           (std::isnan(la.rows[r].policy_loss) && std::isnan(lb.rows[r].policy_loss))));
+  }
+  CHECK(la.rows.front().seed == 1);
+  CHECK(la.rows.back().seed == 2);
 }
 
 TEST_CASE("evaluate refuses a foreign design or a broken checkpoint", "[rl][evaluate]") {

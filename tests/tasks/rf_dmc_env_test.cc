@@ -293,10 +293,11 @@ TEST_CASE_METHOD(NoMujocoWarnings, "finger-spin: binary reward at evaluation, de
     CHECK(std::abs(inst->data->qpos[0]) <= 110 * kPi / 180);
   }
   const int hinge = task.model()->jnt_dofadr[mj_name2id(task.model(), mjOBJ_JOINT, "hinge")];
-  const double omegas[] = {-16.0, -15.0, -7.5, 3.0};
-  const double train[] = {1.0, 1.0, 0.5, 0.0};
-  const double eval[] = {1.0, 1.0, 0.0, 0.0};
-  for (int k = 0; k < 4; ++k) {
+  // training saturates at 18 rad/s, 20 % above the target; evaluation is the binary 15.
+  const double omegas[] = {-19.0, -18.0, -15.0, -9.0, 3.0};
+  const double train[] = {1.0, 1.0, 15.0 / 18.0, 0.5, 0.0};
+  const double eval[] = {1.0, 1.0, 1.0, 0.0, 0.0};
+  for (int k = 0; k < 5; ++k) {
     inst->data->qvel[hinge] = omegas[k];
     inst->training = true;
     CHECK(task.Reward(*inst) == Approx(train[k]));

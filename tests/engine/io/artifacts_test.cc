@@ -201,6 +201,7 @@ TEST_CASE("train.h5 round-trips iterations with NaN for unevaluated ones", "[io]
     row.iter = i % 20;
     row.env_steps = 4096 * (i % 20 + 1);
     row.wall_s = 0.5 * static_cast<double>(i);
+    row.cpu_s = 0.9 * static_cast<double>(i);
     if (i % 5 == 0) row.J_eval = 100.0 + static_cast<double>(i);
     row.policy_loss = -0.01 * static_cast<double>(i);
     row.entropy = 1.5;
@@ -219,6 +220,7 @@ TEST_CASE("train.h5 round-trips iterations with NaN for unevaluated ones", "[io]
   CHECK(r.rows[39].stage == 3);
   CHECK(r.rows[39].env_steps == 4096 * 20);
   CHECK(r.rows[5].J_eval == 105.0);
+  CHECK(r.rows[5].cpu_s == 0.9 * 5.0);
   CHECK(std::isnan(r.rows[6].J_eval));
   CHECK(std::isnan(r.rows[6].value_loss));
   CHECK(r.rows[7].policy_loss == -0.07);

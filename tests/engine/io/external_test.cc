@@ -204,7 +204,7 @@ with h5py.File(d + "/rollouts.h5", "r") as f:
     assert f["/episode_0/observations"].shape == (10, 4)
 with h5py.File(d + "/train.h5", "r") as f:
     it = f["/iterations"][:]
-    for name in ("seed", "stage", "iter", "env_steps", "wall_s", "J_eval", "R_per_step", "policy_loss",
+    for name in ("seed", "stage", "iter", "env_steps", "wall_s", "cpu_s", "J_eval", "R_per_step", "policy_loss",
                  "value_loss", "monitor_loss", "entropy", "approx_kl", "clip_frac", "monitor_acc",
                  "occ_approach", "occ_inside"):
         assert name in it.dtype.names, name

@@ -93,6 +93,12 @@ TEST_CASE("budget loading is strict and names file:line:col", "[rl][budget]") {
   CHECK(ErrorOf(SmokeWith("seeds: 1\n", "")) == "b.yaml:1:1: missing required key 'seeds'");
   CHECK(ErrorOf(SmokeWith("minibatch: 2048", "minibatch: 99999")) ==
         "b.yaml:1:63: rollout.minibatch: 99999 exceeds envs*steps (8192)");
+  CHECK(ErrorOf(SmokeWith("stage1: 30", "stage1: 0")) ==
+        "b.yaml:3:19: batches.stage1: 0 is outside [1, 1000000]");
+  CHECK(ErrorOf(SmokeWith("actor: 2,", "actor: 0,")) ==
+        "b.yaml:2:28: epochs.actor: 0 is outside [1, 100]");
+  CHECK(ErrorOf(SmokeWith("actor: {depth: 2, width: 32}", "actor: {depth: 2, width: 0}")) ==
+        "b.yaml:5:28: networks.actor.width: 0 is outside [4, 2048]");
   CHECK(ErrorOf("") == "b.yaml: empty budget file");
   CHECK_THAT(ErrorOf("rollout: [1, 2"), Catch::StartsWith("b.yaml:"));
   CHECK_THROWS_WITH(

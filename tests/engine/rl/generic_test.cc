@@ -131,6 +131,15 @@ TEST_CASE("msc-ppo synthesizes, loads and evaluates a design of any task", "[rl]
   CHECK(stage2 == 2);
   CHECK(drift >= 2);
   CHECK_THAT(log.config_yaml, Catch::Contains("select: return"));
+  // every row carries the process's cpu seconds since training began, never decreasing, so a
+  // learning curve can be drawn per cpu-second.
+  double cpu = 0.0;
+  for (const io::TrainRow& row : log.rows) {
+    CHECK(row.cpu_s >= cpu);
+    cpu = row.cpu_s;
+  }
+  CHECK(cpu > 0.0);
+  CHECK(cpu < 600.0);
 }
 
 TEST_CASE("stage I grows by plateau segments only while its evaluation return improves",

@@ -291,7 +291,7 @@ TEST_CASE("external next modes are honoured and checked") {
   CHECK_THROWS_WITH(env.Step(actions.data()), Catch::Contains("not finite"));
 }
 
-TEST_CASE("histories stack newest first, fill on entry, and pad narrower modes with zeros") {
+TEST_CASE("histories stack newest first, run on as a fifo across switches, pad with zeros") {
   P2d p2d;
   const Design design = p2d.Load(kStack);
   BatchEnv env(*p2d.task, p2d.info, design, Config(3, 5));
@@ -328,19 +328,22 @@ TEST_CASE("histories stack newest first, fill on entry, and pad narrower modes w
   const auto before = row(i);
   step(0);
   const auto p2 = pos(i);
+  const auto c2 = radar(i);
   CHECK(Near(row(i), cat({p2, p1, p0})));
   CHECK(std::equal(before.begin(), before.begin() + 4, row(i).begin() + 2));  // exact shift
   step(1);
   const auto c3 = radar(i);
-  CHECK(Near(row(i), cat({c3, c3, pad})));  // entering s: filled, padded to the widest mode
+  const auto p3 = pos(i);
+  // entering s mid-episode: its fifo ran on while g was active, padded to the widest mode.
+  CHECK(Near(row(i), cat({c3, c2, pad})));
   actions = {0.0f, 1.0f, 0.0f, 1.0f, 0.0f, 1.0f};
-  for (int k = 0; k < 20; ++k) step(1);
-  const auto c_prev = radar(i);
   step(1);
-  CHECK(Near(row(i), cat({radar(i), c_prev, pad})));
+  const auto p4 = pos(i);
+  CHECK(Near(row(i), cat({radar(i), c3, pad})));
   step(0);
   const auto p5 = pos(i);
-  CHECK(Near(row(i), cat({p5, p5, p5})));  // history from before the visit to s is not kept
+  // back in g: the readings of the steps spent in s are there too, newest first.
+  CHECK(Near(row(i), cat({p5, p4, p3})));
 }
 
 TEST_CASE("per-step costs are the active mode's ModeCost under the chosen structure") {

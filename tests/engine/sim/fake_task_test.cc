@@ -104,6 +104,44 @@ TEST_CASE("predicates read the current mode's readings, then the new mode is obs
   CHECK(env2.obs()[0] == Approx(0.7f));
 }
 
+// kScaled with two readings per mode: each mode's fifo runs on while the other is active.
+constexpr const char* kScaledHistory = R"(task: fake-line
+name: scaled-history
+modes:
+  a:
+    sensors: [{type: Probe, scale: 1.0, history: 2}]
+  b:
+    sensors: [{type: Probe, scale: 10.0, history: 2}]
+transitions:
+  - {from: a, to: b, when: "reading > 0.5"}
+  - {from: b, to: a, when: "reading < 0.5"}
+initial:
+  - {mode: a}
+)";
+
+TEST_CASE("a mode entered mid-episode resumes its fifo, also when predicates read sensors",
+          "[sim][generic]") {
+  const test::FakeInfo info;
+  const test::FakeEnv task({.readings = true, .start = 0.0});
+  BatchEnv env(task, info, Load(kScaledHistory, info), Config(1));
+  env.Reset();
+  CHECK(env.obs()[0] == Approx(0.0f).margin(1e-6));
+  CHECK(env.obs()[1] == Approx(0.0f).margin(1e-6));
+  const std::vector<float> up(1, 1.0f), down(1, -1.0f);
+  for (int t = 0; t < 5; ++t) env.Step(up.data());  // p = 0.5, still in a
+  REQUIRE(env.modes()[0] == 0);
+  CHECK(env.obs()[0] == Approx(0.5f));
+  CHECK(env.obs()[1] == Approx(0.4f));
+  env.Step(up.data());  // p = 0.6: a reads 0.6 > 0.5, b is entered
+  REQUIRE(env.modes()[0] == 1);
+  CHECK(env.obs()[0] == Approx(6.0f));  // b's reading of this state
+  CHECK(env.obs()[1] == Approx(5.0f));  // and of the last, taken while a was active
+  for (int t = 0; t < 6; ++t) env.Step(down.data());  // p = 0.0: b reads 0 < 0.5
+  REQUIRE(env.modes()[0] == 0);
+  CHECK(env.obs()[0] == Approx(0.0f).margin(1e-6));
+  CHECK(env.obs()[1] == Approx(0.1f));  // a's fifo ran on while b was active
+}
+
 TEST_CASE("state variables ignore the readings", "[sim][generic]") {
   const test::FakeInfo info;
   const test::FakeEnv task({.readings = false, .start = 0.0});

@@ -37,13 +37,14 @@ double Seconds(const std::function<void()>& fn) {
 // One cpu-budget training batch (E x S rows) split into its parts, per env step. The sensors'
 // share is the design's batch-engine steps minus those of the same task observed through its
 // privileged state (the oracle's engine: no sensors, no mode machine).
-Result Breakdown(const std::string& task_name, const std::string& design_name, int threads) {
+Result Breakdown(const std::string& task_name, const std::string& design_name, int threads,
+                 const std::string& budget_name = "cpu") {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   const TaskInfo* info = nullptr;
   const Design design = LoadAndValidate(
       SeedDesign(task_name, design_name),
       [](std::string_view n) -> const TaskInfo& { return GetTaskInfo(n); }, &info);
-  const rl::Budget budget = rl::LoadBudget(lemca::TaskDir(task_name), "cpu");
+  const rl::Budget budget = rl::LoadBudget(lemca::TaskDir(task_name), budget_name);
   const auto task = MakeTaskEnv(task_name);
   BatchConfig config;
   config.num_envs = budget.envs;
@@ -97,6 +98,7 @@ Result Breakdown(const std::string& task_name, const std::string& design_name, i
   res.metrics["update_fraction"] = update / (collect + update);
   res.notes["task"] = task_name;
   res.notes["design"] = design_name;
+  res.notes["budget"] = budget_name;
   res.notes["what"] =
       "one cpu-budget batch: batch-engine steps alone (sim = dynamics + sensors, dynamics = "
       "the same engine on the privileged state), rollout minus sim (actor + critic inference, "
@@ -122,12 +124,23 @@ std::vector<Result> BreakdownBench() {
   return BreakdownPairs({{"point-to-disk", "gps_1e-6.yaml"}, {"point-to-disk", "sector7.yaml"}});
 }
 
-// the RF-DMC seeds: a narrow scan per task, and cartpole's widest (360 rays x 16 readings).
+// the RF-DMC seeds: the narrow scan and the widest (360 rays x 16 readings) of each task, and
+// one batch of the narrow scan under cpu-v1 (the budget before) against cpu in the same run.
 std::vector<Result> BreakdownRfDmcBench() {
-  return BreakdownPairs({{"cartpole-swingup", "C_h4_n10.yaml"},
-                         {"cup-catch", "C_h4_n10.yaml"},
-                         {"finger-spin", "C_h4_n10.yaml"},
-                         {"cartpole-swingup", "A_h16_n360.yaml"}});
+  std::vector<Result> out = BreakdownPairs({{"cartpole-swingup", "C_h4_n10.yaml"},
+                                            {"cup-catch", "C_h4_n10.yaml"},
+                                            {"finger-spin", "C_h4_n10.yaml"},
+                                            {"cartpole-swingup", "A_h16_n360.yaml"},
+                                            {"cup-catch", "A_h16_n360.yaml"},
+                                            {"finger-spin", "A_h16_n360.yaml"}});
+  for (const char* design : {"C_h4_n10.yaml", "A_h16_n360.yaml"}) {
+    const Result now = Breakdown("cartpole-swingup", design, 1);
+    Result before = Breakdown("cartpole-swingup", design, 1, "cpu-v1");
+    before.metrics["cpu_over_cpu_v1_us_per_sample"] =
+        before.metrics.at("train_samples_per_s") / now.metrics.at("train_samples_per_s");
+    out.push_back(before);
+  }
+  return out;
 }
 
 // the whole synthesis (stages I-III, evaluations, checkpoints) of one seed design.

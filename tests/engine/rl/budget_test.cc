@@ -70,12 +70,20 @@ TEST_CASE("the paper budget is the paper's hyperparameter table", "[rl][budget]"
 }
 
 TEST_CASE("every shipped budget loads and round-trips through its yaml", "[rl][budget]") {
-  const auto names = lemca::rl::BudgetNames(lemca::TaskDir("point-to-disk"));
-  CHECK(names == std::vector<std::string>{"cpu", "paper", "smoke"});
-  for (const auto& name : names) {
-    const Budget b = LoadBudget(lemca::TaskDir("point-to-disk"), name);
-    const Budget c = ParseBudget(b.ToYaml(), "copy", name);
-    CHECK(c.ToYaml() == b.ToYaml());
+  CHECK(lemca::rl::BudgetNames(lemca::TaskDir("point-to-disk")) ==
+        std::vector<std::string>{"cpu", "paper", "smoke"});
+  // the rf-dmc tasks keep the first 2-core scaling as cpu-v1, so its numbers stay reproducible.
+  for (const char* task : {"cartpole-swingup", "cup-catch", "finger-spin"}) {
+    CHECK(lemca::rl::BudgetNames(lemca::TaskDir(task)) ==
+          std::vector<std::string>{"cpu", "cpu-v1", "paper", "smoke"});
+  }
+  for (const char* task : {"point-to-disk", "cartpole-swingup", "cup-catch", "finger-spin"}) {
+    for (const auto& name : lemca::rl::BudgetNames(lemca::TaskDir(task))) {
+      INFO(task << " " << name);
+      const Budget b = LoadBudget(lemca::TaskDir(task), name);
+      const Budget c = ParseBudget(b.ToYaml(), "copy", name);
+      CHECK(c.ToYaml() == b.ToYaml());
+    }
   }
 }
 

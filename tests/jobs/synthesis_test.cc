@@ -191,6 +191,26 @@ TEST_CASE("smoke evaluation writes rollouts and metrics with sane values", "[rl]
   CHECK(cheap.R_per_step != r.R_per_step);
 }
 
+namespace {
+
+// every buffer of two checkpoints, and their J, bit for bit.
+void CheckSameCheckpoint(const fs::path& one, const fs::path& two) {
+  const auto a = lemca::io::ReadCheckpoint(one);
+  const auto b = lemca::io::ReadCheckpoint(two);
+  REQUIRE(a.buffers.size() == b.buffers.size());
+  for (const auto& [key, values] : a.buffers) {
+    INFO(key);
+    CHECK(values == b.Buffer(key));
+  }
+  for (const auto& [key, values] : a.double_buffers) {
+    INFO(key);
+    CHECK(values == b.DoubleBuffer(key));
+  }
+  CHECK(a.Number("/J_eval") == b.Number("/J_eval"));
+}
+
+}  // namespace
+
 TEST_CASE("synthesis is bit-identical on 1 and 2 threads", "[rl][determinism]") {
   const fs::path dir = TempDir("threads");
   const fs::path design = WriteDesign(dir, "d.yaml", kTwoMode);
@@ -202,18 +222,7 @@ TEST_CASE("synthesis is bit-identical on 1 and 2 threads", "[rl][determinism]") 
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
     lemca::jobs::SynthesizeDesign(design, Smoke(), dir / "two");
   }
-  const auto a = lemca::io::ReadCheckpoint(dir / "one" / "checkpoint.h5");
-  const auto b = lemca::io::ReadCheckpoint(dir / "two" / "checkpoint.h5");
-  REQUIRE(a.buffers.size() == b.buffers.size());
-  for (const auto& [key, values] : a.buffers) {
-    INFO(key);
-    CHECK(values == b.Buffer(key));
-  }
-  for (const auto& [key, values] : a.double_buffers) {
-    INFO(key);
-    CHECK(values == b.DoubleBuffer(key));
-  }
-  CHECK(a.Number("/J_eval") == b.Number("/J_eval"));
+  CheckSameCheckpoint(dir / "one" / "checkpoint.h5", dir / "two" / "checkpoint.h5");
 }
 
 TEST_CASE("two seeds side by side on 2 threads train what one thread trains in turn",
@@ -230,16 +239,7 @@ TEST_CASE("two seeds side by side on 2 threads train what one thread trains in t
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
     lemca::jobs::SynthesizeDesign(design, o, dir / "two");
   }
-  const auto a = lemca::io::ReadCheckpoint(dir / "one" / "checkpoint.h5");
-  const auto b = lemca::io::ReadCheckpoint(dir / "two" / "checkpoint.h5");
-  for (const auto& [key, values] : a.buffers) {
-    INFO(key);
-    CHECK(values == b.Buffer(key));
-  }
-  for (const auto& [key, values] : a.double_buffers) {
-    INFO(key);
-    CHECK(values == b.DoubleBuffer(key));
-  }
+  CheckSameCheckpoint(dir / "one" / "checkpoint.h5", dir / "two" / "checkpoint.h5");
   // the log holds seed 1's rows, then seed 2's, as when trained in turn.
   const auto la = lemca::io::ReadTrainLog(dir / "one" / "train.h5");
   const auto lb = lemca::io::ReadTrainLog(dir / "two" / "train.h5");

@@ -254,7 +254,7 @@ TEST_CASE("train.h5 has one /evaluations row per evaluation, and CSV copies besi
   const h5::File file = h5::File::Open(path, kTrainFormat);
   const h5::Table evals = h5::ReadTable(file, "/evaluations");
   CHECK(evals.names() == std::vector<std::string>{"seed", "stage", "iter", "env_steps", "wall_s",
-                                                  "J_eval", "R_eval", "occ_drift"});
+                                                  "cpu_s", "J_eval", "R_eval", "occ_drift"});
   CHECK(evals.Ints("seed") == std::vector<int64_t>{7, 7, 8, 8});
   CHECK(evals.Ints("iter") == std::vector<int64_t>{0, 2, 0, 2});
   CHECK(evals.Doubles("J_eval") == std::vector<double>{0.0, 21.0, 31.5, 52.5});
@@ -262,16 +262,16 @@ TEST_CASE("train.h5 has one /evaluations row per evaluation, and CSV copies besi
   // the text copies: every row of /iterations, the evaluations alone; NaN is an empty cell.
   const std::string csv = lemca::ReadFile(dir / "train.csv");
   CHECK(csv.substr(0, csv.find('\n')) ==
-        "seed,stage,iter,env_steps,wall_s,J_eval,R_per_step,policy_loss,value_loss,monitor_loss,"
+        "seed,stage,iter,env_steps,wall_s,cpu_s,J_eval,R_per_step,policy_loss,value_loss,monitor_loss,"
         "entropy,approx_kl,clip_frac,monitor_acc,monitor_recall,monitor_precision,R_eval,"
         "occ_drift,occ_approach,occ_inside");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 7);
-  CHECK_THAT(csv, Catch::Contains("\n7,1,1,1000,0.25,,,0.1,,,,,,,,,,,0.25,0.75\n"));
-  CHECK_THAT(csv, Catch::Contains("\n8,1,1,1000,1,,,,,,,,,,,,,,0.25,0.75\n"));
+  CHECK_THAT(csv, Catch::Contains("\n7,1,1,1000,0.25,,,,0.1,,,,,,,,,,,0.25,0.75\n"));
+  CHECK_THAT(csv, Catch::Contains("\n8,1,1,1000,1,,,,,,,,,,,,,,,0.25,0.75\n"));
   CHECK(lemca::ReadFile(dir / "train_eval.csv") ==
-        "seed,stage,iter,env_steps,wall_s,J_eval,R_eval,occ_drift\n"
-        "7,1,0,0,0,0,0.125,\n7,1,2,2000,0.5,21,0.125,\n8,1,0,0,0.75,31.5,0.125,\n"
-        "8,1,2,2000,1.25,52.5,0.125,\n");
+        "seed,stage,iter,env_steps,wall_s,cpu_s,J_eval,R_eval,occ_drift\n"
+        "7,1,0,0,0,,0,0.125,\n7,1,2,2000,0.5,,21,0.125,\n8,1,0,0,0.75,,31.5,0.125,\n"
+        "8,1,2,2000,1.25,,52.5,0.125,\n");
 
   // a log with no evaluation yet has an empty /evaluations table
   for (TrainRow& row : log.rows) row.J_eval = kNaN;

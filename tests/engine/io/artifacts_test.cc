@@ -278,7 +278,7 @@ TEST_CASE("train.h5 has one /evaluations row per evaluation, and CSV copies besi
   WriteTrainLog(path, log);
   CHECK(h5::ReadTable(h5::File::Open(path, kTrainFormat), "/evaluations").rows() == 0);
   CHECK(lemca::ReadFile(dir / "train_eval.csv") ==
-        "seed,stage,iter,env_steps,wall_s,J_eval,R_eval,occ_drift\n");
+        "seed,stage,iter,env_steps,wall_s,cpu_s,J_eval,R_eval,occ_drift\n");
 }
 
 TEST_CASE("checkpoint.h5 round-trips buffers and attributes by path", "[io]") {

@@ -168,7 +168,9 @@ TEST_CASE("a stopped lemca synthesize leaves no temp file and exits non-zero",
   const std::string lemca = std::string(LEMCA_BINARY_DIR) + "/lemca";
   const std::string design =
       (fs::path(LEMCA_SOURCE_DIR) / "tasks/point-to-disk/seeds/sector7.yaml").string();
-  // stopped at several points of the smoke training (train.h5 is rewritten at each eval).
+  // stopped at several points of the smoke training (train.h5 is rewritten at each eval); six
+  // seeds keep it running past the last delay on an idle host too (one seed takes about 1 s,
+  // two side by side on 2 threads).
   for (int delay_ms : {600, 1000, 1400}) {
     INFO("SIGTERM after " << delay_ms << " ms");
     const fs::path out = dir / ("run_" + std::to_string(delay_ms));
@@ -178,7 +180,7 @@ TEST_CASE("a stopped lemca synthesize leaves no temp file and exits non-zero",
       const std::string log = (dir / "child.log").string();
       std::freopen(log.c_str(), "a", stderr);
       ::execl(lemca.c_str(), lemca.c_str(), "synthesize", design.c_str(), "--out", out.c_str(),
-              "--budget", "smoke", "--quiet", static_cast<char*>(nullptr));
+              "--budget", "smoke", "--seeds", "6", "--quiet", static_cast<char*>(nullptr));
       ::_exit(127);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));

@@ -84,7 +84,7 @@ BatchEnv::BatchEnv(const TaskEnv& task, const TaskInfo& info, const Design& desi
     reset_rng_.emplace_back(config.seed, i, kResetStream);
     history_rng_.emplace_back(config.seed, i, kHistoryStream);
   }
-  hist_.resize(mode_obs_.size());
+  hist_.resize(num_modes());
   if (mode_obs_.size() > 1) {
     for (size_t m = 0; m < mode_obs_.size(); ++m) {
       if (mode_obs_[m]->keeps_history()) hist_[m].assign(e * mode_widths_[m], 0.0f);
@@ -218,10 +218,6 @@ void BatchEnv::StepChunk(int chunk, const float* actions, const int32_t* next_mo
 }
 
 void BatchEnv::ObserveStep(int i, int mode, int next) {
-  if (full_state_) {
-    Observe(i, next, false);
-    return;
-  }
   // a task whose variables read the sensors has pushed σ_t's reading of s_{t+1} already.
   if (next == mode && !reading_vars_) Observe(i, next, false);
   for (int m = 0; m < num_modes(); ++m) {
@@ -279,7 +275,7 @@ void BatchEnv::ResetEnv(int i, ModeMachine* machine) {
   }
   modes_[i] = mode;
   if (!reading_vars_ || mode != 0) Observe(i, mode, true);
-  if (!full_state_) FillHistories(i, mode);
+  FillHistories(i, mode);
 }
 
 void BatchEnv::Observe(int i, int mode, bool entered) {

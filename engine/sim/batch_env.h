@@ -140,7 +140,7 @@ class BatchEnv {
   std::vector<std::unique_ptr<EnvInstance>> envs_;     // (E)
   std::vector<Rng> dyn_rng_, sensor_rng_, reset_rng_, history_rng_;  // (E) each
   // (num_modes) of (E, W_mode): the FIFOs of modes with history > 1 in a multi-mode design;
-  // empty for every other mode. The active mode's FIFO is its observation row.
+  // empty for every other mode (and for the oracle's one mode). The active mode's FIFO is its observation row.
   std::vector<std::vector<float>> hist_;
 
   std::vector<float> action_scratch_;  // (num_chunks, A) clamped actions

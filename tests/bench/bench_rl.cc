@@ -125,7 +125,7 @@ std::vector<Result> BreakdownBench() {
 }
 
 // the RF-DMC seeds: the narrow scan and the widest (360 rays x 16 readings) of each task, and
-// one batch of the narrow scan under cpu-v1 (the budget before) against cpu in the same run.
+// cartpole's two under cpu-v1 (the budget before) against cpu's one-thread batch of this run.
 std::vector<Result> BreakdownRfDmcBench() {
   std::vector<Result> out = BreakdownPairs({{"cartpole-swingup", "C_h4_n10.yaml"},
                                             {"cup-catch", "C_h4_n10.yaml"},
@@ -133,11 +133,15 @@ std::vector<Result> BreakdownRfDmcBench() {
                                             {"cartpole-swingup", "A_h16_n360.yaml"},
                                             {"cup-catch", "A_h16_n360.yaml"},
                                             {"finger-spin", "A_h16_n360.yaml"}});
-  for (const char* design : {"C_h4_n10.yaml", "A_h16_n360.yaml"}) {
-    const Result now = Breakdown("cartpole-swingup", design, 1);
-    Result before = Breakdown("cartpole-swingup", design, 1, "cpu-v1");
+  const size_t pairs = out.size();
+  for (size_t k = 0; k < pairs; ++k) {
+    if (out[k].notes.at("task") != "cartpole-swingup" || out[k].metrics.at("threads") != 1) {
+      continue;
+    }
+    const double now_samples_per_s = out[k].metrics.at("train_samples_per_s");
+    Result before = Breakdown("cartpole-swingup", out[k].notes.at("design"), 1, "cpu-v1");
     before.metrics["cpu_over_cpu_v1_us_per_sample"] =
-        before.metrics.at("train_samples_per_s") / now.metrics.at("train_samples_per_s");
+        before.metrics.at("train_samples_per_s") / now_samples_per_s;
     out.push_back(before);
   }
   return out;

@@ -13,6 +13,18 @@ set(LEMCA_CLI_TESTS test_engine_design test_engine_rl test_jobs)
 add_library(lemca_test_main OBJECT main.cc)
 target_link_libraries(lemca_test_main PUBLIC Catch2::Catch2 lemca_core)
 
+# tests/support: fakes at the boundaries we do not own (a scripted LLM client, a local
+# OpenAI-compatible chat server on cpp-httplib), linked by the tests only, never by lemca.
+# debian's cpp-httplib is the compiled split build; its pkg-config file carries the feature
+# defines the library was built with, which every includer must share.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LEMCA_CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+file(GLOB LEMCA_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cc)
+add_library(lemca_test_support STATIC ${LEMCA_TEST_SUPPORT_SOURCES})
+target_include_directories(lemca_test_support PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(lemca_test_support PUBLIC lemca_core lemca_llm nlohmann_json::nlohmann_json
+                      PkgConfig::LEMCA_CPP_HTTPLIB)
+
 foreach(folder ${LEMCA_MODULES})
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
   # ctest splits test names on ";": refuse such a name at configure time, naming the file.
@@ -25,7 +37,7 @@ foreach(folder ${LEMCA_MODULES})
   if(test_sources)
     string(REPLACE "/" "_" test_name "test_${folder}")
     add_executable(${test_name} ${test_sources} $<TARGET_OBJECTS:lemca_test_main>)
-    target_link_libraries(${test_name} PRIVATE Catch2::Catch2 ${LEMCA_LIBS})
+    target_link_libraries(${test_name} PRIVATE Catch2::Catch2 ${LEMCA_LIBS} lemca_test_support)
     target_include_directories(${test_name} PRIVATE ${CMAKE_SOURCE_DIR})
     target_compile_definitions(${test_name} PRIVATE LEMCA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                LEMCA_BINARY_DIR="${CMAKE_BINARY_DIR}")

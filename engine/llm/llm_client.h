@@ -1,8 +1,9 @@
 // The chat interface the designer talks to (SPEC §4 "LLM client"), and its libcurl
 // implementation for OpenAI-compatible servers: POST {base}/chat/completions.
 //
-// The designer stage holds an LlmClient*; tests and offline runs hand it a scripted fake
-// (scripted_client.h), production hands it a CurlLlmClient built from LlmConfig::FromEnv.
+// The designer stage holds an LlmClient*; tests hand it a scripted fake
+// (tests/support/scripted_client.h), production a CurlLlmClient built from
+// LlmConfig::FromEnv.
 #pragma once
 
 #include <functional>

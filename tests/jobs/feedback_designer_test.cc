@@ -9,7 +9,7 @@
 #include <string>
 
 #include "engine/design/design_yaml.h"
-#include "engine/llm/local_chat_server.h"
+#include "tests/support/local_chat_server.h"
 #include "jobs/search/feedback_moves.h"
 #include "jobs/search/offline_designer.h"
 #include "tests/jobs/llm_fixtures.h"

@@ -87,6 +87,8 @@ TEST_CASE("the layering test finds an upward include", "[fast]") {
   CHECK(LayerOf("engine/core/check.h") < LayerOf("engine/design/design.h"));
   CHECK(LayerOf("jobs/treehouse.h") == -1);
   CHECK(LayerOf("jobs/tree.h") == LayerOf("jobs/run_config.h"));
+  // test support (the llm fakes) is no layer: a production include of it fails.
+  CHECK(LayerOf("tests/support/scripted_client.h") == -1);
 }
 
 }  // namespace

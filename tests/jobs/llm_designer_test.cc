@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "engine/llm/local_chat_server.h"
+#include "tests/support/local_chat_server.h"
 #include "tests/jobs/llm_fixtures.h"
 
 namespace lemca::jobs {

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "engine/io/artifacts.h"
-#include "engine/llm/local_chat_server.h"
+#include "tests/support/local_chat_server.h"
 #include "jobs/tree.h"
 #include "tests/jobs/llm_fixtures.h"
 #include "tests/jobs/run_util.h"

@@ -7,7 +7,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include "engine/llm/local_chat_server.h"
+#include "tests/support/local_chat_server.h"
 #include "engine/llm/reply.h"
 #include "jobs/stages/stage.h"
 #include "tests/jobs/llm_fixtures.h"

@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "engine/core/diff.h"
-#include "engine/llm/local_chat_server.h"
+#include "tests/support/local_chat_server.h"
 #include "jobs/stages/stage.h"
 #include "tests/jobs/llm_fixtures.h"
 

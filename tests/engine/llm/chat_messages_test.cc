@@ -6,7 +6,7 @@
 
 #include "engine/llm/designer_prompts.h"
 #include "engine/llm/refine.h"
-#include "engine/llm/scripted_client.h"
+#include "tests/support/scripted_client.h"
 
 namespace lemca {
 namespace {

@@ -5,7 +5,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "engine/llm/scripted_client.h"
+#include "tests/support/scripted_client.h"
 #include "engine/llm/usage_meter.h"
 
 namespace lemca {

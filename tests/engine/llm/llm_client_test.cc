@@ -8,7 +8,7 @@
 
 #include "engine/llm/chat_protocol.h"
 #include "engine/llm/designer_prompts.h"
-#include "engine/llm/local_chat_server.h"
+#include "tests/support/local_chat_server.h"
 #include "engine/llm/reply.h"
 #include "engine/llm/usage_meter.h"
 

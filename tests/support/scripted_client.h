@@ -1,6 +1,6 @@
-// An in-process LlmClient that answers from a script: for tests of the designer stage and
-// for replaying saved replies, with no server at all. It fakes the LLM, a boundary we do
-// not own; everything downstream of Chat() is the real code.
+// An in-process LlmClient that answers from a script: for tests of the designer stage, with
+// no server at all. It fakes the LLM, a boundary we do not own; everything downstream of
+// Chat() is the real code. Test support only: no production binary links it.
 #pragma once
 
 #include <deque>

@@ -1,4 +1,4 @@
-#include "engine/llm/local_chat_server.h"
+#include "tests/support/local_chat_server.h"
 
 #include <httplib.h>
 

@@ -1,4 +1,4 @@
-#include "engine/llm/scripted_client.h"
+#include "tests/support/scripted_client.h"
 
 namespace lemca {
 

@@ -1,7 +1,8 @@
 // A scripted OpenAI-compatible server on 127.0.0.1 (cpp-httplib): it answers
 // POST /v1/chat/completions from a queue of canned responses and records every request.
 // It stands in for the LLM endpoint, a boundary we do not own, so the real curl client,
-// retries and reply handling run end to end in tests and offline dry runs.
+// retries and reply handling run end to end in tests. Test support only: no production
+// binary links it (or cpp-httplib).
 #pragma once
 
 #include <map>

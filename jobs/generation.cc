@@ -242,7 +242,7 @@ std::string SummaryTable(const std::vector<DesignResult>& designs, double target
       }
       t += Pad(cell, MetricWidth(name));
     }
-    t += Pad(ok ? Fixed(r.metrics->R_per_step, 5) : "-", 11) +
+    t += Pad(ok ? Fixed(r.metrics->R_per_step_mean, 5) : "-", 11) +
          Pad(ok ? (feasible ? "yes" : "no") : "-", 10) + status + "\n";
   }
   if (metric_names.count("inv_cpt90")) {

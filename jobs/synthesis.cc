@@ -56,7 +56,7 @@ SynthesisResult SynthesizeOracle(std::string_view task, const fs::path& out_dir,
                                          out_dir);
 }
 
-eval::EvaluationResult EvaluateDesign(const fs::path& dir, const eval::EvaluationOptions& options) {
+io::MetricsSummary EvaluateDesign(const fs::path& dir, const eval::EvaluationOptions& options) {
   eval::CheckEpisodes(options.episodes);
   if (!fs::exists(dir / "design.yaml")) {
     throw Error(dir.string() +

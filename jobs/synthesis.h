@@ -30,7 +30,7 @@ SynthesisResult SynthesizeOracle(std::string_view task, const std::filesystem::p
 
 // Validates dir/design.yaml, loads the controller its task's synthesizer wrote into dir and
 // evaluates it (dir/rollouts.h5, dir/metrics.h5; J_oracle_ratio from the task's oracle.yaml).
-eval::EvaluationResult EvaluateDesign(const std::filesystem::path& dir,
-                                      const eval::EvaluationOptions& options);
+io::MetricsSummary EvaluateDesign(const std::filesystem::path& dir,
+                                  const eval::EvaluationOptions& options);
 
 }  // namespace lemca::jobs

@@ -3,13 +3,12 @@
 #pragma once
 
 #include <filesystem>
-#include <map>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "engine/io/feedback.h"
+#include "engine/io/metrics.h"
 #include "jobs/scheduler/file_system.h"
 
 namespace lemca::jobs {
@@ -40,27 +39,8 @@ class RunTree {
   fs::path run_;
 };
 
-// What was measured for one design (read back from metrics.h5).
-struct DesignMetrics {
-  double J_mean = 0.0;
-  double J_std = 0.0;
-  double R_per_step = 0.0;
-  double R_per_step_std = 0.0;
-  double R_per_episode = 0.0;
-  int episodes = 0;
-  std::string cost_structure;
-  std::vector<std::string> mode_names;
-  std::vector<double> mode_occupancy;  // fraction of steps per mode
-  std::optional<double> J_oracle_ratio;
-  std::map<std::string, double> task_metrics;  // clutter-nav: success_rate, inv_cpt90
-  std::optional<io::Feedback> feedback;        // /feedback; nullopt in older files
-};
-
-// Reads metrics.h5 (engine/io); throws lemca::Error naming the file when it is not one.
-DesignMetrics ReadDesignMetrics(const fs::path& metrics_h5);
-
-// The measured values of a metrics.h5 as canonical text (what a fingerprint hashes: the
-// file's bytes also hold when it was written).
+// io::MetricsDigest of a metrics.h5 (what a stage fingerprint hashes: the file's bytes also
+// hold when it was written); throws lemca::Error naming the file when it is not one.
 std::string MetricsDigest(const fs::path& metrics_h5);
 
 // A design of the run and how far it got.
@@ -74,7 +54,7 @@ struct DesignResult {
   std::string note;                // ok: what its synthesize said ("trained once: ...")
   std::string name;                // from the design file
   std::string rationale;
-  std::optional<DesignMetrics> metrics;  // when status is ok
+  std::optional<io::MetricsSummary> metrics;  // metrics.h5, when status is ok
   double wall_s = 0.0;                   // synthesize + evaluate time, second
 };
 

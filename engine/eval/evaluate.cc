@@ -46,9 +46,9 @@ std::optional<OracleReference> LoadOracleReference(const fs::path& path) {
   return ref;
 }
 
-EvaluationResult Evaluate(const TaskHandle& task, LoadedController* loaded, const fs::path& dir,
-                          const EvaluationOptions& options,
-                          const std::optional<OracleReference>& oracle) {
+io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* loaded, const fs::path& dir,
+                            const EvaluationOptions& options,
+                            const std::optional<OracleReference>& oracle) {
   CheckEpisodes(options.episodes);
   const TaskInfo& info = *task.info;
   CheckEvaluationSize(options.episodes, info.horizon());  // engine/design/limits.h
@@ -82,18 +82,6 @@ EvaluationResult Evaluate(const TaskHandle& task, LoadedController* loaded, cons
   }
   for (const VariableSpec& v : info.variables()) rinfo.variable_names.push_back(v.name);
 
-  EvaluationResult result;
-  result.J_mean = stats.J_mean();
-  result.J_std = stats.J_std();
-  result.R_per_step = stats.R_per_step_mean();
-  result.R_per_episode = stats.R_per_episode_mean();
-  result.mode_names = rinfo.mode_names;
-  result.mode_occupancy = stats.occupancy();
-  result.episodes = stats.episodes();
-  result.cost_structure = cost;
-  result.task_metrics = task.env->SummarizeEpisodes(stats.metrics, stats.lengths);
-  if (oracle) result.J_oracle_ratio = result.J_mean / oracle->J_mean;
-
   // rollouts.h5 and metrics.h5.
   const std::string task_name(info.name());
   rinfo.task = task_name;
@@ -104,28 +92,22 @@ EvaluationResult Evaluate(const TaskHandle& task, LoadedController* loaded, cons
   io::MetricsSummary m;
   m.task = task_name;
   m.cost_structure = cost;
-  m.J_mean = result.J_mean;
-  m.J_std = result.J_std;
-  m.R_per_step_mean = result.R_per_step;
+  m.J_mean = stats.J_mean();
+  m.J_std = stats.J_std();
+  m.R_per_step_mean = stats.R_per_step_mean();
   m.R_per_step_std = stats.R_per_step_std();
-  m.R_per_episode_mean = result.R_per_episode;
-  m.episodes = result.episodes;
-  m.mode_names = result.mode_names;
-  m.mode_occupancy = result.mode_occupancy;
-  m.J_oracle_ratio = result.J_oracle_ratio;
-  for (const auto& [name, value] : result.task_metrics) m.task_metrics[name] = value;
-  for (const auto& s : loaded->per_seed) {
-    io::SeedMetrics sm;
-    sm.seed = s.seed;
-    sm.J_mean = s.J_mean;
-    sm.J_std = s.J_std;
-    sm.R_per_step_mean = s.R_per_step_mean;
-    sm.best_iter = s.best_iter;
-    m.per_seed.push_back(sm);
+  m.R_per_episode_mean = stats.R_per_episode_mean();
+  m.episodes = stats.episodes();
+  m.mode_names = rinfo.mode_names;
+  m.mode_occupancy = stats.occupancy();
+  if (oracle) m.J_oracle_ratio = m.J_mean / oracle->J_mean;
+  for (const auto& [name, value] : task.env->SummarizeEpisodes(stats.metrics, stats.lengths)) {
+    m.task_metrics[name] = value;
   }
+  m.per_seed = loaded->per_seed;
   m.feedback = ComputeFeedback(rinfo, episodes);
   io::WriteMetrics(dir / "metrics.h5", m);
-  return result;
+  return m;
 }
 
 }  // namespace lemca::eval

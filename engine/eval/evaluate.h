@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <optional>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "engine/design/limits.h"
+#include "engine/io/metrics.h"
 #include "engine/sim/synthesizer.h"
 
 namespace lemca::eval {
@@ -32,18 +32,6 @@ struct EvaluationOptions {
   std::string monitor_input;
 };
 
-struct EvaluationResult {
-  double J_mean = 0.0, J_std = 0.0;
-  double R_per_step = 0.0, R_per_episode = 0.0;
-  std::optional<double> J_oracle_ratio;  // when the task has an oracle reference
-  std::vector<std::string> mode_names;
-  std::vector<double> mode_occupancy;
-  int episodes = 0;
-  std::string cost_structure;
-  // the task's summary metrics (TaskEnv::SummarizeEpisodes), e.g. success_rate, inv_cpt90.
-  std::vector<std::pair<std::string, double>> task_metrics;
-};
-
 // J_oracle of a task, from its oracle.yaml.
 struct OracleReference {
   double J_mean = 0.0, J_std = 0.0;
@@ -55,10 +43,10 @@ std::optional<OracleReference> LoadOracleReference(const std::filesystem::path& 
 
 // Runs `controller` (loaded from `dir`) on options.episodes fresh episodes in batches of 1024;
 // batch b's environments draw from StreamKey(seed, b). Writes dir/rollouts.h5 and
-// dir/metrics.h5. Throws lemca::Error for an unknown cost structure, a bad episode count or a
-// NaN in an episode.
-EvaluationResult Evaluate(const TaskHandle& task, LoadedController* controller,
-                          const std::filesystem::path& dir, const EvaluationOptions& options,
-                          const std::optional<OracleReference>& oracle);
+// dir/metrics.h5 and returns what metrics.h5 holds. Throws lemca::Error for an unknown cost
+// structure, a bad episode count or a NaN in an episode.
+io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* controller,
+                            const std::filesystem::path& dir, const EvaluationOptions& options,
+                            const std::optional<OracleReference>& oracle);
 
 }  // namespace lemca::eval

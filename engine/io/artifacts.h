@@ -1,8 +1,8 @@
-// The typed HDF5 artifacts of a design directory and of a run: metrics.h5, rollouts.h5,
-// train.h5, archive.h5 and (in checkpoint.h) checkpoint.h5. Plain structs filled by MSC-PPO and
-// the jobs; every file is published atomically and stamped with its format (h5.h).
-// The full layout is in artifacts/README.md. Attribute names follow SPEC §7 verbatim, which is
-// why some members are not lower_case.
+// The typed HDF5 artifacts of a design directory and of a run: metrics.h5 (the record in
+// metrics.h), rollouts.h5, train.h5, archive.h5 and (in checkpoint.h) checkpoint.h5. Plain
+// structs filled by MSC-PPO and the jobs; every file is published atomically and stamped with its
+// format (h5.h). The full layout is in artifacts/README.md. Attribute names follow SPEC §7
+// verbatim, which is why some members are not lower_case.
 #pragma once
 
 #include <cmath>
@@ -17,49 +17,14 @@
 #include "engine/io/checkpoint.h"
 #include "engine/io/feedback.h"
 #include "engine/io/h5.h"
+#include "engine/io/metrics.h"
 
 namespace lemca::io {
-
-inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 inline const h5::Format kMetricsFormat{"lemca-metrics", 1};
 inline const h5::Format kRolloutsFormat{"lemca-rollouts", 1};
 inline const h5::Format kTrainFormat{"lemca-train", 1};
 inline const h5::Format kArchiveFormat{"lemca-archive", 1};
-
-// ---- metrics.h5: evaluation summary of one design (SPEC §7) -------------------------------
-
-struct SeedMetrics {
-  int64_t seed = 0;
-  double J_mean = kNaN;
-  double J_std = kNaN;
-  double R_per_step_mean = kNaN;
-  int64_t best_iter = -1;  // iteration of the kept checkpoint
-};
-
-struct MetricsSummary {
-  std::string task;            // registry key
-  std::string cost_structure;  // e.g. "CostlyGPS"
-  double J_mean = kNaN;
-  double J_std = kNaN;
-  double R_per_step_mean = kNaN;
-  double R_per_step_std = kNaN;
-  double R_per_episode_mean = kNaN;
-  int64_t episodes = 0;
-  std::vector<std::string> mode_names;
-  std::vector<double> mode_occupancy;    // (num_modes) fraction of steps in each mode
-  std::optional<double> J_oracle_ratio;  // when the task has an oracle reference
-  // the task's own summary metrics (TaskEnv::SummarizeEpisodes), as /summary attributes
-  // beside the standard ones: clutter-nav's success_rate and inv_cpt90.
-  std::map<std::string, double> task_metrics;
-  std::vector<SeedMetrics> per_seed;
-  // the rollout-derived /feedback group (feedback.h); nullopt when not computed, and when
-  // read from a metrics.h5 written before the group existed.
-  std::optional<Feedback> feedback;
-};
-
-void WriteMetrics(const std::filesystem::path& path, const MetricsSummary& metrics);
-MetricsSummary ReadMetrics(const std::filesystem::path& path);
 
 // ---- rollouts.h5: evaluation episodes, Minari-shaped -------------------------------------
 

@@ -4,12 +4,31 @@
 
 #include "engine/core/check.h"
 #include "engine/io/artifacts.h"
+#include "engine/io/record_field.h"
 
 namespace lemca::io {
 namespace {
 
 constexpr int kQuantileRows = 3;
 constexpr int kRangeRows = 2;
+
+// /feedback/episodes and /feedback/modes/<mode>: the scalars, in the digest's order (the
+// keys existing fingerprints hash; nullptr: not digested). A new value is one row.
+constexpr NumericField<Feedback> kEpisodeFields[] = {
+    {"count", nullptr, nullptr, &Feedback::episodes},
+    {"steps_to_first_reward_mean", "steps_to_first_reward", &Feedback::steps_to_first_reward_mean},
+    {"never_rewarded_fraction", "never_rewarded", &Feedback::never_rewarded_fraction},
+};
+constexpr NumericField<ModeFeedback> kModeFields[] = {
+    {"steps", nullptr, nullptr, &ModeFeedback::steps},
+    {"occupancy", nullptr, &ModeFeedback::occupancy},
+    {"dwell_mean", "dwell_mean", &ModeFeedback::dwell_mean},
+    {"switches_per_episode", "switches_per_episode", &ModeFeedback::switches_per_episode},
+    {"reward_rate", "reward_rate", &ModeFeedback::reward_rate},
+    {"cost_share", "cost_share", &ModeFeedback::cost_share},
+    {"reward_lost", "reward_lost", nullptr, &ModeFeedback::reward_lost},
+    {"delta_disagreement", "delta_disagreement", &ModeFeedback::delta_disagreement},
+};
 
 }  // namespace
 
@@ -47,22 +66,13 @@ void WriteFeedbackGroup(h5::Group& root, const Feedback& f) {
   g.SetInt("learned_switching", f.learned_switching ? 1 : 0);
 
   h5::Group episodes = g.CreateGroup("episodes");
-  episodes.SetInt("count", f.episodes);
-  episodes.SetDouble("steps_to_first_reward_mean", f.steps_to_first_reward_mean);
-  episodes.SetDouble("never_rewarded_fraction", f.never_rewarded_fraction);
+  SetFields<Feedback>(episodes, f, kEpisodeFields);
 
   for (size_t i = 0; i < f.modes.size(); ++i) {
     const ModeFeedback& m = f.modes[i];
     h5::Group mode = g.CreateGroup("modes/" + m.name);
     mode.SetInt("index", static_cast<int64_t>(i));
-    mode.SetInt("steps", m.steps);
-    mode.SetDouble("occupancy", m.occupancy);
-    mode.SetDouble("dwell_mean", m.dwell_mean);
-    mode.SetDouble("switches_per_episode", m.switches_per_episode);
-    mode.SetDouble("reward_rate", m.reward_rate);
-    mode.SetDouble("cost_share", m.cost_share);
-    mode.SetInt("reward_lost", m.reward_lost);
-    mode.SetDouble("delta_disagreement", m.delta_disagreement);
+    SetFields<ModeFeedback>(mode, m, kModeFields);
     if (!m.has_quantiles()) continue;
     if (static_cast<int64_t>(m.quantiles.size()) != kQuantileRows * num_vars) {
       throw Error(root.file() + ": feedback of mode '" + m.name + "' has " +
@@ -88,9 +98,7 @@ std::optional<Feedback> ReadFeedbackGroup(const h5::File& file) {
   f.variable_names = g.GetStrings("variable_names");
   f.learned_switching = g.GetInt("learned_switching") != 0;
   const h5::Group episodes = g.OpenGroup("episodes");
-  f.episodes = episodes.GetInt("count");
-  f.steps_to_first_reward_mean = episodes.GetDouble("steps_to_first_reward_mean");
-  f.never_rewarded_fraction = episodes.GetDouble("never_rewarded_fraction");
+  GetFields<Feedback>(episodes, &f, kEpisodeFields);
 
   // modes in the order of the mode_names attribute (HDF5 lists children by name).
   const int64_t num_vars = static_cast<int64_t>(f.variable_names.size());
@@ -98,14 +106,7 @@ std::optional<Feedback> ReadFeedbackGroup(const h5::File& file) {
     const h5::Group mode = g.OpenGroup("modes/" + name);
     ModeFeedback m;
     m.name = name;
-    m.steps = mode.GetInt("steps");
-    m.occupancy = mode.GetDouble("occupancy");
-    m.dwell_mean = mode.GetDouble("dwell_mean");
-    m.switches_per_episode = mode.GetDouble("switches_per_episode");
-    m.reward_rate = mode.GetDouble("reward_rate");
-    m.cost_share = mode.GetDouble("cost_share");
-    m.reward_lost = mode.GetInt("reward_lost");
-    m.delta_disagreement = mode.GetDouble("delta_disagreement");
+    GetFields<ModeFeedback>(mode, &m, kModeFields);
     if (mode.Has("variable_quantiles")) {
       m.quantiles = mode.Read<double>("variable_quantiles", {kQuantileRows, num_vars});
     }
@@ -119,6 +120,22 @@ std::optional<Feedback> ReadFeedbackGroup(const h5::File& file) {
 
 std::optional<Feedback> ReadFeedback(const std::filesystem::path& path) {
   return ReadFeedbackGroup(h5::File::Open(path, kMetricsFormat));
+}
+
+std::string FeedbackDigest(const Feedback& f) {
+  std::string d;
+  DigestFields<Feedback>(f, "feedback:", kEpisodeFields, &d);
+  for (const ModeFeedback& mode : f.modes) {
+    const std::string k = "feedback:" + mode.name + ":";
+    DigestFields<ModeFeedback>(mode, k, kModeFields, &d);
+    for (size_t i = 0; i < mode.quantiles.size(); ++i) {
+      DigestLine(k + "quantile:" + std::to_string(i), mode.quantiles[i], &d);
+    }
+    for (size_t i = 0; i < mode.rewarded_range.size(); ++i) {
+      DigestLine(k + "rewarded:" + std::to_string(i), mode.rewarded_range[i], &d);
+    }
+  }
+  return d;
 }
 
 }  // namespace lemca::io

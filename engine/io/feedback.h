@@ -12,7 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/io/h5.h"
+namespace lemca::h5 {
+class Group;
+class File;
+}  // namespace lemca::h5
 
 namespace lemca::io {
 
@@ -73,5 +76,8 @@ std::optional<Feedback> ReadFeedbackGroup(const h5::File& file);
 
 // ReadFeedbackGroup of the metrics.h5 at `path` (format checked).
 std::optional<Feedback> ReadFeedback(const std::filesystem::path& path);
+
+// the "feedback:..." lines of MetricsDigest (metrics.h).
+std::string FeedbackDigest(const Feedback& feedback);
 
 }  // namespace lemca::io

@@ -1,18 +1,34 @@
 // metrics.h5: /summary attributes and /summary/mode_occupancy (SPEC §7), /per_seed table,
-// /feedback (feedback.cc) when computed.
+// /feedback (feedback.cc) when computed; the record's digest.
+#include "engine/io/metrics.h"
+
 #include "engine/core/check.h"
 #include "engine/io/artifacts.h"
 #include "engine/io/field_docs.h"
+#include "engine/io/record_field.h"
 #include "engine/io/table.h"
 
 namespace lemca::io {
 namespace {
 
+using Field = NumericField<MetricsSummary>;
+
+// the numeric /summary attributes every metrics.h5 has, in the digest's order (its keys are
+// the names existing fingerprints hash). A new value is one row.
+constexpr Field kSummaryFields[] = {
+    {"J_mean", "J_mean", &MetricsSummary::J_mean},
+    {"J_std", "J_std", &MetricsSummary::J_std},
+    {"R_per_step_mean", "R_per_step", &MetricsSummary::R_per_step_mean},
+    {"R_per_step_std", "R_per_step_std", &MetricsSummary::R_per_step_std},
+    {"R_per_episode_mean", "R_per_episode", &MetricsSummary::R_per_episode_mean},
+    {"episodes", "episodes", nullptr, &MetricsSummary::episodes},
+};
+
 // the attributes of /summary every metrics.h5 has (SPEC §7), besides the task's metrics.
 bool IsSummaryKey(const std::string& name) {
-  for (const char* key : {"task", "cost_structure", "J_mean", "J_std", "R_per_step_mean",
-                          "R_per_step_std", "R_per_episode_mean", "episodes", "J_oracle_ratio"}) {
-    if (name == key) return true;
+  if (name == "task" || name == "cost_structure" || name == "J_oracle_ratio") return true;
+  for (const Field& f : kSummaryFields) {
+    if (name == f.attribute) return true;
   }
   return false;
 }
@@ -28,12 +44,7 @@ void WriteMetrics(const std::filesystem::path& path, const MetricsSummary& m) {
     h5::Group summary = root.CreateGroup("/summary");
     summary.SetString("task", m.task);
     summary.SetString("cost_structure", m.cost_structure);
-    summary.SetDouble("J_mean", m.J_mean);
-    summary.SetDouble("J_std", m.J_std);
-    summary.SetDouble("R_per_step_mean", m.R_per_step_mean);
-    summary.SetDouble("R_per_step_std", m.R_per_step_std);
-    summary.SetDouble("R_per_episode_mean", m.R_per_episode_mean);
-    summary.SetInt("episodes", m.episodes);
+    SetFields<MetricsSummary>(summary, m, kSummaryFields);
     if (m.J_oracle_ratio) summary.SetDouble("J_oracle_ratio", *m.J_oracle_ratio);
     for (const auto& [name, value] : m.task_metrics) {
       if (IsSummaryKey(name)) {
@@ -73,12 +84,7 @@ MetricsSummary ReadMetrics(const std::filesystem::path& path) {
   MetricsSummary m;
   m.task = summary.GetString("task");
   m.cost_structure = summary.GetString("cost_structure");
-  m.J_mean = summary.GetDouble("J_mean");
-  m.J_std = summary.GetDouble("J_std");
-  m.R_per_step_mean = summary.GetDouble("R_per_step_mean");
-  m.R_per_step_std = summary.GetDouble("R_per_step_std");
-  m.R_per_episode_mean = summary.GetDouble("R_per_episode_mean");
-  m.episodes = summary.GetInt("episodes");
+  GetFields<MetricsSummary>(summary, &m, kSummaryFields);
   if (summary.HasAttr("J_oracle_ratio")) m.J_oracle_ratio = summary.GetDouble("J_oracle_ratio");
   // every other numeric attribute is a task metric (clutter-nav: success_rate, inv_cpt90).
   for (const std::string& name : summary.AttrNames()) {
@@ -103,6 +109,21 @@ MetricsSummary ReadMetrics(const std::filesystem::path& path) {
   }
   m.feedback = ReadFeedbackGroup(file);
   return m;
+}
+
+std::string MetricsDigest(const MetricsSummary& m) {
+  std::string d;
+  DigestFields<MetricsSummary>(m, "", kSummaryFields, &d);
+  d += "cost_structure=" + m.cost_structure + "\n";
+  for (size_t i = 0; i < m.mode_names.size(); ++i) {
+    DigestLine("occupancy:" + m.mode_names[i],
+               i < m.mode_occupancy.size() ? m.mode_occupancy[i] : -1.0, &d);
+  }
+  if (m.J_oracle_ratio) DigestLine("J_oracle_ratio", *m.J_oracle_ratio, &d);
+  for (const auto& [name, value] : m.task_metrics) DigestLine(name, value, &d);
+  // the feedback the designers read (an older file without it digests as before).
+  if (m.feedback) d += FeedbackDigest(*m.feedback);
+  return d;
 }
 
 }  // namespace lemca::io

@@ -133,11 +133,12 @@ io::Checkpoint ToCheckpoint(const MscPolicy& policy, const Design& design, const
   // the per-seed table.
   std::vector<std::vector<double>> cols(6);
   for (const auto& s : meta.per_seed) {
-    const double row[6] = {static_cast<double>(s.seed),
-                           s.J_mean,
-                           s.J_std,
-                           s.R_per_step_mean,
-                           static_cast<double>(s.best_iter),
+    const io::SeedMetrics& m = s.metrics;
+    const double row[6] = {static_cast<double>(m.seed),
+                           m.J_mean,
+                           m.J_std,
+                           m.R_per_step_mean,
+                           static_cast<double>(m.best_iter),
                            static_cast<double>(s.best_stage)};
     for (int k = 0; k < 6; ++k) cols[k].push_back(row[k]);
   }
@@ -228,11 +229,11 @@ LoadedMsc FromCheckpoint(const io::Checkpoint& c, const TaskInfo& task) {
     }
     for (int64_t i = 0; i < seeds; ++i) {
       SeedSummary s;
-      s.seed = static_cast<int64_t>((*cols[0])[i]);
-      s.J_mean = (*cols[1])[i];
-      s.J_std = (*cols[2])[i];
-      s.R_per_step_mean = (*cols[3])[i];
-      s.best_iter = static_cast<int64_t>((*cols[4])[i]);
+      s.metrics.seed = static_cast<int64_t>((*cols[0])[i]);
+      s.metrics.J_mean = (*cols[1])[i];
+      s.metrics.J_std = (*cols[2])[i];
+      s.metrics.R_per_step_mean = (*cols[3])[i];
+      s.metrics.best_iter = static_cast<int64_t>((*cols[4])[i]);
       s.best_stage = static_cast<int64_t>((*cols[5])[i]);
       meta.per_seed.push_back(s);
     }

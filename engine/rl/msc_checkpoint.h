@@ -58,10 +58,10 @@ std::string DesignFingerprintOf(const io::Checkpoint& checkpoint);
 // Throws "SOURCE: checkpoint was trained for design <have>, not <want> (...)" on a mismatch.
 void RequireDesign(const io::Checkpoint& checkpoint, std::string_view fingerprint);
 
+// a training seed: the row metrics.h5 carries (best_iter within its stage) and the stage of
+// the kept checkpoint, which only the checkpoint keeps.
 struct SeedSummary {
-  int64_t seed = 0;
-  double J_mean = 0.0, J_std = 0.0, R_per_step_mean = 0.0;
-  int64_t best_iter = 0;   // iteration of the kept checkpoint within its stage
+  io::SeedMetrics metrics;
   int64_t best_stage = 0;  // 1 or 3
 };
 

@@ -199,11 +199,11 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
     const uint64_t seed = options.seed + k;
     SeedResult& r = results[k];
     SeedSummary s;
-    s.seed = static_cast<int64_t>(seed);
-    s.J_mean = r.best_score.J;
-    s.J_std = r.best_stats.J_std();
-    s.R_per_step_mean = r.best_stats.R_per_step_mean();
-    s.best_iter = r.best_iter;
+    s.metrics.seed = static_cast<int64_t>(seed);
+    s.metrics.J_mean = r.best_score.J;
+    s.metrics.J_std = r.best_stats.J_std();
+    s.metrics.R_per_step_mean = r.best_stats.R_per_step_mean();
+    s.metrics.best_iter = r.best_iter;
     s.best_stage = r.best_stage;
     meta.per_seed.push_back(s);
     if (!best || Better(r.best_score, best_score, target)) {
@@ -253,9 +253,7 @@ LoadedController MscSynthesizer::Load(const TaskHandle& task, const Design& desi
   if (msc.policy.has_monitors()) {
     out.monitor_input = MonitorInputName(msc.policy.shape().monitor_input);
   }
-  for (const auto& s : msc.meta.per_seed) {
-    out.per_seed.push_back({s.seed, s.J_mean, s.J_std, s.R_per_step_mean, s.best_iter});
-  }
+  for (const SeedSummary& s : msc.meta.per_seed) out.per_seed.push_back(s.metrics);
   out.controller = std::make_unique<MscController>(
       std::make_unique<MscPolicy>(std::move(msc.policy)), /*monitors=*/true);
   return out;

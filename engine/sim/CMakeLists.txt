@@ -3,4 +3,4 @@
 file(GLOB LEMCA_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/*.cc)
 add_library(lemca_sim STATIC ${LEMCA_SIM_SOURCES})
-target_link_libraries(lemca_sim PUBLIC lemca_core lemca_design TBB::tbb Eigen3::Eigen mujoco::mujoco)
+target_link_libraries(lemca_sim PUBLIC lemca_core lemca_design lemca_io TBB::tbb Eigen3::Eigen mujoco::mujoco)

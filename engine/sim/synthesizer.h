@@ -17,6 +17,7 @@
 
 #include "engine/design/design.h"
 #include "engine/design/task_info.h"
+#include "engine/io/metrics.h"
 #include "engine/sim/controller.h"
 #include "engine/sim/task_env.h"
 
@@ -52,13 +53,6 @@ struct SynthesisResult {
   double best_J = 0.0;  // its in-synthesis evaluation return (0 when nothing is trained)
 };
 
-// Per-seed training results a controller artifact carries (metrics.h5 /summary/per_seed).
-struct SeedRecord {
-  int64_t seed = 0;
-  double J_mean = 0.0, J_std = 0.0, R_per_step_mean = 0.0;
-  int64_t best_iter = 0;
-};
-
 // A controller read back from its design folder, with what evaluation needs to know of it.
 struct LoadedController {
   std::unique_ptr<Controller> controller;
@@ -66,7 +60,7 @@ struct LoadedController {
   std::string cost_structure;   // the one it was synthesized with
   bool full_state_obs = false;  // the oracle: BatchConfig::full_state_obs
   std::string monitor_input;    // what its learned monitors read ("" without monitors)
-  std::vector<SeedRecord> per_seed;
+  std::vector<io::SeedMetrics> per_seed;  // its training seeds (metrics.h5 /per_seed)
 };
 
 class Synthesizer {

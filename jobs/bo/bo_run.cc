@@ -251,7 +251,7 @@ std::vector<double> BestFeasibleCurve(const std::vector<DesignResult>& designs, 
   double best = std::numeric_limits<double>::infinity();
   for (const DesignResult& r : designs) {
     if (r.status == "ok" && r.metrics && Feasible(ToCandidate(r), target)) {
-      best = std::min(best, r.metrics->R_per_step);
+      best = std::min(best, r.metrics->R_per_step_mean);
     }
     curve.push_back(best);
   }

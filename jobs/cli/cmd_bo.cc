@@ -81,7 +81,7 @@ const Registrar kBo(
         const jobs::DesignResult* best = jobs::ArchiveArgmin(all, a->target);
         if (best) {
           std::cout << "best: " << best->id << " J " << Short(best->metrics->J_mean) << " R/step "
-                    << Short(best->metrics->R_per_step)
+                    << Short(best->metrics->R_per_step_mean)
                     << (jobs::Feasible(jobs::ToCandidate(*best), a->target) ? " feasible"
                                                                             : " infeasible")
                     << "\n";

@@ -29,13 +29,13 @@ const Registrar kEvaluate(
       sub->add_option("--cost-structure", a->options.cost_structure,
                       "cost structure to price the modes with (default: the synthesis one)");
       return [a]() {
-        const eval::EvaluationResult r = jobs::EvaluateDesign(a->dir, a->options);
+        const io::MetricsSummary r = jobs::EvaluateDesign(a->dir, a->options);
         nlohmann::ordered_json j;
         j["J_mean"] = r.J_mean;
         j["J_std"] = r.J_std;
         if (r.J_oracle_ratio) j["J_oracle_ratio"] = *r.J_oracle_ratio;
-        j["R_per_step"] = r.R_per_step;
-        j["R_per_episode"] = r.R_per_episode;
+        j["R_per_step"] = r.R_per_step_mean;
+        j["R_per_episode"] = r.R_per_episode_mean;
         nlohmann::ordered_json occ = nlohmann::ordered_json::object();
         for (size_t m = 0; m < r.mode_names.size(); ++m) occ[r.mode_names[m]] = r.mode_occupancy[m];
         j["mode_occupancy"] = occ;

@@ -64,7 +64,7 @@ const Registrar kGeneration(
           for (const auto& [name, value] : best->metrics->task_metrics) {
             std::cout << " " << name << " " << value;
           }
-          std::cout << " R/step " << best->metrics->R_per_step
+          std::cout << " R/step " << best->metrics->R_per_step_mean
                     << (jobs::Feasible(jobs::ToCandidate(*best), config.target) ? " feasible"
                                                                                 : " infeasible")
                     << "\n";

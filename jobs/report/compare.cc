@@ -75,7 +75,8 @@ RunSummary Summarize(const FileSystem& fs, const fs::path& dir) {
     if (r.status != "ok" || !r.metrics) continue;
     const bool seed = s.kind == "ga" && r.generation == 0;
     if (seed && Feasible(ToCandidate(r), s.config.target) &&
-        (!s.cheapest_seed || r.metrics->R_per_step < s.cheapest_seed->metrics->R_per_step))
+        (!s.cheapest_seed ||
+         r.metrics->R_per_step_mean < s.cheapest_seed->metrics->R_per_step_mean))
       s.cheapest_seed = &r;
   }
   for (const DesignResult& r : s.results) {
@@ -132,9 +133,9 @@ std::string BestAfterTable(const std::vector<RunSummary>& runs) {
 std::string RatioCell(const RunSummary& s) {
   if (!s.returned || !s.cheapest_seed || !Feasible(ToCandidate(*s.returned), s.config.target))
     return "";
-  const double seed_r = s.cheapest_seed->metrics->R_per_step;
+  const double seed_r = s.cheapest_seed->metrics->R_per_step_mean;
   if (!(seed_r > 0)) return "";
-  return Num(s.returned->metrics->R_per_step / seed_r, "%.3f") + " (vs " +
+  return Num(s.returned->metrics->R_per_step_mean / seed_r, "%.3f") + " (vs " +
          Escape(s.cheapest_seed->id) + ")";
 }
 
@@ -203,7 +204,7 @@ fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out)
       run["designs"].push_back({{"id", r.id},
                                 {"generation", r.generation},
                                 {"J", ToCandidate(r).J},
-                                {"R", r.metrics->R_per_step}});
+                                {"R", r.metrics->R_per_step_mean}});
     }
     run["returned"] = s.returned ? s.returned->id : std::string();
     data["runs"].push_back(run);
@@ -271,7 +272,7 @@ fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out)
          Escape(s.kind == "bo" ? "BayesOpt" : s.config.designer) + "</td><td>" +
          std::to_string(s.generations) + "</td><td>" + std::to_string(evaluated) + "</td><td>" +
          (b ? Escape(b->id) : "-") + "</td><td>" + (b ? Num(b->metrics->J_mean) : "") +
-         "</td><td>" + (b ? Num(b->metrics->R_per_step) : "") + "</td><td>" +
+         "</td><td>" + (b ? Num(b->metrics->R_per_step_mean) : "") + "</td><td>" +
          (b ? (Feasible(ToCandidate(*b), s.config.target) ? "yes" : "no") : "") + "</td><td>" +
          RatioCell(s) + "</td></tr>\n";
   }

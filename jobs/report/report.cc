@@ -81,13 +81,13 @@ std::string VerdictHtml(const ReportModel& m) {
     std::string v = "BO-MSC run of template <b>" + Escape(b.template_name) + "</b> (" +
                     std::to_string(b.per_round) +
                     " candidates per round; generation g is round g). ";
-    return v + (b.best
-                    ? "The cheapest feasible candidate is <b>" + Escape(b.best->id) + "</b> (J " +
-                          Num(b.best->metrics->J_mean) + ", R " + Num(b.best->metrics->R_per_step) +
-                          " per step), found at evaluation " + std::to_string(b.found_at) + " of " +
-                          std::to_string(b.evaluations) + "."
-                    : "No candidate meets the target yet (" + std::to_string(b.evaluations) +
-                          " evaluations).");
+    return v + (b.best ? "The cheapest feasible candidate is <b>" + Escape(b.best->id) +
+                             "</b> (J " + Num(b.best->metrics->J_mean) + ", R " +
+                             Num(b.best->metrics->R_per_step_mean) +
+                             " per step), found at evaluation " + std::to_string(b.found_at) +
+                             " of " + std::to_string(b.evaluations) + "."
+                       : "No candidate meets the target yet (" + std::to_string(b.evaluations) +
+                             " evaluations).");
   }
   const FrontierVerdict& f = m.frontier;
   const double target = m.config.target;
@@ -95,12 +95,12 @@ std::string VerdictHtml(const ReportModel& m) {
     return "No seed monolith meets J &ge; " + Num(target) +
            ", so there is no frontier point at the target to beat.";
   }
-  const double seed_r = f.cheapest_seed->metrics->R_per_step;
+  const double seed_r = f.cheapest_seed->metrics->R_per_step_mean;
   std::string v = "The cheapest seed monolith that meets J &ge; " + Num(target) + " is <b>" +
                   Escape(f.cheapest_seed->id) + "</b> (J " + Num(f.cheapest_seed->metrics->J_mean) +
                   ", R " + Num(seed_r) + " per step). ";
   if (!f.cheapest_offspring) return v + "No offspring meets the target.";
-  const double r = f.cheapest_offspring->metrics->R_per_step;
+  const double r = f.cheapest_offspring->metrics->R_per_step_mean;
   const std::string who = "<b>" + Escape(f.cheapest_offspring->id) + "</b> (generation " +
                           std::to_string(f.cheapest_offspring->generation) + ", J " +
                           Num(f.cheapest_offspring->metrics->J_mean) + ", R " + Num(r) + ")";
@@ -141,7 +141,7 @@ std::string BestTable(const ReportModel& m) {
     const DesignResult* b = m.best_per_generation[g];
     if (!b) continue;
     h += "<tr><td>" + std::to_string(g) + "</td><td>" + Anchor(*b) + "</td><td>" +
-         Num(b->metrics->J_mean) + "</td><td>" + Num(b->metrics->R_per_step) + "</td><td>" +
+         Num(b->metrics->J_mean) + "</td><td>" + Num(b->metrics->R_per_step_mean) + "</td><td>" +
          Yes(m.Feasible(*b)) + "</td></tr>\n";
   }
   return h + "</table>\n";
@@ -156,9 +156,9 @@ std::string DesignsTable(const ReportModel& m) {
     const bool ok = r.status == "ok" && r.metrics;
     h += "<tr><td>" + Anchor(r) + "</td><td>" + std::to_string(r.generation) + "</td><td>" +
          Escape(r.parent.empty() ? "seed" : r.parent) + "</td><td>" +
-         (ok ? Num(r.metrics->J_mean) : "") + "</td><td>" + (ok ? Num(r.metrics->R_per_step) : "") +
-         "</td><td>" + (ok ? Yes(d.feasible) : "") + "</td><td>" + Escape(r.status) + "</td><td>" +
-         Escape(r.name) + "</td></tr>\n";
+         (ok ? Num(r.metrics->J_mean) : "") + "</td><td>" +
+         (ok ? Num(r.metrics->R_per_step_mean) : "") + "</td><td>" + (ok ? Yes(d.feasible) : "") +
+         "</td><td>" + Escape(r.status) + "</td><td>" + Escape(r.name) + "</td></tr>\n";
   }
   return h + "</table>\n";
 }
@@ -221,8 +221,8 @@ nlohmann::ordered_json PlotData(const ReportModel& m) {
     const bool ok = r.status == "ok" && r.metrics;
     d["J"] = ok ? r.metrics->J_mean : 0.0;
     d["J_std"] = ok ? r.metrics->J_std : 0.0;
-    d["R"] = ok ? r.metrics->R_per_step : 0.0;
-    d["R_per_episode"] = ok ? r.metrics->R_per_episode : 0.0;
+    d["R"] = ok ? r.metrics->R_per_step_mean : 0.0;
+    d["R_per_episode"] = ok ? r.metrics->R_per_episode_mean : 0.0;
     d["feasible"] = rd.feasible;
     d["mode_names"] = ok ? r.metrics->mode_names : std::vector<std::string>{};
     d["occupancy"] = ok ? r.metrics->mode_occupancy : std::vector<double>{};
@@ -241,7 +241,7 @@ nlohmann::ordered_json PlotData(const ReportModel& m) {
     if (b) {
       row["id"] = b->id;
       row["J"] = b->metrics->J_mean;
-      row["R"] = b->metrics->R_per_step;
+      row["R"] = b->metrics->R_per_step_mean;
       row["feasible"] = m.Feasible(*b);
     }
     return row;
@@ -258,10 +258,10 @@ nlohmann::ordered_json PlotData(const ReportModel& m) {
     const FrontierVerdict& f = m.frontier;
     data["frontier"] = {
         {"cheapest_feasible_seed", f.cheapest_seed->id},
-        {"seed_R", f.cheapest_seed->metrics->R_per_step},
+        {"seed_R", f.cheapest_seed->metrics->R_per_step_mean},
         {"cheapest_feasible_offspring",
          f.cheapest_offspring ? f.cheapest_offspring->id : std::string()},
-        {"offspring_R", f.cheapest_offspring ? f.cheapest_offspring->metrics->R_per_step
+        {"offspring_R", f.cheapest_offspring ? f.cheapest_offspring->metrics->R_per_step_mean
                                              : std::numeric_limits<double>::quiet_NaN()},
         {"beaten", f.beaten()}};
   }
@@ -286,7 +286,7 @@ std::string DesignSection(const FileSystem& fs, const ReportModel& m, const Repo
              Num(100.0 * r.metrics->mode_occupancy[i], "%.1f") + "%";
     }
     h += "<p>J " + Num(r.metrics->J_mean) + " &plusmn; " + Num(r.metrics->J_std, "%.3g") + ", R " +
-         Num(r.metrics->R_per_step) + " per step.</p>\n";
+         Num(r.metrics->R_per_step_mean) + " per step.</p>\n";
     // what the rollouts said about the design: the share of steps in each mode, and the
     // feedback table the designers read (metrics.h5 /feedback; older files: not recorded).
     h += "<details open><summary>rollout feedback</summary><p>mode occupancy: " + occ + "</p>" +
@@ -376,8 +376,8 @@ fs::path WriteReport(const fs::path& run_dir, const fs::path& sweep_dir, const f
   if (const DesignResult* b = m.returned()) {
     returned = "<h2>Returned design (archive argmin)</h2><p>" + Anchor(*b) + " (generation " +
                std::to_string(b->generation) + "): J " + Num(b->metrics->J_mean) + " &plusmn; " +
-               Num(b->metrics->J_std, "%.3g") + ", R " + Num(b->metrics->R_per_step) +
-               " per step (" + Num(b->metrics->R_per_episode) + " per episode), " +
+               Num(b->metrics->J_std, "%.3g") + ", R " + Num(b->metrics->R_per_step_mean) +
+               " per step (" + Num(b->metrics->R_per_episode_mean) + " per episode), " +
                (m.Feasible(*b) ? "<span class=ok>feasible</span>"
                                : "<span class=bad>not feasible</span>") +
                ". " + Escape(b->name) + "</p>\n";

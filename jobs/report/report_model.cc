@@ -76,13 +76,13 @@ const DesignResult* ArchiveArgmin(const std::vector<DesignResult>& results, doub
 
 bool FrontierVerdict::beaten() const {
   return cheapest_seed && cheapest_offspring &&
-         cheapest_offspring->metrics->R_per_step < cheapest_seed->metrics->R_per_step;
+         cheapest_offspring->metrics->R_per_step_mean < cheapest_seed->metrics->R_per_step_mean;
 }
 
 double FrontierVerdict::saving() const {
-  return beaten()
-             ? 1.0 - cheapest_offspring->metrics->R_per_step / cheapest_seed->metrics->R_per_step
-             : 0.0;
+  return beaten() ? 1.0 - cheapest_offspring->metrics->R_per_step_mean /
+                              cheapest_seed->metrics->R_per_step_mean
+                  : 0.0;
 }
 
 const DesignResult* ReportModel::returned() const {

@@ -69,7 +69,7 @@ SweepSection MakeSweepSection(const fs::path& sweep_dir, const std::vector<Desig
     if (inv == r.metrics->task_metrics.end() || success == r.metrics->task_metrics.end()) continue;
     d["designs"].push_back({{"id", r.id},
                             {"generation", r.generation},
-                            {"R", r.metrics->R_per_step},
+                            {"R", r.metrics->R_per_step_mean},
                             {"inv_cpt90", inv->second},
                             {"success_rate", success->second}});
   }

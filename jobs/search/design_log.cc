@@ -19,7 +19,7 @@ std::string Num(double v, int digits = 4) {
 
 std::string Describe(const DesignResult& r) {
   return r.id + " (gen " + std::to_string(r.generation) + "): J " + Num(r.metrics->J_mean) + " ± " +
-         Num(r.metrics->J_std, 3) + ", R " + Num(r.metrics->R_per_step) + "/step";
+         Num(r.metrics->J_std, 3) + ", R " + Num(r.metrics->R_per_step_mean) + "/step";
 }
 
 }  // namespace
@@ -59,13 +59,13 @@ std::string DeterministicDesignLog(const SummaryContext& c) {
     const DesignResult* best = nullptr;
     for (const auto* r : evaluated) {
       if (r->metrics->J_mean >= level &&
-          (!best || r->metrics->R_per_step < best->metrics->R_per_step)) {
+          (!best || r->metrics->R_per_step_mean < best->metrics->R_per_step_mean)) {
         best = r;
       }
     }
     log += "| " + Num(level) + (level == target ? " (target)" : "") + " | " +
            (best ? best->id + " | " + Num(best->metrics->J_mean) + " | " +
-                       Num(best->metrics->R_per_step)
+                       Num(best->metrics->R_per_step_mean)
                  : std::string("none | | ")) +
            " |\n";
   }
@@ -78,15 +78,15 @@ std::string DeterministicDesignLog(const SummaryContext& c) {
     for (const auto* o : evaluated) {
       if (o == r) continue;
       const bool ge = o->metrics->J_mean >= r->metrics->J_mean &&
-                      o->metrics->R_per_step <= r->metrics->R_per_step;
+                      o->metrics->R_per_step_mean <= r->metrics->R_per_step_mean;
       const bool strict = o->metrics->J_mean > r->metrics->J_mean ||
-                          o->metrics->R_per_step < r->metrics->R_per_step;
+                          o->metrics->R_per_step_mean < r->metrics->R_per_step_mean;
       if (ge && strict) dominated = true;
     }
     if (!dominated) front.push_back(r);
   }
   std::sort(front.begin(), front.end(), [](const auto* a, const auto* b) {
-    return a->metrics->R_per_step < b->metrics->R_per_step;
+    return a->metrics->R_per_step_mean < b->metrics->R_per_step_mean;
   });
   if (front.size() > 10) front.resize(10);
   for (const auto* r : front) log += "- " + Describe(*r) + ": " + r->name + "\n";
@@ -108,13 +108,13 @@ std::string DeterministicDesignLog(const SummaryContext& c) {
       verdict =
           (RanksBefore(ToCandidate(r), ToCandidate(*parent->second), target) ? "better" : "worse") +
           std::string(" (dJ ") + Num(r.metrics->J_mean - pm.J_mean, 3) + ", dR " +
-          Num(r.metrics->R_per_step - pm.R_per_step, 3) + ")";
+          Num(r.metrics->R_per_step_mean - pm.R_per_step_mean, 3) + ")";
     }
     log += "| " + r.id + " | " + (r.parent.empty() ? "seed" : r.parent) + " | " +
            (ops.empty() ? "-" : ops) + " | " + r.status +
            (r.note.empty() ? "" : " (" + r.note + ")") + " | " +
            (r.metrics ? Num(r.metrics->J_mean) : "") + " | " +
-           (r.metrics ? Num(r.metrics->R_per_step) : "") + " | " + verdict + " |\n";
+           (r.metrics ? Num(r.metrics->R_per_step_mean) : "") + " | " + verdict + " |\n";
   }
 
   // which mutations helped: offspring that rank before their parent, per operator.

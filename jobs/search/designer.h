@@ -25,7 +25,7 @@ struct DesignerInput {
   int generation = 0;
   std::string yaml;  // the design file text
   Design design;     // parsed, defaults applied
-  DesignMetrics metrics;
+  io::MetricsSummary metrics;
   bool feasible = false;      // J >= target
   std::filesystem::path dir;  // its folder in the artifacts tree
 };

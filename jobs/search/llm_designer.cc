@@ -38,13 +38,13 @@ std::string Num(double v) {
 }
 
 // the metrics the stage read back from metrics.h5, as the prompts show them.
-std::string MetricsText(const DesignMetrics& m, bool feasible) {
+std::string MetricsText(const io::MetricsSummary& m, bool feasible) {
   std::vector<std::pair<std::string, double>> rows = {
       {"J mean", m.J_mean},
       {"J std", m.J_std},
-      {"R per step", m.R_per_step},
+      {"R per step", m.R_per_step_mean},
       {"R per step std", m.R_per_step_std},
-      {"R per episode", m.R_per_episode},
+      {"R per episode", m.R_per_episode_mean},
       {"episodes", static_cast<double>(m.episodes)}};
   if (m.J_oracle_ratio) rows.push_back({"J / J_oracle", *m.J_oracle_ratio});
   for (const auto& [name, value] : m.task_metrics) rows.push_back({name, value});

@@ -55,9 +55,9 @@ DesignResult LoadDesignResult(const FileSystem& fs, const RunTree& tree, const P
     r.reason = "evaluate: " + evaluate->message;
   } else if (evaluate && evaluate->outcome == Outcome::kOk && fs.IsFile(dir / "metrics.h5")) {
     try {
-      r.metrics = ReadDesignMetrics(dir / "metrics.h5");
+      r.metrics = io::ReadMetrics(dir / "metrics.h5");
       r.status = "ok";
-      if (!std::isfinite(r.metrics->J_mean) || !std::isfinite(r.metrics->R_per_step)) {
+      if (!std::isfinite(r.metrics->J_mean) || !std::isfinite(r.metrics->R_per_step_mean)) {
         r.status = "failed";
         r.reason = "evaluate: non-finite J or R in metrics.h5";
         r.metrics.reset();
@@ -88,7 +88,7 @@ Candidate ToCandidate(const DesignResult& r) {
   c.id = r.id;
   c.generation = r.generation;
   c.J = r.metrics->J_mean;
-  c.R = r.metrics->R_per_step;
+  c.R = r.metrics->R_per_step_mean;
   if (const auto it = r.metrics->task_metrics.find("success_rate");
       it != r.metrics->task_metrics.end()) {
     c.success_rate = it->second;

@@ -35,7 +35,7 @@ DesignerInput InputOf(const StageContext& c, const Candidate& cand) {
   DesignerInput in;
   const Validation v = ReadDesignInput(c, cand.id, cand.generation, DesignDirOf(c.tree, cand), &in);
   if (!v.ok()) throw Error("design " + cand.id + " no longer validates:\n" + v.Message());
-  in.metrics = ReadDesignMetrics(in.dir / "metrics.h5");
+  in.metrics = io::ReadMetrics(in.dir / "metrics.h5");
   in.feasible = Feasible(cand, c.config->target);
   return in;
 }

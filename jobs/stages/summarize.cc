@@ -33,8 +33,8 @@ io::ArchiveRow RowOf(const DesignResult& r, double target) {
   if (r.metrics) {
     row.J_mean = r.metrics->J_mean;
     row.J_std = r.metrics->J_std;
-    row.R_per_step = r.metrics->R_per_step;
-    row.R_per_episode = r.metrics->R_per_episode;
+    row.R_per_step = r.metrics->R_per_step_mean;
+    row.R_per_episode = r.metrics->R_per_episode_mean;
     row.feasible = Feasible(ToCandidate(r), target);
     row.extra["R_per_step_std"] = r.metrics->R_per_step_std;
     if (r.metrics->J_oracle_ratio) row.extra["J_oracle_ratio"] = *r.metrics->J_oracle_ratio;

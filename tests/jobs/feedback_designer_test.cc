@@ -296,7 +296,7 @@ TEST_CASE("the llm prompt shows the feedback table, or says it was not recorded"
   io::MetricsSummary m = io::ReadMetrics(fresh.dir / "metrics.h5");
   m.feedback = MonolithFeedback();
   io::WriteMetrics(fresh.dir / "metrics.h5", m);
-  fresh.metrics = ReadDesignMetrics(fresh.dir / "metrics.h5");
+  fresh.metrics = io::ReadMetrics(fresh.dir / "metrics.h5");
   REQUIRE(fresh.metrics.feedback.has_value());
 
   ProposalContext c;

@@ -103,13 +103,13 @@ inline DesignerInput WriteDesign(const fs::path& run, int g, const std::string& 
   REQUIRE(v.ok());
   in.design = v.design;
   io::WriteMetrics(in.dir / "metrics.h5", OneModeMetrics(j_mean, 41.5, 0.0731, 0.0042, 1000));
-  in.metrics = ReadDesignMetrics(in.dir / "metrics.h5");
+  in.metrics = io::ReadMetrics(in.dir / "metrics.h5");
   in.feasible = false;
   return in;
 }
 
 inline Candidate CandidateOf(const DesignerInput& in) {
-  return {in.id, in.generation, in.metrics.J_mean, in.metrics.R_per_step, std::nullopt};
+  return {in.id, in.generation, in.metrics.J_mean, in.metrics.R_per_step_mean, std::nullopt};
 }
 
 // plan.yaml of generation g with a select record, as the select stage leaves them.

@@ -79,10 +79,10 @@ TEST_CASE("a smoke run writes the SPEC tree and reruns and single stages and the
       INFO(id << "/" << f);
       CHECK(fs::is_regular_file(tree.design(0, id) / f));
     }
-    const DesignMetrics m = ReadDesignMetrics(tree.design(0, id) / "metrics.h5");
+    const io::MetricsSummary m = io::ReadMetrics(tree.design(0, id) / "metrics.h5");
     CHECK(m.J_mean >= 0.0);
     CHECK(m.J_mean <= 500.0);
-    CHECK(m.R_per_step > 0.0);
+    CHECK(m.R_per_step_mean > 0.0);
   }
   for (const std::string id : {"g001_o0", "g001_o1"}) {
     CHECK(fs::is_regular_file(tree.design(1, id) / "design.yaml"));
@@ -121,7 +121,7 @@ TEST_CASE("a smoke run writes the SPEC tree and reruns and single stages and the
   WARN("rerun of a finished generation: " << again.wall_s << " s");
 
   // stage evaluate --design redoes that evaluation only, with the same numbers.
-  const DesignMetrics old_metrics = ReadDesignMetrics(tree.design(0, "sector3") / "metrics.h5");
+  const io::MetricsSummary old_metrics = io::ReadMetrics(tree.design(0, "sector3") / "metrics.h5");
   const RunResult stage = Lemca(
       {"stage", "evaluate", "--run", run.string(), "--gen", "0", "--design", "sector3", "--quiet"},
       dir / "stage.log");
@@ -133,9 +133,9 @@ TEST_CASE("a smoke run writes the SPEC tree and reruns and single stages and the
   CHECK(changed == std::set<std::string>{"gen_000/designs/sector3/.lemca/evaluate.json",
                                          "gen_000/designs/sector3/metrics.h5",
                                          "gen_000/designs/sector3/rollouts.h5"});
-  const DesignMetrics new_metrics = ReadDesignMetrics(tree.design(0, "sector3") / "metrics.h5");
+  const io::MetricsSummary new_metrics = io::ReadMetrics(tree.design(0, "sector3") / "metrics.h5");
   CHECK(new_metrics.J_mean == old_metrics.J_mean);
-  CHECK(new_metrics.R_per_step == old_metrics.R_per_step);
+  CHECK(new_metrics.R_per_step_mean == old_metrics.R_per_step_mean);
 
   // the re-evaluation measured the same values, so nothing downstream reruns (metrics are
   // fingerprinted by value, upstream jobs by outcome).

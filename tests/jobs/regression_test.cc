@@ -93,10 +93,10 @@ TEST_CASE("smoke generation 0 and a two-mode smoke design give the recorded J an
   SynthesizeDesign(SourceDir() / "tasks/point-to-disk/examples/detector-inside.yaml", so, dir);
   eval::EvaluationOptions eo;
   eo.episodes = 200;
-  const eval::EvaluationResult e = EvaluateDesign(dir, eo);
+  const io::MetricsSummary e = EvaluateDesign(dir, eo);
   CHECK(e.J_mean == want_level.J_mean);
   CHECK(e.J_std == want_level.J_std);
-  CHECK(e.R_per_step == want_level.R_per_step);
+  CHECK(e.R_per_step_mean == want_level.R_per_step);
   CHECK(e.mode_occupancy == want_level.mode_occupancy);
   fs::remove_all(run.parent_path());
 }

@@ -105,13 +105,13 @@ TEST_CASE("a run survives being moved, damaged outputs, a full disk and careless
   const RunTree tree(copy);
   const fs::path sector3 = tree.design(0, "sector3");
   const fs::path gps = tree.design(0, "gps_0.01");
-  const DesignMetrics good = ReadDesignMetrics(sector3 / "metrics.h5");
+  const io::MetricsSummary good = io::ReadMetrics(sector3 / "metrics.h5");
   fs::resize_file(sector3 / "metrics.h5", fs::file_size(sector3 / "metrics.h5") / 2);
   fs::resize_file(gps / "checkpoint.h5", fs::file_size(gps / "checkpoint.h5") / 2);
   r = generation(copy);
   INFO(r.output);
   REQUIRE(r.rc == 0);
-  CHECK(ReadDesignMetrics(sector3 / "metrics.h5").J_mean == good.J_mean);
+  CHECK(io::ReadMetrics(sector3 / "metrics.h5").J_mean == good.J_mean);
   CHECK(Snap(sector3).at("checkpoint.h5") == copied.at("gen_000/designs/sector3/checkpoint.h5"));
   CHECK(io::ReadCheckpoint(gps / "checkpoint.h5").String("/task") == "point-to-disk");
   CHECK(OutcomeOf(RunTree::Record(gps, "evaluate")) == "ok");

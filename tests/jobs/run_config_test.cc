@@ -230,9 +230,9 @@ TEST_CASE("the clutter-nav run configs parse and rank designs on 1/cpt90", "[fas
   DesignResult r;
   r.id = "d";
   r.status = "ok";
-  r.metrics = DesignMetrics{};
+  r.metrics = io::MetricsSummary{};
   r.metrics->J_mean = 0.85;
-  r.metrics->R_per_step = 3.0;
+  r.metrics->R_per_step_mean = 3.0;
   r.metrics->task_metrics = {{"success_rate", 0.85}, {"inv_cpt90", 42.0}};
   const Candidate c = ToCandidate(r);
   CHECK(c.J == 42.0);

@@ -132,7 +132,7 @@ TEST_CASE("smoke evaluation writes rollouts and metrics with sane values", "[rl]
   lemca::eval::EvaluationOptions o;
   o.episodes = 40;
   o.keep_observations = 3;
-  const lemca::eval::EvaluationResult r = lemca::jobs::EvaluateDesign(run, o);
+  const lemca::io::MetricsSummary r = lemca::jobs::EvaluateDesign(run, o);
   CHECK(r.episodes == 40);
   CHECK(r.J_mean >= 0.0);
   CHECK(r.J_mean <= 500.0);
@@ -180,15 +180,15 @@ TEST_CASE("smoke evaluation writes rollouts and metrics with sane values", "[rl]
     cost_sum += ep.total_cost;
     steps += ep.steps();
   }
-  CHECK(r.R_per_episode == Approx(cost_sum / 40));
-  CHECK(r.R_per_step == Approx(cost_sum / steps));
+  CHECK(r.R_per_episode_mean == Approx(cost_sum / 40));
+  CHECK(r.R_per_step_mean == Approx(cost_sum / steps));
 
   // another cost structure reprices the same controller.
   o.cost_structure = "CheapGPS";
-  const lemca::eval::EvaluationResult cheap = lemca::jobs::EvaluateDesign(run, o);
+  const lemca::io::MetricsSummary cheap = lemca::jobs::EvaluateDesign(run, o);
   CHECK(cheap.cost_structure == "CheapGPS");
   CHECK(cheap.J_mean == r.J_mean);
-  CHECK(cheap.R_per_step != r.R_per_step);
+  CHECK(cheap.R_per_step_mean != r.R_per_step_mean);
 }
 
 namespace {

@@ -127,5 +127,31 @@ TEST_CASE("the metrics digest of a known record is the text existing fingerprint
         "occupancy:approach=0.125\noccupancy:inside=0.875\n");
 }
 
+TEST_CASE("a design's metrics round-trip through metrics.h5 as one record", "[fast][tree]") {
+  const fs::path dir = ScratchDir("metrics_record");
+  const io::MetricsSummary m = FullRecord();
+  io::WriteMetrics(dir / "metrics.h5", m);
+  const io::MetricsSummary r = io::ReadMetrics(dir / "metrics.h5");
+  // every measured value the digest lists, and what it leaves out.
+  CHECK(io::MetricsDigest(r) == io::MetricsDigest(m));
+  CHECK(io::MetricsDigest(r) == kFullRecordDigest);
+  CHECK(r.task == "point-to-disk");
+  CHECK(r.per_seed == m.per_seed);
+  REQUIRE(r.feedback.has_value());
+  CHECK(r.feedback->episodes == 1000);
+  CHECK(r.feedback->learned_switching);
+  CHECK(r.feedback->variable_names == m.feedback->variable_names);
+  REQUIRE(r.feedback->modes.size() == 2);
+  CHECK(r.feedback->modes[1].steps == 437500);
+  CHECK(r.feedback->modes[1].occupancy == 0.875);
+  // a changed value changes the digest.
+  io::MetricsSummary other = m;
+  other.R_per_step_std = 0.002;
+  CHECK(io::MetricsDigest(other) != io::MetricsDigest(m));
+  other = m;
+  other.feedback->modes[0].reward_lost = 3;
+  CHECK(io::MetricsDigest(other) != io::MetricsDigest(m));
+}
+
 }  // namespace
 }  // namespace lemca::jobs

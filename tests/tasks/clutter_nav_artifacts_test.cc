@@ -84,9 +84,9 @@ TEST_CASE("lemca synthesize and evaluate run a clutter-nav design", "[tasks][nav
   REQUIRE(fs::exists(dir / "controller.yaml"));
   eval::EvaluationOptions options;
   options.episodes = 4;
-  const eval::EvaluationResult r = jobs::EvaluateDesign(dir, options);
+  const io::MetricsSummary r = jobs::EvaluateDesign(dir, options);
   CHECK(r.episodes == 4);
-  CHECK(r.R_per_step == Approx(2.6875));
+  CHECK(r.R_per_step_mean == Approx(2.6875));
   const io::MetricsSummary m = io::ReadMetrics(dir / "metrics.h5");
   REQUIRE(m.task_metrics.count("success_rate"));
   CHECK(m.task_metrics.at("success_rate") == Approx(r.J_mean));  // reward 1 on success only

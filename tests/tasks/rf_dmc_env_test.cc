@@ -539,7 +539,7 @@ initial:
   CHECK(fs::exists(dir / "run" / "checkpoint.h5"));
   eval::EvaluationOptions eval;
   eval.episodes = 4;
-  const eval::EvaluationResult r = jobs::EvaluateDesign(dir / "run", eval);
+  const io::MetricsSummary r = jobs::EvaluateDesign(dir / "run", eval);
   CHECK(r.episodes == 4);
   CHECK(r.J_mean >= 0.0);
   CHECK(r.J_mean <= 1000.0);
@@ -547,7 +547,7 @@ initial:
   CHECK(r.mode_occupancy[0] + r.mode_occupancy[1] == Approx(1.0));
   // (B 15.39 + 0.5 log2 2) * 12 and E 2.44 * 4, weighted by occupancy.
   const double expect = r.mode_occupancy[0] * 15.89 * 12 + r.mode_occupancy[1] * 2.44 * 4;
-  CHECK(r.R_per_step == Approx(expect).epsilon(1e-4));
+  CHECK(r.R_per_step_mean == Approx(expect).epsilon(1e-4));
   fs::remove_all(dir);
 }
 

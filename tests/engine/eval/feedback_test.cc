@@ -239,7 +239,7 @@ TEST_CASE("Evaluate writes /feedback, and the rollouts recompute it", "[eval][fe
   loaded.cost_structure = "Unit";
   EvaluationOptions options;
   options.episodes = 6;
-  const EvaluationResult r = Evaluate(task, &loaded, dir / "d", options, std::nullopt);
+  const io::MetricsSummary r = Evaluate(task, &loaded, dir / "d", options, std::nullopt);
 
   const std::optional<io::Feedback> stored = io::ReadFeedback(dir / "d" / "metrics.h5");
   REQUIRE(stored.has_value());

@@ -100,16 +100,24 @@ TEST_CASE("msc-ppo synthesizes, loads and evaluates a design of any task", "[rl]
   CHECK(loaded.per_seed.size() == 1);
   eval::EvaluationOptions eo;
   eo.episodes = 40;
-  const eval::EvaluationResult e = eval::Evaluate(task, &loaded, out, eo, std::nullopt);
+  const io::MetricsSummary e = eval::Evaluate(task, &loaded, out, eo, std::nullopt);
   CHECK(e.episodes == 40);
   CHECK(e.mode_names == std::vector<std::string>{"far", "near"});
   REQUIRE(e.task_metrics.size() == 1);
-  CHECK(e.task_metrics[0].first == "inside_rate");
+  REQUIRE(e.task_metrics.count("inside_rate") == 1);
   // the task metric is in metrics.h5 beside the standard ones.
   const io::MetricsSummary m = io::ReadMetrics(out / "metrics.h5");
   CHECK(m.task == "fake-line");
-  CHECK(m.task_metrics.at("inside_rate") == e.task_metrics[0].second);
+  CHECK(m.task_metrics == e.task_metrics);
   CHECK(m.J_mean == e.J_mean);
+  // one record: what Evaluate returns is what metrics.h5 holds, per-seed rows of the
+  // checkpoint included.
+  CHECK(io::MetricsDigest(m) == io::MetricsDigest(e));
+  REQUIRE(m.per_seed.size() == 1);
+  CHECK(m.per_seed == loaded.per_seed);
+  CHECK(m.per_seed == e.per_seed);
+  CHECK(m.per_seed[0].seed == 1);
+  CHECK(m.per_seed[0].best_iter >= 0);
 
   // train.h5 records the switching quality of stage II and the occupancy drift of stage III.
   const io::TrainLog log = io::ReadTrainLog(out / "train.h5");

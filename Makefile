@@ -13,7 +13,7 @@ DESIGN_FLAG := $(if $(D),--design $(D),)
 GEN_FLAG := $(if $(G),--gen $(G),)
 EXECUTOR_FLAG := $(if $(EXECUTOR),--executor $(EXECUTOR),)
 
-.PHONY: deps build test bench generation grid stage report format clean
+.PHONY: deps build test test-fast bench generation grid stage report format clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -26,6 +26,11 @@ build: deps $(BUILD)/CMakeCache.txt
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+# the hermetic tests (ctest label fast: no child process, no training; tests/README.md), for
+# the edit-compile-test loop. make test runs them too, with the [slow] ones.
+test-fast: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 600 -L fast
 
 bench: build
 	$(BUILD)/lemca_bench

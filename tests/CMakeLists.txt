@@ -1,4 +1,5 @@
-# one catch2 binary per source folder, mirroring engine/ jobs/ tasks/ (tests/<folder>/*_test.cc).
+# one catch2 binary per source module, mirroring engine/ jobs/ tasks/: tests/<module>/ and its
+# subfolders (tests/jobs/stages/ for jobs/stages/), every *_test.cc in them.
 # each links every lemca library that exists and tests/main.cc (installs the mujoco handlers).
 set(LEMCA_LIBS "")
 foreach(lib lemca_core lemca_design lemca_nn lemca_io lemca_llm lemca_sim lemca_eval lemca_rl
@@ -8,7 +9,7 @@ foreach(lib lemca_core lemca_design lemca_nn lemca_io lemca_llm lemca_sim lemca_
   endif()
 endforeach()
 
-set(LEMCA_CLI_TESTS test_engine_design test_engine_rl test_jobs)
+set(LEMCA_CLI_TESTS test_tasks test_jobs)
 
 add_library(lemca_test_main OBJECT main.cc)
 target_link_libraries(lemca_test_main PUBLIC Catch2::Catch2 lemca_core)
@@ -26,7 +27,7 @@ target_link_libraries(lemca_test_support PUBLIC lemca_core lemca_llm nlohmann_js
                       PkgConfig::LEMCA_CPP_HTTPLIB)
 
 foreach(folder ${LEMCA_MODULES})
-  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
   # ctest splits test names on ";": refuse such a name at configure time, naming the file.
   foreach(source ${test_sources})
     file(STRINGS ${source} bad_names REGEX "TEST_CASE\\(\"[^\"]*;")
@@ -42,10 +43,23 @@ foreach(folder ${LEMCA_MODULES})
     target_compile_definitions(${test_name} PRIVATE LEMCA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                LEMCA_BINARY_DIR="${CMAKE_BINARY_DIR}")
     # --warn NoTests: a name ctest cannot pass through (e.g. one with ";") fails instead of
-    # passing without running anything.
-    catch_discover_tests(${test_name} TEST_PREFIX "${folder}: " EXTRA_ARGS --warn NoTests
-                         PROPERTIES TIMEOUT 600)
-    # tests that run build/lemca (cli, seeds, pipeline): the binary is built with them, so
+    # passing without running anything. ctest label `fast` (make test-fast): the hermetic
+    # tests; `slow`: those tagged [slow], which start a child process (lemca, python, git,
+    # h5dump, make, chromium, slurm, or a fork) or train a controller.
+    catch_discover_tests(${test_name} TEST_SPEC "~[slow]" TEST_PREFIX "${folder}: "
+                         EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600 LABELS fast)
+    set(has_slow FALSE)
+    foreach(source ${test_sources})
+      file(STRINGS ${source} slow_tags REGEX "\\[slow\\]")
+      if(slow_tags)
+        set(has_slow TRUE)
+      endif()
+    endforeach()
+    if(has_slow)
+      catch_discover_tests(${test_name} TEST_SPEC "[slow]" TEST_PREFIX "${folder}: "
+                           EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600 LABELS slow)
+    endif()
+    # tests that run build/lemca (the cli, clutter-nav runs, the pipeline): the binary is built with them, so
     # any build that makes the test binary (make test, cmake --build) makes a current lemca.
     if(TARGET lemca AND test_name IN_LIST LEMCA_CLI_TESTS)
       add_dependencies(${test_name} lemca)

@@ -41,7 +41,7 @@ std::vector<std::string> PythonExamples(const std::string& readme) {
 }
 
 TEST_CASE("artifacts/README.md documents a smoke run's files, and its examples run as written",
-          "[artifacts][e2e]") {
+          "[artifacts][e2e][slow]") {
   const fs::path dir = ScratchDir("artifact_docs");
   const fs::path run = dir / "artifacts" / "smoke";
   const auto gen = Lemca({"generation", "--run", run.string(), "--gen", "1", "--config",

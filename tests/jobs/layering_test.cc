@@ -54,7 +54,7 @@ int LayerOf(const std::string& path) {
   return best;
 }
 
-TEST_CASE("every source includes only its own layer and the layers below it", "[fast]") {
+TEST_CASE("every source includes only its own layer and the layers below it", "[layering]") {
   const fs::path root = LEMCA_SOURCE_DIR;
   int files = 0;
   for (const char* top : {"engine", "tasks", "jobs"}) {
@@ -80,7 +80,7 @@ TEST_CASE("every source includes only its own layer and the layers below it", "[
   CHECK(files >= 250);
 }
 
-TEST_CASE("the layering test finds an upward include", "[fast]") {
+TEST_CASE("the layering test finds an upward include", "[layering]") {
   CHECK(LayerOf("jobs/scheduler/executor.h") < LayerOf("jobs/run_config.h"));
   CHECK(LayerOf("jobs/stages/select.cc") < LayerOf("jobs/bo/bo_run.h"));
   CHECK(LayerOf("jobs/search/llm_designer.cc") < LayerOf("jobs/stages/stage.h"));

@@ -64,7 +64,7 @@ json Json(const fs::path& p) { return json::parse(Slurp(p)); }
 
 }  // namespace
 
-TEST_CASE("llm generation: a smoke generation with the llm designer saves every call", "[e2e]") {
+TEST_CASE("llm generation: a smoke generation with the llm designer saves every call", "[e2e][slow]") {
   REQUIRE(fs::exists(LemcaBinary()));
   const fs::path dir = ScratchDir("llm_generation");
   const fs::path run = dir / "run";
@@ -180,7 +180,7 @@ TEST_CASE("llm generation: a smoke generation with the llm designer saves every 
   fs::remove_all(dir);
 }
 
-TEST_CASE("llm generation: single-chat proposes the offspring in one conversation", "[e2e]") {
+TEST_CASE("llm generation: single-chat proposes the offspring in one conversation", "[e2e][slow]") {
   REQUIRE(fs::exists(LemcaBinary()));
   const fs::path dir = ScratchDir("llm_single_chat_generation");
   const fs::path run = dir / "run";

@@ -49,7 +49,7 @@ int CountEvaluated(const fs::path& designs) {
 }  // namespace
 
 TEST_CASE("a smoke run writes the SPEC tree and reruns and single stages and the report work",
-          "[e2e]") {
+          "[e2e][slow]") {
   REQUIRE(fs::exists(LemcaBinary()));
   const fs::path dir = ScratchDir("pipeline");
   const fs::path run = dir / "run";
@@ -246,7 +246,7 @@ TEST_CASE("a smoke run writes the SPEC tree and reruns and single stages and the
   fs::remove_all(dir);
 }
 
-TEST_CASE("kill -9 at any moment then rerun resumes with finished designs untouched", "[e2e]") {
+TEST_CASE("kill -9 at any moment then rerun resumes with finished designs untouched", "[e2e][slow]") {
   REQUIRE(fs::exists(LemcaBinary()));
   const fs::path dir = ScratchDir("kill");
   const fs::path run = dir / "run";

@@ -66,7 +66,7 @@ LevelValues ValuesOf(const std::string& level) {
 }
 
 TEST_CASE("smoke generation 0 and a two-mode smoke design give the recorded J and R",
-          "[jobs][regression]") {
+          "[jobs][regression][slow]") {
   const fs::path run = ScratchDir("regression") / "run";
   const RunResult r = Lemca({"generation", "--run", run.string(), "--gen", "0", "--config",
                              SmokeConfig().string(), "--no-report"},

@@ -57,7 +57,7 @@ std::string OutcomeOf(const fs::path& record) {
 }  // namespace
 
 TEST_CASE("a run survives being moved, damaged outputs, a full disk and careless stages",
-          "[e2e][faults]") {
+          "[e2e][faults][slow]") {
   REQUIRE(fs::exists(LemcaBinary()));
   SmallFs disk("run", 64 << 10);  // 64 MiB
   const fs::path logs = ScratchDir("reliability");
@@ -242,7 +242,7 @@ TEST_CASE("a run survives being moved, damaged outputs, a full disk and careless
 }
 
 TEST_CASE("a second lemca sweep on the same --out is refused while the first runs",
-          "[e2e][faults]") {
+          "[e2e][faults][slow]") {
   const fs::path dir = ScratchDir("sweep_lock");
   {
     // the first row of the paper's sweep, one episode.
@@ -274,7 +274,7 @@ TEST_CASE("a second lemca sweep on the same --out is refused while the first run
 }
 
 TEST_CASE("a copied build reads its own tasks, prompts and scripts, and says which",
-          "[e2e][faults]") {
+          "[e2e][faults][slow]") {
   const fs::path dir = ScratchDir("copied_build");
   const fs::path copy = dir / "copy";
   fs::create_directories(copy / "build");
@@ -330,7 +330,7 @@ TEST_CASE("a copied build reads its own tasks, prompts and scripts, and says whi
   fs::remove_all(dir);
 }
 
-TEST_CASE("LEMCA_THREADS is read strictly and capped", "[fast]") {
+TEST_CASE("LEMCA_THREADS is read strictly and capped", "[reliability]") {
   CHECK(cli::ParseThreadCount("1") == 1);
   CHECK(cli::ParseThreadCount("16") == 16);
   CHECK(cli::ParseThreadCount("1024") == cli::kMaxThreads);
@@ -341,7 +341,7 @@ TEST_CASE("LEMCA_THREADS is read strictly and capped", "[fast]") {
   }
 }
 
-TEST_CASE("lemca commands refuse a LEMCA_THREADS that is not a positive integer", "[e2e][faults]") {
+TEST_CASE("lemca commands refuse a LEMCA_THREADS that is not a positive integer", "[e2e][faults][slow]") {
   const fs::path dir = ScratchDir("bad_threads");
   const std::string sweep =
       (SourceDir() / "tasks" / "clutter-nav" / "sweeps" / "monolith768.csv").string();

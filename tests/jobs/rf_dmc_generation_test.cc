@@ -35,7 +35,7 @@ fs::path SmokeRfDmcConfig(const fs::path& dir, const std::string& task, int targ
 
 }  // namespace
 
-TEST_CASE("lemca generation --gen 1 runs end to end on each RF-DMC task", "[e2e][rf-dmc]") {
+TEST_CASE("lemca generation --gen 1 runs end to end on each RF-DMC task", "[e2e][rf-dmc][slow]") {
   REQUIRE(fs::exists(LemcaBinary()));
   const fs::path dir = ScratchDir("rf_dmc_generation");
   const std::vector<std::pair<std::string, int>> tasks = {

@@ -39,7 +39,7 @@ fs::path TempDir(const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("the shipped run configs parse", "[fast]") {
+TEST_CASE("the shipped run configs parse", "[config]") {
   const fs::path runs = fs::path(TaskDir("point-to-disk")) / "runs";
   const RunConfig smoke = LoadRunConfig(runs / "smoke.yaml");
   CHECK(smoke.budget == "smoke");
@@ -64,7 +64,7 @@ TEST_CASE("the shipped run configs parse", "[fast]") {
   }
 }
 
-TEST_CASE("run config defaults and canonical round trip", "[fast]") {
+TEST_CASE("run config defaults and canonical round trip", "[config]") {
   const RunConfig c = ParseRunConfig(kMinimal, "run.yaml");
   CHECK(c.cost_structure == "CostlyGPS");  // the task's first cost structure
   CHECK(c.variant == "ga+log");
@@ -73,7 +73,7 @@ TEST_CASE("run config defaults and canonical round trip", "[fast]") {
   CHECK(FlattenRunConfig(back) == FlattenRunConfig(c));
 }
 
-TEST_CASE("run config errors name the file and line and column and cause", "[fast]") {
+TEST_CASE("run config errors name the file and line and column and cause", "[config]") {
   CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "varaint: ga\n", "r.yaml"),
                     "r.yaml:4:1: unknown key 'varaint' (did you mean 'variant'?); known: task, "
                     "target, cost_structure, designer, variant, budget, synthesis, generations, "
@@ -99,7 +99,7 @@ TEST_CASE("run config errors name the file and line and column and cause", "[fas
 }
 
 TEST_CASE("config values past the documented caps are refused when the config is loaded",
-          "[fast]") {
+          "[config]") {
   // an evaluation larger than engine/design/limits.h allows would fail every design.
   CHECK_THROWS_WITH(
       ParseRunConfig(kMinimal + "evaluation: {episodes: 100000}\n", "r.yaml"),
@@ -138,7 +138,7 @@ TEST_CASE("config values past the documented caps are refused when the config is
   fs::remove_all(dir);
 }
 
-TEST_CASE("a seed design must lie inside the task folder, symlinks followed", "[fast]") {
+TEST_CASE("a seed design must lie inside the task folder, symlinks followed", "[config]") {
   for (const std::string bad : {"../../../../etc/passwd", "seeds/../../cup-catch/seeds/A.yaml"}) {
     CHECK_THROWS_WITH(
         ParseRunConfig(kMinimal + "seeds: [" + bad + "]\n", "r.yaml"),
@@ -167,7 +167,7 @@ TEST_CASE("a seed design must lie inside the task folder, symlinks followed", "[
 }
 
 TEST_CASE("the first config is frozen and a different one is refused with the differing keys",
-          "[fast]") {
+          "[config]") {
   const fs::path dir = TempDir("freeze");
   const fs::path first = dir / "first.yaml", second = dir / "second.yaml",
                  third = dir / "third.yaml";
@@ -200,7 +200,7 @@ TEST_CASE("the first config is frozen and a different one is refused with the di
 }
 
 TEST_CASE("the RF-DMC run configs parse: RayScan, the paper's targets, one training per core",
-          "[fast]") {
+          "[config]") {
   const std::vector<std::pair<std::string, double>> tasks = {
       {"cartpole-swingup", 650}, {"cup-catch", 700}, {"finger-spin", 750}};
   for (const auto& [task, target] : tasks) {
@@ -217,7 +217,7 @@ TEST_CASE("the RF-DMC run configs parse: RayScan, the paper's targets, one train
   }
 }
 
-TEST_CASE("the clutter-nav run configs parse and rank designs on 1/cpt90", "[fast]") {
+TEST_CASE("the clutter-nav run configs parse and rank designs on 1/cpt90", "[config]") {
   const fs::path runs = fs::path(TaskDir("clutter-nav")) / "runs";
   const RunConfig smoke = LoadRunConfig(runs / "smoke.yaml");
   CHECK(smoke.task == "clutter-nav");
@@ -244,7 +244,7 @@ TEST_CASE("the clutter-nav run configs parse and rank designs on 1/cpt90", "[fas
   CHECK_FALSE(Feasible(ToCandidate(r), 30.0));
 }
 
-TEST_CASE("every run config a task ships loads, the experiment grids included", "[fast]") {
+TEST_CASE("every run config a task ships loads, the experiment grids included", "[config]") {
   std::set<std::pair<std::string, double>> grid;  // (cost structure, target) of point-to-disk
   std::set<double> nav_targets;
   int configs = 0;

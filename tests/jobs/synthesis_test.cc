@@ -92,7 +92,7 @@ const fs::path& TwoModeRun() {
 
 }  // namespace
 
-TEST_CASE("smoke synthesis writes design, checkpoint and train log", "[rl][synthesize]") {
+TEST_CASE("smoke synthesis writes design, checkpoint and train log", "[rl][synthesize][slow]") {
   const fs::path run = TwoModeRun();
   REQUIRE(fs::exists(run / "design.yaml"));
 
@@ -127,7 +127,7 @@ TEST_CASE("smoke synthesis writes design, checkpoint and train log", "[rl][synth
   CHECK(rows[3] == 5);
 }
 
-TEST_CASE("smoke evaluation writes rollouts and metrics with sane values", "[rl][evaluate]") {
+TEST_CASE("smoke evaluation writes rollouts and metrics with sane values", "[rl][evaluate][slow]") {
   const fs::path run = TwoModeRun();
   lemca::eval::EvaluationOptions o;
   o.episodes = 40;
@@ -211,7 +211,7 @@ void CheckSameCheckpoint(const fs::path& one, const fs::path& two) {
 
 }  // namespace
 
-TEST_CASE("synthesis is bit-identical on 1 and 2 threads", "[rl][determinism]") {
+TEST_CASE("synthesis is bit-identical on 1 and 2 threads", "[rl][determinism][slow]") {
   const fs::path dir = TempDir("threads");
   const fs::path design = WriteDesign(dir, "d.yaml", kTwoMode);
   {
@@ -226,7 +226,7 @@ TEST_CASE("synthesis is bit-identical on 1 and 2 threads", "[rl][determinism]") 
 }
 
 TEST_CASE("two seeds side by side on 2 threads train what one thread trains in turn",
-          "[rl][determinism]") {
+          "[rl][determinism][slow]") {
   const fs::path dir = TempDir("side_by_side");
   const fs::path design = WriteDesign(dir, "d.yaml", kTwoMode);
   lemca::SynthesisOptions o = Smoke();
@@ -258,7 +258,7 @@ TEST_CASE("two seeds side by side on 2 threads train what one thread trains in t
   CHECK(la.rows.back().seed == 2);
 }
 
-TEST_CASE("evaluate refuses a foreign design or a broken checkpoint", "[rl][evaluate]") {
+TEST_CASE("evaluate refuses a foreign design or a broken checkpoint", "[rl][evaluate][slow]") {
   const fs::path dir = TempDir("bad");
   const fs::path gps = WriteDesign(dir, "gps.yaml", kGps);
   lemca::jobs::SynthesizeDesign(gps, Smoke(), dir / "run");
@@ -312,7 +312,7 @@ TEST_CASE("evaluate refuses a foreign design or a broken checkpoint", "[rl][eval
   CHECK(!fs::exists(dir / "inv"));
 }
 
-TEST_CASE("the smoke budget learns to reach the disk from GPS", "[rl][learning]") {
+TEST_CASE("the smoke budget learns to reach the disk from GPS", "[rl][learning][slow]") {
   // 30 batches of 256x32 steps with potential shaping: the untrained policy (iteration 0)
   // never reaches the disk, the trained one dwells in it for most of the episode.
   const fs::path dir = TempDir("learn");

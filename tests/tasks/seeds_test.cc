@@ -1,13 +1,17 @@
 // Every seed design parses and validates against its task, is a single-mode monolith, and
-// costs what the paper's formulas give (values worked out by hand, see the comments); the
-// design examples in the task cards validate too.
+// costs what the paper's formulas give (values worked out by hand, see the comments); every
+// seed and example design round-trips through SaveDesign; the design examples in the task
+// cards validate too.
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
+#include "engine/design/design_yaml.h"
 #include "engine/design/validate.h"
 #include "tasks/task_registry.h"
 
@@ -15,14 +19,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<fs::path> SeedFiles(const std::string& task) {
+// the design files in tasks/<task>/<folder>/ (seeds, examples), sorted; none without it.
+std::vector<fs::path> DesignFiles(const std::string& task, const std::string& folder) {
   std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(fs::path(lemca::TaskDir(task)) / "seeds")) {
+  const fs::path dir = fs::path(lemca::TaskDir(task)) / folder;
+  if (!fs::exists(dir)) return files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
     if (entry.path().extension() == ".yaml") files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
   return files;
 }
+
+std::vector<fs::path> SeedFiles(const std::string& task) { return DesignFiles(task, "seeds"); }
 
 // per-step cost of each seed's single mode: seed file stem -> cost.
 std::map<std::string, double> SeedCosts(const std::string& task, const std::string& cs) {
@@ -118,6 +127,38 @@ TEST_CASE("clutter-nav seeds validate and cost what their headers say", "[tasks]
   }
   CHECK(costs.begin()->second == Approx(0.25));     // q00: the cheapest grid point
   CHECK(costs.rbegin()->second == Approx(681.75));  // q24: the dearest
+}
+
+TEST_CASE("seeds: every seed and example design is valid, priced and round-trips", "[tasks][seeds]") {
+  std::vector<fs::path> files;
+  size_t examples = 0;
+  for (const std::string& task : lemca::TaskNames()) {
+    const std::vector<fs::path> seeds = SeedFiles(task);
+    const std::vector<fs::path> task_examples = DesignFiles(task, "examples");
+    files.insert(files.end(), seeds.begin(), seeds.end());
+    files.insert(files.end(), task_examples.begin(), task_examples.end());
+    examples += task_examples.size();
+  }
+  REQUIRE(examples >= 2);
+  std::set<std::string> tasks;
+  for (const fs::path& file : files) {
+    INFO(file.string());
+    const lemca::Validation v = lemca::ValidateDesignFile(file, lemca::GetTaskInfo);
+    REQUIRE(v.Message().empty());
+    tasks.insert(v.design.task);
+    for (const std::string& structure : v.task->cost_structures()) {
+      for (const lemca::Mode& mode : v.design.modes) {
+        const double cost = v.task->ModeCost(mode, structure);
+        REQUIRE(std::isfinite(cost));
+        REQUIRE(cost >= 0.0);
+      }
+    }
+    const lemca::Design original = lemca::LoadDesignFile(file);
+    const std::string saved = lemca::SaveDesign(original, v.task);
+    REQUIRE(lemca::SameDesign(lemca::ParseDesign(saved, "saved.yaml"), original));
+  }
+  // every registered task has seeds.
+  REQUIRE(tasks == std::set<std::string>(lemca::TaskNames().begin(), lemca::TaskNames().end()));
 }
 
 TEST_CASE("task card design examples validate", "[tasks][seeds]") {

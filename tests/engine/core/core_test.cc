@@ -88,7 +88,7 @@ TEST_CASE("engine/core includes nothing of the folders above it", "[core]") {
 }
 
 TEST_CASE("the code version is the source tree's current commit, not the configure-time one",
-          "[core]") {
+          "[core][slow]") {
   // the version is written at every build: after a commit the next build stamps the new one.
   const fs::path source = LEMCA_SOURCE_DIR;
   const std::string version = lemca::CodeVersion();

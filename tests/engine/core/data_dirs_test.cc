@@ -18,7 +18,7 @@ void MakeData(const fs::path& root) {
 
 }  // namespace
 
-TEST_CASE("the data root is beside the binary, installed with it, or the working tree", "[fast]") {
+TEST_CASE("the data root is beside the binary, installed with it, or the working tree", "[core]") {
   const fs::path dir =
       fs::temp_directory_path() / ("lemca_data_dirs_" + std::to_string(::getpid()));
   fs::remove_all(dir);

@@ -162,7 +162,7 @@ TEST_CASE("unified diff: random texts patch back exactly, with a minimal edit", 
   }
 }
 
-TEST_CASE("unified diff: GNU patch applies it", "[core][diff]") {
+TEST_CASE("unified diff: GNU patch applies it", "[core][diff][slow]") {
   const fs::path dir = fs::temp_directory_path() / "lemca_core_diff";
   fs::remove_all(dir);
   fs::create_directories(dir);

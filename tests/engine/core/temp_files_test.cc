@@ -26,7 +26,7 @@ int TempFilesIn(const fs::path& dir) {
 
 }  // namespace
 
-TEST_CASE("a stopping signal during a publish removes the temp file", "[core][signals]") {
+TEST_CASE("a stopping signal during a publish removes the temp file", "[core][signals][slow]") {
   const fs::path dir = fs::temp_directory_path() / "lemca_core_temp_files";
   fs::remove_all(dir);
   fs::create_directories(dir);

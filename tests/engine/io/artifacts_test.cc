@@ -392,7 +392,7 @@ TEST_CASE("archive.h5 round-trips rows and appends idempotently", "[io]") {
   CHECK(ReadArchive(path).size() == 3);
 }
 
-TEST_CASE("concurrent archive appends from several processes lose no row", "[io]") {
+TEST_CASE("concurrent archive appends from several processes lose no row", "[io][slow]") {
   TempDir dir("archive_procs");
   const auto path = dir / "archive.h5";
   std::vector<pid_t> children;

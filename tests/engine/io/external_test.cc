@@ -237,7 +237,7 @@ with h5py.File(d + "/checkpoint.h5", "r") as f:
 print("h5py ok")
 )PY";
 
-TEST_CASE("h5py reads the SPEC §7 names, dtypes and values", "[io][external]") {
+TEST_CASE("h5py reads the SPEC §7 names, dtypes and values", "[io][external][slow]") {
   RequireH5py();
   TempDir dir("h5py");
   WriteSamples(dir);
@@ -249,7 +249,7 @@ TEST_CASE("h5py reads the SPEC §7 names, dtypes and values", "[io][external]") 
   CHECK_THAT(run.output, Catch::Contains("pandas ok") && Catch::Contains("h5py ok"));
 }
 
-TEST_CASE("h5dump -H and h5inspect.py show every file's layout", "[io][external]") {
+TEST_CASE("h5dump -H and h5inspect.py show every file's layout", "[io][external][slow]") {
   RequireH5dump();
   TempDir dir("dump");
   WriteSamples(dir);

@@ -51,7 +51,7 @@ TEST_CASE("a full disk while publishing is an environment error naming the file 
 }
 
 TEST_CASE("a process that hit a full disk while publishing exits with its own status",
-          "[io][h5][faults]") {
+          "[io][h5][faults][slow]") {
   SmallFs fs("h5exit", 512);
   const auto path = fs / "big.h5";
   // the child fails a publish, then exits through atexit (where hdf5 closes what is left).

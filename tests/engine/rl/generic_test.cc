@@ -80,7 +80,7 @@ SynthesisOptions Tiny() {
   return o;
 }
 
-TEST_CASE("msc-ppo synthesizes, loads and evaluates a design of any task", "[rl][generic]") {
+TEST_CASE("msc-ppo synthesizes, loads and evaluates a design of any task", "[rl][generic][slow]") {
   const test::FakeInfo info;
   const test::FakeEnv env({.potential = true});
   const fs::path dir = TaskFolder("two_mode", "1.0");
@@ -151,7 +151,7 @@ TEST_CASE("msc-ppo synthesizes, loads and evaluates a design of any task", "[rl]
 }
 
 TEST_CASE("stage I grows by plateau segments only while its evaluation return improves",
-          "[rl][generic][plateau]") {
+          "[rl][generic][plateau][slow]") {
   const test::FakeInfo info;
   const test::FakeEnv env({.potential = true});
   const fs::path dir = TaskFolder("plateau", "1.0");
@@ -190,7 +190,7 @@ TEST_CASE("stage I grows by plateau segments only while its evaluation return im
 }
 
 TEST_CASE("with the run's target the synthesis records selection by the objective",
-          "[rl][generic][selection]") {
+          "[rl][generic][selection][slow]") {
   const test::FakeInfo info;
   const test::FakeEnv env({.potential = true});
   const fs::path dir = TaskFolder("objective", "1.0");
@@ -203,7 +203,7 @@ TEST_CASE("with the run's target the synthesis records selection by the objectiv
   CHECK_THAT(log.config_yaml, Catch::Contains("select: objective (J_target 5)"));
 }
 
-TEST_CASE("a checkpoint whose network does not fit says which layer differs", "[rl][generic]") {
+TEST_CASE("a checkpoint whose network does not fit says which layer differs", "[rl][generic][slow]") {
   const test::FakeInfo info;
   const test::FakeEnv env({.potential = true});
   const fs::path dir = TaskFolder("shapes", "1.0");
@@ -253,7 +253,7 @@ TEST_CASE("shaping needs the task's potential, a missing checkpoint is named", "
 }
 
 TEST_CASE("monitors read what the task declares or the run asks, and the checkpoint says which",
-          "[rl][generic][monitors]") {
+          "[rl][generic][monitors][slow]") {
   const test::FakeInfo info;
   const test::FakeEnv env({.potential = true});
   const fs::path dir = TaskFolder("monitor_input", "1.0");

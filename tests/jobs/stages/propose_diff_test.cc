@@ -34,7 +34,7 @@ std::string CheckDiffOfWritten(const RunTree& tree, const DesignerInput& parent,
 
 }  // namespace
 
-TEST_CASE("propose: diff.patch describes the design.yaml that was written", "[fast]") {
+TEST_CASE("propose: diff.patch describes the design.yaml that was written", "[propose]") {
   const fs::path run = Scratch("propose_diff");
   RealFileSystem files;
   const RunTree tree(run);

@@ -29,7 +29,7 @@ JobRun RunStage(const char* name, StageContext ctx, const std::string& design) {
 
 }  // namespace
 
-TEST_CASE("llm usage: the budget cap is the run's and raising it resumes", "[fast]") {
+TEST_CASE("llm usage: the budget cap is the run's and raising it resumes", "[search]") {
   const fs::path run = Scratch("budget");
   RealFileSystem files;
   const RunTree tree(run);
@@ -130,7 +130,7 @@ TEST_CASE("llm usage: the budget cap is the run's and raising it resumes", "[fas
 }
 
 TEST_CASE("llm usage: reruns accumulate, an oversized compaction is cut, and the cap fires",
-          "[fast]") {
+          "[search]") {
   const fs::path run = Scratch("reruns");
   RealFileSystem files;
   const RunTree tree(run);
@@ -196,7 +196,7 @@ TEST_CASE("llm usage: reruns accumulate, an oversized compaction is cut, and the
   fs::remove_all(run);
 }
 
-TEST_CASE("llm usage: totals are rewritten only when they change", "[fast]") {
+TEST_CASE("llm usage: totals are rewritten only when they change", "[search]") {
   const fs::path run = Scratch("usage_files");
   const RunTree tree(run);
   fs::create_directories(tree.design(2, "g002_o0") / "proposal");

@@ -35,7 +35,7 @@ RunConfig Config() {
 
 }  // namespace
 
-TEST_CASE("feasible designs rank first by cost and infeasible ones by shortfall", "[fast]") {
+TEST_CASE("feasible designs rank first by cost and infeasible ones by shortfall", "[search]") {
   const auto ranked = Ranked(Population10(), 300);
   std::vector<std::string> ids;
   for (const auto& c : ranked) ids.push_back(c.id);
@@ -51,7 +51,7 @@ TEST_CASE("feasible designs rank first by cost and infeasible ones by shortfall"
   CHECK_FALSE(Feasible(bad, 40));
 }
 
-TEST_CASE("a tournament returns the best of T distinct entrants", "[fast]") {
+TEST_CASE("a tournament returns the best of T distinct entrants", "[search]") {
   const auto pop = Population10();
   Rng rng(42);
   std::map<std::string, int> wins;
@@ -64,7 +64,7 @@ TEST_CASE("a tournament returns the best of T distinct entrants", "[fast]") {
   for (int i = 0; i < 20; ++i) CHECK(pop[Tournament(pop, 50, 300, &rng)].id == "e");
 }
 
-TEST_CASE("offspring plans are reproducible and follow the paper's parameters", "[fast]") {
+TEST_CASE("offspring plans are reproducible and follow the paper's parameters", "[search]") {
   const auto pop = Population10();
   const RunConfig config = Config();
   const auto plan = PlanOffspring(config, 1, pop, pop, std::nullopt);
@@ -104,7 +104,7 @@ TEST_CASE("offspring plans are reproducible and follow the paper's parameters", 
   CHECK(explore / static_cast<double>(total) == Approx(0.2).margin(0.04));
 }
 
-TEST_CASE("a small population gives fewer inspirations and no hang", "[fast]") {
+TEST_CASE("a small population gives fewer inspirations and no hang", "[search]") {
   const RunConfig config = Config();
   const auto plan = PlanOffspring(config, 1, {C("only", 10, 0.1)}, {}, std::nullopt);
   REQUIRE(plan.size() == 3);
@@ -115,7 +115,7 @@ TEST_CASE("a small population gives fewer inspirations and no hang", "[fast]") {
                     "generation was evaluated)");
 }
 
-TEST_CASE("the refine variants pick the best or the latest design without inspirations", "[fast]") {
+TEST_CASE("the refine variants pick the best or the latest design without inspirations", "[search]") {
   const auto pop = Population10();
   RunConfig config = Config();
   config.variant = "refine-best+log";
@@ -134,7 +134,7 @@ TEST_CASE("the refine variants pick the best or the latest design without inspir
 }
 
 TEST_CASE("survival keeps the top N - N_new of the previous population plus the offspring",
-          "[fast]") {
+          "[search]") {
   RunConfig config = Config();
   config.ga.population = 6;
   config.ga.offspring = 2;
@@ -147,7 +147,7 @@ TEST_CASE("survival keeps the top N - N_new of the previous population plus the 
   CHECK(ids == std::vector<std::string>{"g001_o0", "e", "a", "b", "g", "g001_o1"});
 }
 
-TEST_CASE("plan and population files round-trip", "[fast]") {
+TEST_CASE("plan and population files round-trip", "[search]") {
   GenerationPlan plan;
   plan.generation = 2;
   plan.variant = "ga+log";

@@ -41,7 +41,7 @@ ProposalContext Context(const fs::path& run, const RunConfig& config, const Desi
 
 }  // namespace
 
-TEST_CASE("llm designer: a good diff is accepted and every call is saved", "[fast]") {
+TEST_CASE("llm designer: a good diff is accepted and every call is saved", "[search]") {
   const fs::path run = Scratch("good");
   LocalChatServer server;
   Endpoint env(server.base_url());
@@ -103,7 +103,7 @@ TEST_CASE("llm designer: a good diff is accepted and every call is saved", "[fas
   fs::remove_all(run);
 }
 
-TEST_CASE("llm designer: a diff that does not apply is retried with the error", "[fast]") {
+TEST_CASE("llm designer: a diff that does not apply is retried with the error", "[search]") {
   const fs::path run = Scratch("retry");
   LocalChatServer server;
   Endpoint env(server.base_url());
@@ -151,7 +151,7 @@ TEST_CASE("llm designer: a call in flight is shown with its elapsed time", "[llm
   fs::remove_all(run);
 }
 
-TEST_CASE("llm designer: a reply that fails twice leaves an invalid offspring", "[fast]") {
+TEST_CASE("llm designer: a reply that fails twice leaves an invalid offspring", "[search]") {
   const fs::path run = Scratch("invalid");
   LocalChatServer server;
   Endpoint env(server.base_url());
@@ -172,7 +172,7 @@ TEST_CASE("llm designer: a reply that fails twice leaves an invalid offspring", 
   fs::remove_all(run);
 }
 
-TEST_CASE("llm designer: replies that never apply leave no design and say why", "[fast]") {
+TEST_CASE("llm designer: replies that never apply leave no design and say why", "[search]") {
   const fs::path run = Scratch("noapply");
   LocalChatServer server;
   Endpoint env(server.base_url());
@@ -190,7 +190,7 @@ TEST_CASE("llm designer: replies that never apply leave no design and say why", 
   fs::remove_all(run);
 }
 
-TEST_CASE("llm designer: endpoint failures stop the stage with a clear error", "[fast]") {
+TEST_CASE("llm designer: endpoint failures stop the stage with a clear error", "[search]") {
   const fs::path run = Scratch("down");
   LocalChatServer server;
   Endpoint env(server.base_url());
@@ -213,7 +213,7 @@ TEST_CASE("llm designer: endpoint failures stop the stage with a clear error", "
   fs::remove_all(run);
 }
 
-TEST_CASE("llm designer: the design log is one compaction call, saved", "[fast]") {
+TEST_CASE("llm designer: the design log is one compaction call, saved", "[search]") {
   const fs::path run = Scratch("summary");
   LocalChatServer server;
   Endpoint env(server.base_url());
@@ -258,7 +258,7 @@ TEST_CASE("llm designer: the design log is one compaction call, saved", "[fast]"
   fs::remove_all(run);
 }
 
-TEST_CASE("designer factory: offline without an endpoint, llm needs one", "[fast]") {
+TEST_CASE("designer factory: offline without an endpoint, llm needs one", "[search]") {
   ::unsetenv("LEMCA_LLM_BASE_URL");
   RunConfig config = Config();
   config.designer = "auto";

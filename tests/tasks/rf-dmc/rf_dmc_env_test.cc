@@ -511,7 +511,7 @@ TEST_CASE_METHOD(NoMujocoWarnings, "RayScan: sensors from design entries, bad on
 }
 
 TEST_CASE_METHOD(NoMujocoWarnings, "rf-dmc: a seed synthesizes and evaluates at the smoke budget",
-                 "[rfdmc][synthesize]") {
+                 "[rfdmc][synthesize][slow]") {
   // a two-mode cartpole design (swing-up scan, a cheaper one near upright) end to end.
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / "rf-dmc-smoke";

@@ -74,7 +74,7 @@ struct ChatRun {
 
 }  // namespace
 
-TEST_CASE("llm single-chat: each proposal replays the earlier exchanges and results", "[fast]") {
+TEST_CASE("llm single-chat: each proposal replays the earlier exchanges and results", "[search]") {
   ChatRun r("single_chat");
   LocalChatServer server;
   Endpoint env(server.base_url());
@@ -155,7 +155,7 @@ TEST_CASE("llm single-chat: each proposal replays the earlier exchanges and resu
   CHECK(FilesContaining(r.run, kKey).empty());
 }
 
-TEST_CASE("llm single-chat: the conversation keeps the newest turns", "[fast]") {
+TEST_CASE("llm single-chat: the conversation keeps the newest turns", "[search]") {
   ChatRun r("single_chat_window");
   LocalChatServer server;
   Endpoint env(server.base_url());
@@ -187,7 +187,7 @@ TEST_CASE("llm single-chat: the conversation keeps the newest turns", "[fast]") 
   CHECK(sent[sent.size() - 2]["content"] == "reply of " + ids[kSingleChatTurns]);
 }
 
-TEST_CASE("llm single-chat: a damaged exchange record is named", "[fast]") {
+TEST_CASE("llm single-chat: a damaged exchange record is named", "[search]") {
   ChatRun r("single_chat_bad");
   LocalChatServer server;
   Endpoint env(server.base_url());

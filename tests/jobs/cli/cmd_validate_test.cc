@@ -1,15 +1,14 @@
-// Every seed design under tasks/ is valid for its task, priced by it, and round-trips through
-// SaveDesign; and the lemca cli (validate, cost) agrees.
+// The lemca cli's validate and cost commands: every seed design under tasks/ is ok and priced
+// as the task prices it; a broken design, a missing file or another file's content is refused
+// with file, line and column, never quoting what it read.
 #include <sys/wait.h>
 
 #include <algorithm>
 #include <catch2/catch.hpp>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <set>
 
 #include "engine/core/atomic_file.h"
 #include "engine/design/design_yaml.h"
@@ -21,19 +20,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// the design files in every tasks/<task>/<folder>/ (seeds, examples).
-std::vector<fs::path> DesignFiles(const std::string& folder) {
+// the seed designs of every task (tasks/<task>/seeds/*.yaml), sorted.
+std::vector<fs::path> SeedFiles() {
   std::vector<fs::path> files;
   for (const auto& entry : fs::recursive_directory_iterator(fs::path(LEMCA_SOURCE_DIR) / "tasks")) {
-    if (entry.path().extension() == ".yaml" && entry.path().parent_path().filename() == folder) {
+    if (entry.path().extension() == ".yaml" && entry.path().parent_path().filename() == "seeds") {
       files.push_back(entry.path());
     }
   }
   std::sort(files.begin(), files.end());
   return files;
 }
-
-std::vector<fs::path> SeedFiles() { return DesignFiles("seeds"); }
 
 struct Run {
   int code = 0;
@@ -59,33 +56,7 @@ Run Lemca(const std::string& args) {
 
 }  // namespace
 
-TEST_CASE("seeds: every seed and example design is valid, priced and round-trips", "[seeds]") {
-  std::vector<fs::path> files = SeedFiles();
-  const std::vector<fs::path> examples = DesignFiles("examples");
-  REQUIRE(examples.size() >= 2);
-  files.insert(files.end(), examples.begin(), examples.end());
-  std::set<std::string> tasks;
-  for (const fs::path& file : files) {
-    INFO(file.string());
-    const lemca::Validation v = lemca::ValidateDesignFile(file, lemca::GetTaskInfo);
-    REQUIRE(v.Message().empty());
-    tasks.insert(v.design.task);
-    for (const std::string& structure : v.task->cost_structures()) {
-      for (const lemca::Mode& mode : v.design.modes) {
-        const double cost = v.task->ModeCost(mode, structure);
-        REQUIRE(std::isfinite(cost));
-        REQUIRE(cost >= 0.0);
-      }
-    }
-    const lemca::Design original = lemca::LoadDesignFile(file);
-    const std::string saved = lemca::SaveDesign(original, v.task);
-    REQUIRE(lemca::SameDesign(lemca::ParseDesign(saved, "saved.yaml"), original));
-  }
-  // every registered task has seeds.
-  REQUIRE(tasks == std::set<std::string>(lemca::TaskNames().begin(), lemca::TaskNames().end()));
-}
-
-TEST_CASE("cli: lemca validate accepts every seed and rejects a broken design", "[seeds][cli]") {
+TEST_CASE("cli: lemca validate accepts every seed and rejects a broken design", "[seeds][cli][slow]") {
   std::string args = "validate";
   std::string expected;
   for (const fs::path& file : SeedFiles()) {
@@ -126,7 +97,7 @@ TEST_CASE("cli: lemca validate accepts every seed and rejects a broken design", 
 }
 
 TEST_CASE("cli: a design that is another file's content is refused without quoting it",
-          "[seeds][cli][secrets]") {
+          "[seeds][cli][secrets][slow]") {
   const fs::path dir = fs::temp_directory_path() / "lemca_design_cli_secrets";
   fs::remove_all(dir);
   fs::create_directories(dir / "run");
@@ -173,7 +144,7 @@ TEST_CASE("cli: a design that is another file's content is refused without quoti
   fs::remove_all(dir);
 }
 
-TEST_CASE("cli: lemca cost prints every mode's per-step cost in mode order", "[seeds][cli]") {
+TEST_CASE("cli: lemca cost prints every mode's per-step cost in mode order", "[seeds][cli][slow]") {
   for (const fs::path& file : SeedFiles()) {
     INFO(file.string());
     const lemca::Validation v = lemca::ValidateDesignFile(file, lemca::GetTaskInfo);
@@ -204,7 +175,7 @@ TEST_CASE("cli: lemca cost prints every mode's per-step cost in mode order", "[s
                             0) == 0);
 }
 
-TEST_CASE("cli: the SPEC example prices its modes as SPEC §3 says", "[seeds][cli]") {
+TEST_CASE("cli: the SPEC example prices its modes as SPEC §3 says", "[seeds][cli][slow]") {
   // tasks/point-to-disk/examples/braking-two-mode.yaml is the SPEC §3 example, verbatim.
   const fs::path file =
       fs::path(LEMCA_SOURCE_DIR) / "tasks/point-to-disk/examples/braking-two-mode.yaml";

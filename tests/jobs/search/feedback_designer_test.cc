@@ -102,7 +102,7 @@ io::Feedback TwoModeFeedback() {
 
 }  // namespace
 
-TEST_CASE("splits take their thresholds from the quantiles measured in the mode", "[fast]") {
+TEST_CASE("splits take their thresholds from the quantiles measured in the mode", "[search]") {
   const io::Feedback f = MonolithFeedback();
   const std::map<std::string, std::set<double>> measured = {{"x", {-0.6, 0.05, 0.7}},
                                                             {"y", {-0.5, -0.02, 0.55}},
@@ -139,7 +139,7 @@ TEST_CASE("splits take their thresholds from the quantiles measured in the mode"
   }
 }
 
-TEST_CASE("splits cut at the reward edge: the largest rewarded r, rounded up", "[fast]") {
+TEST_CASE("splits cut at the reward edge: the largest rewarded r, rounded up", "[search]") {
   // the monolith earns only inside the disk: rewarded r in [0.0001, 0.009987], q90 0.77.
   io::Feedback f = MonolithFeedback();
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -182,7 +182,7 @@ TEST_CASE("splits cut at the reward edge: the largest rewarded r, rounded up", "
   }
 }
 
-TEST_CASE("threshold moves take a quantile of the variable in the condition's mode", "[fast]") {
+TEST_CASE("threshold moves take a quantile of the variable in the condition's mode", "[search]") {
   const io::Feedback f = TwoModeFeedback();
   const std::set<double> approach_r = {0.02, 0.3, 0.9}, inside_r = {0.002, 0.005, 0.009};
   Rng rng(4);
@@ -204,7 +204,7 @@ TEST_CASE("threshold moves take a quantile of the variable in the condition's mo
   CHECK(measured >= 15);
 }
 
-TEST_CASE("cheapen picks the mode that earns at a high cost share, and only that one", "[fast]") {
+TEST_CASE("cheapen picks the mode that earns at a high cost share, and only that one", "[search]") {
   Rng rng(8);
   const io::Feedback f = TwoModeFeedback();
   const Design d = Parse(kSensingInside);
@@ -241,7 +241,7 @@ TEST_CASE("cheapen picks the mode that earns at a high cost share, and only that
   }
 }
 
-TEST_CASE("offline proposals with feedback are reproducible and use it", "[fast]") {
+TEST_CASE("offline proposals with feedback are reproducible and use it", "[search]") {
   const fs::path dir = Scratch("offline_feedback");
   OfflineDesigner designer;
   RunConfig config = Config();
@@ -279,7 +279,7 @@ TEST_CASE("offline proposals with feedback are reproducible and use it", "[fast]
   fs::remove_all(dir);
 }
 
-TEST_CASE("the llm prompt shows the feedback table, or says it was not recorded", "[fast]") {
+TEST_CASE("the llm prompt shows the feedback table, or says it was not recorded", "[search]") {
   const fs::path run = Scratch("feedback_prompt");
   LocalChatServer server;
   Endpoint env(server.base_url());
@@ -355,7 +355,7 @@ int InsideKind(const Design& d) {
 TEST_CASE(
     "with a monolith's measured feedback the designer still finds sense-little-inside "
     "designs",
-    "[fast]") {
+    "[search]") {
   const fs::path dir = Scratch("offline_feedback_inside");
   OfflineDesigner designer;
   RunConfig config = Config();
@@ -395,7 +395,7 @@ TEST_CASE(
   fs::remove_all(dir);
 }
 
-TEST_CASE("lemca feedback recomputes the table from rollouts.h5", "[fast]") {
+TEST_CASE("lemca feedback recomputes the table from rollouts.h5", "[search][slow]") {
   const fs::path dir = Scratch("feedback_cli");
   io::RolloutsInfo info;
   info.task = "point-to-disk";

@@ -20,7 +20,7 @@
 namespace fs = std::filesystem;
 using namespace lemca;
 
-TEST_CASE("nav evaluation writes metrics.h5 and a plottable rollouts.h5", "[tasks][nav][eval]") {
+TEST_CASE("nav evaluation writes metrics.h5 and a plottable rollouts.h5", "[tasks][nav][eval][slow]") {
   const TaskInfo& info = GetTaskInfo("clutter-nav");
   Design design =
       LoadDesignFile(fs::path(LEMCA_SOURCE_DIR) / "tasks/clutter-nav/seeds/q04_cost2.688.yaml");
@@ -75,7 +75,7 @@ TEST_CASE("nav evaluation writes metrics.h5 and a plottable rollouts.h5", "[task
   fs::remove_all(dir);
 }
 
-TEST_CASE("lemca synthesize and evaluate run a clutter-nav design", "[tasks][nav][eval]") {
+TEST_CASE("lemca synthesize and evaluate run a clutter-nav design", "[tasks][nav][eval][slow]") {
   const fs::path dir = fs::temp_directory_path() / ("lemca_nav_jobs_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   SynthesisOptions synth;

@@ -214,7 +214,7 @@ TEST_CASE("a small space of integers is used up, then rounds come short instead 
 }
 
 TEST_CASE("lemca bo runs rounds of smoke trainings, resumes, and refuses another template",
-          "[bo][e2e]") {
+          "[bo][e2e][slow]") {
   const fs::path dir = ScratchDir("bo_e2e");
   const fs::path run = dir / "bo_t1";
   const std::vector<std::string> args = {"bo",
@@ -292,7 +292,7 @@ TEST_CASE("lemca bo runs rounds of smoke trainings, resumes, and refuses another
   fs::remove_all(dir);
 }
 
-TEST_CASE("lemca bo on a space of two points evaluates both and stops, saying so", "[bo][e2e]") {
+TEST_CASE("lemca bo on a space of two points evaluates both and stops, saying so", "[bo][e2e][slow]") {
   const fs::path dir = ScratchDir("bo_small");
   { std::ofstream(dir / "T_small.yaml") << SmallT1(0); }
   const std::vector<std::string> args = {"bo",

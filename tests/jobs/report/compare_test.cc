@@ -48,7 +48,7 @@ std::string PageCheck(const std::string& dom) {
 }
 
 TEST_CASE("lemca ablation runs variants x seeds as runs, and the pages render in a browser",
-          "[ablation][e2e][browser]") {
+          "[ablation][e2e][browser][slow]") {
   const fs::path dir = ScratchDir("ablation");
   // a tiny experiment: one seed design, one offspring per generation, two variants.
   std::string config = Slurp(testing::SmokeConfig());

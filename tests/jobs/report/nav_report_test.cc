@@ -24,7 +24,7 @@ std::vector<std::string> Words(const std::string& line) {
 
 }  // namespace
 
-TEST_CASE("clutter-nav: the table names its metrics and the report draws the sweep", "[e2e][nav]") {
+TEST_CASE("clutter-nav: the table names its metrics and the report draws the sweep", "[e2e][nav][slow]") {
   REQUIRE(fs::exists(LemcaBinary()));
   const fs::path dir = ScratchDir("nav_report");
   const fs::path run = dir / "run";

@@ -16,7 +16,7 @@ namespace lemca::jobs {
 
 namespace fs = std::filesystem;
 
-TEST_CASE("an in-process job that fails is shown with the time it took", "[fast]") {
+TEST_CASE("an in-process job that fails is shown with the time it took", "[scheduler]") {
   const fs::path dir = testing::ScratchDir("progress");
   const fs::path log = dir / "stderr.txt";
   // stderr into a file while the progress prints.

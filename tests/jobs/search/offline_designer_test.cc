@@ -100,7 +100,7 @@ int InsideKind(const Design& d) {
 
 }  // namespace
 
-TEST_CASE("threshold hints come from the task's variable docs", "[fast]") {
+TEST_CASE("threshold hints come from the task's variable docs", "[search]") {
   const auto hints = ThresholdHints(P2d());
   REQUIRE(hints.size() == 1);
   CHECK(hints[0].variable == "r");
@@ -115,7 +115,7 @@ TEST_CASE("threshold hints come from the task's variable docs", "[fast]") {
 }
 
 TEST_CASE("split adds a mode with complementary transitions and a covering initial rule",
-          "[fast]") {
+          "[search]") {
   Rng rng(3);
   int splits = 0;
   for (int i = 0; i < 50; ++i) {
@@ -136,7 +136,7 @@ TEST_CASE("split adds a mode with complementary transitions and a covering initi
   CHECK(splits >= 45);  // a split on a variable's range is nearly always a valid design
 }
 
-TEST_CASE("merge and threshold moves edit multi-mode designs consistently", "[fast]") {
+TEST_CASE("merge and threshold moves edit multi-mode designs consistently", "[search]") {
   Rng rng(5);
   Design d = Seed("sector5_sigma0.2.yaml");
   // a fixed split so the edits below are checkable.
@@ -166,7 +166,7 @@ TEST_CASE("merge and threshold moves edit multi-mode designs consistently", "[fa
 }
 
 TEST_CASE("every offline proposal validates and stays in domain and differs from its parent",
-          "[fast]") {
+          "[search]") {
   const fs::path dir = fs::temp_directory_path() / ("lemca_offline_" + std::to_string(::getpid()));
   OfflineDesigner designer;
   RunConfig config;
@@ -209,7 +209,7 @@ TEST_CASE("every offline proposal validates and stays in domain and differs from
   fs::remove_all(dir);
 }
 
-TEST_CASE("proposals are reproducible from the stream", "[fast]") {
+TEST_CASE("proposals are reproducible from the stream", "[search]") {
   const fs::path dir =
       fs::temp_directory_path() / ("lemca_offline_rep_" + std::to_string(::getpid()));
   OfflineDesigner designer;
@@ -232,7 +232,7 @@ TEST_CASE("proposals are reproducible from the stream", "[fast]") {
   fs::remove_all(dir);
 }
 
-TEST_CASE("an offspring never repeats a design of the archive even renamed", "[fast]") {
+TEST_CASE("an offspring never repeats a design of the archive even renamed", "[search]") {
   // from sector4, one sector less is sector3 (a seed): the archive already trained it.
   const fs::path dir =
       fs::temp_directory_path() / ("lemca_offline_archive_" + std::to_string(::getpid()));
@@ -268,7 +268,7 @@ TEST_CASE("an offspring never repeats a design of the archive even renamed", "[f
 
 TEST_CASE(
     "from a feasible monolith the designer finds cheaper sense-little-inside two-mode designs",
-    "[fast]") {
+    "[search]") {
   const fs::path dir =
       fs::temp_directory_path() / ("lemca_offline_blind_" + std::to_string(::getpid()));
   OfflineDesigner designer;

@@ -89,7 +89,7 @@ class FakeCommandRunner : public CommandRunner {
 
 }  // namespace
 
-TEST_CASE("a job runs once and is fresh until an input or setting or output changes", "[fast]") {
+TEST_CASE("a job runs once and is fresh until an input or setting or output changes", "[scheduler]") {
   MemoryFileSystem fs;
   fs.Write("in.txt", "a");
   const FakeStage s{"in.txt", "out.txt", ".lemca/s.json", "s"};
@@ -121,7 +121,7 @@ TEST_CASE("a job runs once and is fresh until an input or setting or output chan
   CHECK(runs[".lemca/s.json"] == 3);
 }
 
-TEST_CASE("a forced job keeps its previous outputs until the new ones are published", "[fast]") {
+TEST_CASE("a forced job keeps its previous outputs until the new ones are published", "[scheduler]") {
   MemoryFileSystem fs;
   fs.Write("in.txt", "a");
   FakeStage s{"in.txt", "out.txt", ".lemca/s.json", "s"};
@@ -169,7 +169,7 @@ TEST_CASE("a forced job keeps its previous outputs until the new ones are publis
   CHECK(CheckJob(fs, spec).fresh);
 }
 
-TEST_CASE("an output damaged after it was published makes its job stale", "[fast]") {
+TEST_CASE("an output damaged after it was published makes its job stale", "[scheduler]") {
   MemoryFileSystem fs;
   fs.Write("in.txt", "a");
   const FakeStage s{"in.txt", "out.txt", ".lemca/s.json", "s"};
@@ -185,7 +185,7 @@ TEST_CASE("an output damaged after it was published makes its job stale", "[fast
   CHECK(runs[".lemca/s.json"] == 2);
 }
 
-TEST_CASE("fingerprints name files relative to the run, so a moved run stays fresh", "[fast]") {
+TEST_CASE("fingerprints name files relative to the run, so a moved run stays fresh", "[scheduler]") {
   MemoryFileSystem fs;
   const auto spec_in = [](const fs::path& run) {
     JobSpec spec;
@@ -235,7 +235,7 @@ TEST_CASE("fingerprints name files relative to the run, so a moved run stays fre
   CHECK(CheckJob(fs, b).reason == "input:<run>/d/design.yaml changed");
 }
 
-TEST_CASE("a body that throws leaves no record so the job reruns", "[fast]") {
+TEST_CASE("a body that throws leaves no record so the job reruns", "[scheduler]") {
   MemoryFileSystem fs;
   fs.Write("in.txt", "a");
   FakeStage s{"in.txt", "out.txt", ".lemca/s.json", "s"};
@@ -251,7 +251,7 @@ TEST_CASE("a body that throws leaves no record so the job reruns", "[fast]") {
 }
 
 TEST_CASE("a body stopped on a run-wide limit is told apart by its type, not its message",
-          "[fast]") {
+          "[scheduler]") {
   MemoryFileSystem fs;
   FakeCommandRunner runner(1);
   const auto run_one = [&](const JobBody& body) {
@@ -269,7 +269,7 @@ TEST_CASE("a body stopped on a run-wide limit is told apart by its type, not its
       run_one([]() -> BodyResult { throw Error("llm usage budget reached while proposing x"); }));
 }
 
-TEST_CASE("a rerun removes the temp files of a killed write", "[fast]") {
+TEST_CASE("a rerun removes the temp files of a killed write", "[scheduler]") {
   MemoryFileSystem fs;
   fs.Write("in", "1");
   fs.Write("d/.metrics.h5.tmp.123.456", "half");
@@ -291,7 +291,7 @@ TEST_CASE("a rerun removes the temp files of a killed write", "[fast]") {
   CHECK(fs.List("d/.lemca") == std::vector<std::string>{"evaluate.json"});
 }
 
-TEST_CASE("a failed job is a result and its dependents are recorded skipped", "[fast]") {
+TEST_CASE("a failed job is a result and its dependents are recorded skipped", "[scheduler]") {
   MemoryFileSystem fs;
   fs.Write("d/design.yaml", "bad");
   JobSpec validate;
@@ -333,7 +333,7 @@ TEST_CASE("a failed job is a result and its dependents are recorded skipped", "[
 }
 
 // two designs, a three-stage chain each: only the chain of a changed design reruns.
-TEST_CASE("the scheduler skips done work and reruns exactly the dependents of a change", "[fast]") {
+TEST_CASE("the scheduler skips done work and reruns exactly the dependents of a change", "[scheduler]") {
   MemoryFileSystem fs;
   fs.Write("a/design.yaml", "A");
   fs.Write("b/design.yaml", "B");
@@ -382,7 +382,7 @@ TEST_CASE("the scheduler skips done work and reruns exactly the dependents of a 
 }
 
 TEST_CASE("children run at most `parallelism` at a time and are judged by their artifacts",
-          "[fast]") {
+          "[scheduler]") {
   MemoryFileSystem fs;
   std::vector<FakeStage> stages;
   for (int i = 0; i < 5; ++i) {
@@ -439,7 +439,7 @@ TEST_CASE("children run at most `parallelism` at a time and are judged by their 
   CHECK(runner.started == std::vector<std::string>{"d1", "d3"});
 }
 
-TEST_CASE("the local executor splits the cores it may use under the LEMCA_THREADS cap", "[fast]") {
+TEST_CASE("the local executor splits the cores it may use under the LEMCA_THREADS cap", "[scheduler]") {
   MemoryFileSystem fs;
   const int cores = tbb::info::default_concurrency();
   {
@@ -459,7 +459,7 @@ TEST_CASE("the local executor splits the cores it may use under the LEMCA_THREAD
   CHECK(wide.ThreadsPerJob(64) == 1);
 }
 
-TEST_CASE("a child whose upstream failed is recorded skipped without a process", "[fast]") {
+TEST_CASE("a child whose upstream failed is recorded skipped without a process", "[scheduler]") {
   MemoryFileSystem fs;
   fs.Write("d/design.yaml", "x");
   JobSpec validate;
@@ -486,7 +486,7 @@ TEST_CASE("a child whose upstream failed is recorded skipped without a process",
   CHECK(sched.results()[0].outcome == Outcome::kSkipped);
 }
 
-TEST_CASE("the in-memory filesystem lists and removes trees and counts writes", "[fast]") {
+TEST_CASE("the in-memory filesystem lists and removes trees and counts writes", "[scheduler]") {
   MemoryFileSystem fs;
   fs.Write("run/gen_000/designs/a/design.yaml", "x");
   fs.Write("run/gen_000/designs/b/design.yaml", "y");
@@ -503,7 +503,7 @@ TEST_CASE("the in-memory filesystem lists and removes trees and counts writes", 
 
 namespace lemca::jobs {
 
-TEST_CASE("a held lock makes a second holder fail with a clear message", "[fast]") {
+TEST_CASE("a held lock makes a second holder fail with a clear message", "[scheduler]") {
   const fs::path path = fs::temp_directory_path() / ("lemca_lock_" + std::to_string(::getpid()));
   {
     const FileLock first(path, "run r", 0.0);
@@ -515,7 +515,7 @@ TEST_CASE("a held lock makes a second holder fail with a clear message", "[fast]
 }
 
 TEST_CASE("Rename moves a file or a folder on both filesystems and names a failed target",
-          "[fast]") {
+          "[scheduler]") {
   MemoryFileSystem mem;
   mem.Write("tmp/a.h5", "a");
   mem.Write("tmp/sub/b.txt", "b");
@@ -547,7 +547,7 @@ TEST_CASE("Rename moves a file or a folder on both filesystems and names a faile
 namespace lemca::jobs {
 namespace {
 
-TEST_CASE("children finish and start while an in-process job (an LLM call) is running", "[fast]") {
+TEST_CASE("children finish and start while an in-process job (an LLM call) is running", "[scheduler]") {
   MemoryFileSystem fs;
   fs.Write("a/in", "a");
   fs.Write("c/in", "c");

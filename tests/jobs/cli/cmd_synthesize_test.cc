@@ -46,7 +46,7 @@ std::vector<std::string> Keys(const nlohmann::ordered_json& j) {
 
 }  // namespace
 
-TEST_CASE("lemca synthesize and evaluate print the documented json", "[rl][cli]") {
+TEST_CASE("lemca synthesize and evaluate print the documented json", "[rl][cli][slow]") {
   // tests/CMakeLists.txt builds build/lemca with this test binary.
   INFO("build/lemca is missing: cmake --build build builds it with the tests");
   REQUIRE(fs::exists(fs::path(LEMCA_BINARY_DIR) / "lemca"));
@@ -96,7 +96,7 @@ TEST_CASE("lemca synthesize and evaluate print the documented json", "[rl][cli]"
 TEST_CASE(
     "synthesize --out refuses another design's results and evaluate is bounded and "
     "exits cleanly on a full disk",
-    "[rl][cli][faults]") {
+    "[rl][cli][faults][slow]") {
   REQUIRE(fs::exists(fs::path(LEMCA_BINARY_DIR) / "lemca"));
   const fs::path dir = fs::temp_directory_path() / "lemca_rl_cli_faults";
   fs::remove_all(dir);
@@ -160,7 +160,7 @@ TEST_CASE(
 }
 
 TEST_CASE("a stopped lemca synthesize leaves no temp file and exits non-zero",
-          "[rl][cli][signals]") {
+          "[rl][cli][signals][slow]") {
   REQUIRE(fs::exists(fs::path(LEMCA_BINARY_DIR) / "lemca"));
   const fs::path dir = fs::temp_directory_path() / "lemca_rl_cli_sigterm";
   fs::remove_all(dir);

@@ -100,7 +100,7 @@ void CheckSweepOnSlurm(const fs::path& dir) {
 }  // namespace
 
 TEST_CASE("slurm executor: job arrays with afterok give the local results, also for bo and a sweep",
-          "[slurm][e2e]") {
+          "[slurm][e2e][slow]") {
   // CI runs as root with every package installed: a missing one fails, naming it.
   if (::geteuid() != 0) FAIL("the slurm test starts slurmctld and munged and must run as root");
   if (!fs::exists("/usr/sbin/slurmctld")) FAIL("no /usr/sbin/slurmctld: install slurm-wlm");

@@ -278,8 +278,9 @@ std::vector<GenerationOutcome> RunGenerations(const DriverOptions& options) {
   progress.Note(DescribeDataDirs());
   progress.Note(announcement);
   progress.Note("run " + tree.run().string() + ": " + config.task + " [" + config.cost_structure +
-                "], target J >= " + FormatNumber(config.target) + ", budget " + config.budget +
-                ", executor " + config.executor.kind + ", generations 0.." + std::to_string(last));
+                "], target J >= " + FormatNumber(config.target) + ", budget " +
+                SynthesizerSetting(config, "budget").value_or("-") + ", executor " +
+                config.executor.kind + ", generations 0.." + std::to_string(last));
 
   RoundSource ga;
   ga.noun = "generation";

@@ -10,7 +10,7 @@
 #include "engine/core/spellcheck.h"
 #include "engine/core/yaml_io.h"
 #include "engine/design/limits.h"
-#include "engine/rl/budget.h"
+#include "jobs/synthesis.h"
 #include "tasks/task_registry.h"
 
 namespace lemca::jobs {
@@ -113,9 +113,15 @@ std::string Quote(const std::string& s) { return YAML::Dump(YAML::Node(s)); }
 RunConfig ParseRunConfig(std::string_view text, const std::string& path) {
   const YAML::Node root = ParseYaml(text, path, YamlLimits{1 << 16, 8, 2000});
   if (!root.IsDefined() || root.IsNull()) throw Error(path + ": empty run config");
-  CheckKeys(root, path, {"task", "target"},
-            {"cost_structure", "designer", "variant", "budget", "synthesis", "generations", "seed",
-             "ga", "evaluation", "seeds", "executor"});
+  // after the synthesizer blocks, budget and synthesis: msc-ppo's settings as spelled before
+  // its block (msc_options.h).
+  std::vector<std::string> optional = {"cost_structure", "designer", "variant"};
+  for (const std::string& kind : SynthesizerKinds()) optional.push_back(kind);
+  for (const char* key :
+       {"generations", "seed", "ga", "evaluation", "seeds", "executor", "budget", "synthesis"}) {
+    optional.emplace_back(key);
+  }
+  CheckKeys(root, path, {"task", "target"}, optional);
   RunConfig c;
   c.source = path;
 
@@ -130,33 +136,18 @@ RunConfig ParseRunConfig(std::string_view text, const std::string& path) {
   c.target = ReadDouble(root["target"], path, "target", 0.0, 1e12);
   if (root["designer"]) c.designer = ReadChoice(root["designer"], path, "designer", kDesigners);
   if (root["variant"]) c.variant = ReadChoice(root["variant"], path, "variant", kVariants);
-  if (root["budget"]) {
-    c.budget = ReadString(root["budget"], path, "budget");
-    // a training budget: only tasks whose designs are trained (msc-ppo) have budgets/.
-    if (GetTask(c.task).synthesizer == kMscPpo &&
-        !std::filesystem::is_regular_file(BudgetFile(c))) {
-      const std::vector<std::string> known = rl::BudgetNames(GetTask(c.task).dir());
-      FailAt(path, root["budget"], "budget: " + UnknownName("budget", c.budget, known));
+  // the synthesizer's own block, parsed by its kind (which also reads its older spelling at
+  // the top level: msc-ppo's `budget:` and `synthesis:`); another kind's block is an error.
+  const std::string kind(GetTask(c.task).synthesizer);
+  for (const std::string& other : SynthesizerKinds()) {
+    if (other != kind && root[other]) {
+      FailAt(path, root[other],
+             other + ": task " + c.task + " is synthesized by " + kind +
+                 ", whose options block is `" + kind + ":`");
     }
   }
-  // the budget file is checked now too (strict, every value in its domain): a bad one would
-  // fail every training, a fault of the config recorded as verdicts on the designs.
-  if (GetTask(c.task).synthesizer == kMscPpo) {
-    try {
-      rl::LoadBudget(GetTask(c.task).dir(), c.budget);
-    } catch (const Error& e) {
-      FailAt(path, root["budget"] ? root["budget"] : root["task"],
-             std::string("budget: ") + e.what());
-    }
-  }
-  if (const YAML::Node s = root["synthesis"]) {
-    CheckKeys(s, path, {}, {"seeds", "monitor_input"}, "synthesis");
-    if (s["seeds"]) c.synthesis_seeds = ReadIntIn(s["seeds"], path, "synthesis.seeds", 0, 64);
-    if (s["monitor_input"]) {
-      c.monitor_input = ReadChoice(s["monitor_input"], path, "synthesis.monitor_input",
-                                   {"task", "observation", "privileged"});
-    }
-  }
+  c.synthesizer =
+      SynthesizerOf(GetTask(c.task)).ParseOptions(root[kind], root, path, GetTask(c.task).Handle());
   if (root["generations"])
     c.generations = ReadIntIn(root["generations"], path, "generations", 0, 999);
   if (root["seed"]) c.seed = static_cast<uint64_t>(ReadInt(root["seed"], path, "seed", 0));
@@ -205,14 +196,15 @@ std::vector<std::pair<std::string, std::string>> FlattenRunConfig(const RunConfi
                                                                   bool with_executor) {
   auto num = [](double v) { return FormatNumber(v); };
   std::vector<std::pair<std::string, std::string>> out = {
-      {"task", c.task},
-      {"cost_structure", c.cost_structure},
-      {"target", num(c.target)},
-      {"designer", c.designer},
+      {"task", c.task},          {"cost_structure", c.cost_structure},
+      {"target", num(c.target)}, {"designer", c.designer},
       {"variant", c.variant},
-      {"budget", c.budget},
-      {"synthesis.seeds", std::to_string(c.synthesis_seeds)},
-      {"synthesis.monitor_input", c.monitor_input},
+  };
+  const std::string kind(GetTask(c.task).synthesizer);
+  for (const auto& [key, value] : SynthesizerOptionsOf(c)->Entries()) {
+    out.emplace_back(kind + "." + key, value);
+  }
+  const std::vector<std::pair<std::string, std::string>> rest = {
       {"generations", std::to_string(c.generations)},
       {"seed", std::to_string(c.seed)},
       {"ga.population", std::to_string(c.ga.population)},
@@ -224,6 +216,7 @@ std::vector<std::pair<std::string, std::string>> FlattenRunConfig(const RunConfi
       {"evaluation.episodes", std::to_string(c.eval_episodes)},
       {"evaluation.seed", std::to_string(c.eval_seed)},
   };
+  out.insert(out.end(), rest.begin(), rest.end());
   std::string seeds = "[";
   for (size_t i = 0; i < c.seeds.size(); ++i) seeds += (i ? ", " : "") + c.seeds[i];
   out.emplace_back("seeds", seeds + "]");
@@ -242,9 +235,12 @@ std::string SaveRunConfig(const RunConfig& c) {
   y += "target: " + FormatNumber(c.target) + "\n";
   y += "designer: " + c.designer + "\n";
   y += "variant: " + Quote(c.variant) + "\n";
-  y += "budget: " + Quote(c.budget) + "\n";
-  y += "synthesis: {seeds: " + std::to_string(c.synthesis_seeds) +
-       ", monitor_input: " + c.monitor_input + "}\n";
+  y += std::string(GetTask(c.task).synthesizer) + ": {";
+  const auto entries = SynthesizerOptionsOf(c)->Entries();
+  for (size_t i = 0; i < entries.size(); ++i) {
+    y += (i ? ", " : "") + entries[i].first + ": " + entries[i].second;
+  }
+  y += "}\n";
   y += "generations: " + std::to_string(c.generations) + "\n";
   y += "seed: " + std::to_string(c.seed) + "\n";
   y += "ga: {population: " + std::to_string(c.ga.population) +
@@ -306,8 +302,28 @@ std::vector<std::filesystem::path> SeedFiles(const RunConfig& c) {
   return files;
 }
 
-std::filesystem::path BudgetFile(const RunConfig& c) {
-  return GetTask(c.task).budget_file(c.budget);
+std::shared_ptr<const SynthesizerOptions> SynthesizerOptionsOf(const RunConfig& c) {
+  if (c.synthesizer) return c.synthesizer;
+  const TaskEntry& task = GetTask(c.task);
+  return SynthesizerOf(task).ParseOptions(YAML::Node(), YAML::Node(), c.source, task.Handle());
+}
+
+std::optional<std::string> SynthesizerSetting(const RunConfig& c, const std::string& key) {
+  for (const auto& [k, value] : SynthesizerOptionsOf(c)->Entries()) {
+    if (k == key) return value;
+  }
+  return std::nullopt;
+}
+
+void SetSynthesizerSetting(RunConfig* c, const std::string& key, const std::string& value,
+                           const std::string& origin) {
+  YAML::Node block(YAML::NodeType::Map);
+  for (const auto& [k, v] : SynthesizerOptionsOf(*c)->Entries()) block[k] = YAML::Load(v);
+  block[key] = value;
+  // the block as text, so that the kind's messages name a line of it.
+  const YAML::Node parsed = ParseYaml(YAML::Dump(block), origin);
+  const TaskEntry& task = GetTask(c->task);
+  c->synthesizer = SynthesizerOf(task).ParseOptions(parsed, YAML::Node(), origin, task.Handle());
 }
 
 }  // namespace lemca::jobs

@@ -6,12 +6,14 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "engine/sim/synthesizer.h"
 #include "jobs/scheduler/slurm_params.h"
 #include "tasks/task_registry.h"
 
@@ -40,11 +42,9 @@ struct RunConfig {
   std::string designer = "auto";   // auto | offline | llm
   std::string variant =
       "ga+log";                // ga+log | ga | refine-best+log | refine-latest+log | single-chat
-  std::string budget = "cpu";  // tasks/<task>/budgets/<budget>.yaml
-  int synthesis_seeds = 0;     // MSC-PPO seeds per design; 0 = the budget's
-  // what learned monitors read: the task's declaration (point-to-disk: the privileged polar
-  // state, the paper's setup), or "observation" / "privileged" for every design.
-  std::string monitor_input = "task";
+  // the settings of the task's synthesizer: its block `<kind>: {...}` (msc-ppo: budget,
+  // seeds, monitor_input; mppi: none), parsed by the kind; null: the kind's defaults.
+  std::shared_ptr<const SynthesizerOptions> synthesizer;
   int generations = 3;         // default --gen
   uint64_t seed = 1;           // selection, proposals and synthesis derive from it
   GaParams ga;
@@ -78,7 +78,16 @@ std::vector<std::string> DiffRunConfigs(const RunConfig& frozen, const RunConfig
 // The seed design files of a run, absolute, in order.
 std::vector<std::filesystem::path> SeedFiles(const RunConfig& config);
 
-// The budget file of a run: tasks/<task>/budgets/<budget>.yaml.
-std::filesystem::path BudgetFile(const RunConfig& config);
+// The run's options of its task's synthesizer: config.synthesizer, or the kind's defaults for
+// the task when it is null.
+std::shared_ptr<const SynthesizerOptions> SynthesizerOptionsOf(const RunConfig& config);
+
+// One setting of the synthesizer's block by key ("budget"), nullopt when the kind has none.
+std::optional<std::string> SynthesizerSetting(const RunConfig& config, const std::string& key);
+
+// Sets one setting of the synthesizer's block (`lemca bo --budget`), checked by the kind as
+// if the block said it; `origin` names where the value came from in an error.
+void SetSynthesizerSetting(RunConfig* config, const std::string& key, const std::string& value,
+                           const std::string& origin);
 
 }  // namespace lemca::jobs

@@ -1,10 +1,13 @@
 #include "jobs/synthesis.h"
 
+#include <yaml-cpp/yaml.h>
+
+#include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
+#include "engine/design/design_yaml.h"
 #include "engine/design/validate.h"
 #include "engine/planners/mppi_synthesizer.h"
 #include "engine/rl/msc_synthesizer.h"
-#include "engine/rl/policy.h"
 
 namespace lemca::jobs {
 namespace {
@@ -21,42 +24,70 @@ const std::vector<const Synthesizer*>& Synthesizers() {
   return all;
 }
 
+// the canonical design beside its results.
+void WriteDesignCopy(const Design& design, const fs::path& out_dir) {
+  fs::create_directories(out_dir);
+  WriteFileAtomic(out_dir / "design.yaml", SaveDesign(design, &GetTaskInfo(design.task)));
+}
+
 }  // namespace
 
 const Synthesizer& SynthesizerFor(std::string_view kind) {
-  std::string built;
   for (const Synthesizer* s : Synthesizers()) {
     if (s->kind() == kind) return *s;
-    built += (built.empty() ? "" : ", ") + std::string(s->kind());
   }
+  std::string built;
+  for (const std::string& k : SynthesizerKinds()) built += (built.empty() ? "" : ", ") + k;
   throw Error("no synthesizer of kind '" + std::string(kind) + "' is built (built: " + built + ")");
 }
 
 const Synthesizer& SynthesizerOf(const TaskEntry& task) { return SynthesizerFor(task.synthesizer); }
 
-SynthesisResult SynthesizeDesign(const fs::path& design_file, const SynthesisOptions& options,
-                                 const fs::path& out_dir) {
-  const Design design = LoadAndValidate(design_file, Lookup);
+std::vector<std::string> SynthesizerKinds() {
+  std::vector<std::string> kinds;
+  for (const Synthesizer* s : Synthesizers()) kinds.emplace_back(s->kind());
+  return kinds;
+}
+
+std::shared_ptr<const SynthesizerOptions> CommandLineOptions(std::string_view task,
+                                                             const YAML::Node& block,
+                                                             const std::string& origin) {
+  const TaskEntry& entry = GetTask(task);
+  return SynthesizerOf(entry).ParseOptions(block, YAML::Node(), origin, entry.Handle());
+}
+
+SynthesisResult Synthesize(const Design& design, const SynthesisOptions& options,
+                           const fs::path& out_dir) {
   const TaskEntry& entry = GetTask(design.task);
   const std::unique_ptr<TaskEnv> env = entry.MakeEnv();
   return SynthesizerOf(entry).Synthesize(HandleOf(entry, *env), design, options, out_dir);
 }
 
+SynthesisResult SynthesizeDesign(const fs::path& design_file, const SynthesisOptions& options,
+                                 const fs::path& out_dir) {
+  const Design design = LoadAndValidate(design_file, Lookup);
+  WriteDesignCopy(design, out_dir);
+  return Synthesize(design, options, out_dir);
+}
+
 SynthesisResult SynthesizeOracle(std::string_view task, const fs::path& out_dir,
                                  const SynthesisOptions& options) {
   const TaskEntry& entry = GetTask(task);
-  if (entry.synthesizer != kMscPpo) {
+  const Synthesizer& synthesizer = SynthesizerOf(entry);
+  const std::optional<Design> design = synthesizer.OracleDesign(*entry.info);
+  if (!design) {
     throw Error("task '" + std::string(task) + "' has no trained oracle (its controllers are " +
                 std::string(entry.synthesizer) + ")");
   }
   const std::unique_ptr<TaskEnv> env = entry.MakeEnv();
   SynthesisOptions o = options;
   o.oracle = true;
-  return SynthesizerOf(entry).Synthesize(HandleOf(entry, *env), rl::OracleDesign(*entry.info), o,
-                                         out_dir);
+  WriteDesignCopy(*design, out_dir);
+  return synthesizer.Synthesize(HandleOf(entry, *env), *design, o, out_dir);
 }
 
-io::MetricsSummary EvaluateDesign(const fs::path& dir, const eval::EvaluationOptions& options) {
+io::MetricsSummary EvaluateDesign(const fs::path& dir, const eval::EvaluationOptions& options,
+                                  const SynthesizerOptions* expected) {
   eval::CheckEpisodes(options.episodes);
   if (!fs::exists(dir / "design.yaml")) {
     throw Error(dir.string() +
@@ -66,16 +97,8 @@ io::MetricsSummary EvaluateDesign(const fs::path& dir, const eval::EvaluationOpt
   if (!v.ok()) throw Error(v.Message());
   const TaskEntry& entry = GetTask(v.design.task);
   // the artifact first (a checkpoint of another task is named before any runtime is built).
-  LoadedController controller =
-      SynthesizerOf(entry).Load({entry.info, nullptr, entry.dir()}, v.design, dir);
+  LoadedController controller = SynthesizerOf(entry).Load(entry.Handle(), v.design, dir, expected);
   const std::unique_ptr<TaskEnv> env = entry.MakeEnv();
-  std::string wanted = options.monitor_input;
-  if (wanted == "task") wanted = rl::MonitorInputName(env->monitor_input());
-  if (!wanted.empty() && !controller.monitor_input.empty() && controller.monitor_input != wanted) {
-    throw Error((dir / SynthesizerOf(entry).outputs().back()).string() +
-                ": its monitors were trained on the " + controller.monitor_input +
-                " input, but this evaluation asks for " + wanted + " monitors");
-  }
   const TaskHandle handle = HandleOf(entry, *env);
   return eval::Evaluate(handle, &controller, dir, options,
                         eval::LoadOracleReference(entry.oracle_file()));

@@ -41,10 +41,13 @@ std::unique_ptr<TaskEnv> MujocoRuntime(const fs::path& dir) {
 }
 
 // every task, in the order of TaskNames(). One entry per task: its static side, the kind of
-// controller its designs become, and its runtime factory.
+// controller its designs become, its runtime factory and its defaults for that kind's options.
 const std::vector<TaskEntry>& Entries() {
   static const std::vector<TaskEntry> entries = {
-      {Static<PointToDiskInfo>(), kMscPpo, Runtime<p2d::PointToDiskEnv>},
+      // the paper's setup: "the privileged critic and monitors operate on the polar state"; a
+      // run may ask for observation monitors instead (`msc-ppo: {monitor_input: observation}`).
+      {Static<PointToDiskInfo>(), kMscPpo, Runtime<p2d::PointToDiskEnv>,
+       "{monitor_input: privileged}"},
       {Static<CartpoleSwingupInfo>(), kMscPpo, MujocoRuntime<cartpole::CartpoleSwingupEnv>},
       {Static<CupCatchInfo>(), kMscPpo, MujocoRuntime<cup::CupCatchEnv>},
       {Static<FingerSpinInfo>(), kMscPpo, MujocoRuntime<finger::FingerSpinEnv>},
@@ -119,8 +122,10 @@ std::string TaskDir(std::string_view name) { return GetTask(name).dir().string()
 
 std::unique_ptr<TaskEnv> MakeTaskEnv(std::string_view task) { return GetTask(task).MakeEnv(); }
 
-TaskHandle HandleOf(const TaskEntry& entry, const TaskEnv& env) {
-  return {entry.info, &env, entry.dir()};
+TaskHandle TaskEntry::Handle(const TaskEnv* env) const {
+  return {info, env, dir(), synthesizer_defaults};
 }
+
+TaskHandle HandleOf(const TaskEntry& entry, const TaskEnv& env) { return entry.Handle(&env); }
 
 }  // namespace lemca

@@ -32,6 +32,8 @@ struct TaskEntry {
   // builds the runtime from the task's folder (models are read from it); empty while the
   // task has no runtime yet.
   std::function<std::unique_ptr<TaskEnv>(const std::filesystem::path& dir)> make_env;
+  // the task's defaults for its synthesizer's options block (TaskHandle::synthesizer_defaults)
+  std::string_view synthesizer_defaults;
 
   std::string_view name() const { return info->name(); }
   bool has_runtime() const { return static_cast<bool>(make_env); }
@@ -43,6 +45,8 @@ struct TaskEntry {
   std::filesystem::path run_file(std::string_view run) const;        // runs/<run>.yaml
   // the runtime; throws lemca::Error "task 'x' has no simulation runtime yet (built: ...)".
   std::unique_ptr<TaskEnv> MakeEnv() const;
+  // both sides (env may be null: nothing simulated), the folder and the synthesizer defaults.
+  TaskHandle Handle(const TaskEnv* env = nullptr) const;
 };
 
 // Registry keys in a stable order: point-to-disk, cartpole-swingup, cup-catch, finger-spin,

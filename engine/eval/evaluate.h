@@ -27,9 +27,6 @@ struct EvaluationOptions {
   uint64_t seed = 12345;
   std::string cost_structure;  // "" = the one the controller was synthesized with
   int keep_observations = 5;   // episodes whose observations rollouts.h5 keeps
-  // the monitor input the controller must have been trained with ("" = any); a controller
-  // without learned monitors passes.
-  std::string monitor_input;
 };
 
 // J_oracle of a task, from its oracle.yaml.

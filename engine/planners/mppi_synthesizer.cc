@@ -7,8 +7,6 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/check.h"
 #include "engine/core/yaml_io.h"
-#include "engine/design/design_yaml.h"
-#include "engine/design/validate.h"
 #include "engine/planners/mppi_controller.h"
 
 namespace lemca::planners {
@@ -29,11 +27,18 @@ const MppiTask& PlannerTask(const TaskHandle& task) {
 
 double Planner(const Mode& mode, const char* name) { return mode.planner->numbers.at(name); }
 
+// MPPI has no settings of its own yet: every planner setting is a mode's, in the design.
+class MppiOptions : public SynthesizerOptions {
+ public:
+  std::vector<std::pair<std::string, std::string>> Entries() const override { return {}; }
+  std::vector<std::pair<std::string, std::string>> JobConfig(std::optional<double>) const override {
+    return {};
+  }
+};
+
 }  // namespace
 
 std::vector<MppiSettings> DesignSettings(const TaskInfo& info, const Design& design) {
-  const std::vector<Diagnostic> problems = ValidateDesign(design, info);
-  if (!problems.empty()) throw Error(problems.front().ToString());
   std::vector<MppiSettings> settings;
   for (const Mode& mode : design.modes) {
     LEMCA_CHECK(mode.planner.has_value(), "validated mode without a planner");
@@ -45,6 +50,18 @@ std::vector<MppiSettings> DesignSettings(const TaskInfo& info, const Design& des
     settings.push_back(s);
   }
   return settings;
+}
+
+std::shared_ptr<const SynthesizerOptions> MppiSynthesizer::ParseOptions(
+    const YAML::Node& block, const YAML::Node& root, const std::string& file,
+    const TaskHandle& task) const {
+  // the block is there for settings to come; none is known yet, so any key is refused.
+  if (!task.synthesizer_defaults.empty()) {
+    const std::string where = "mppi defaults of task " + std::string(task.info->name());
+    CheckKeys(ParseYaml(task.synthesizer_defaults, where), where, {}, {}, "mppi");
+  }
+  if (block.IsDefined() && !block.IsNull()) CheckKeys(block, file, {}, {}, "mppi");
+  return std::make_shared<MppiOptions>();
 }
 
 SynthesisResult MppiSynthesizer::Synthesize(const TaskHandle& task, const Design& design,
@@ -91,7 +108,7 @@ SynthesisResult MppiSynthesizer::Synthesize(const TaskHandle& task, const Design
   out << YAML::EndMap;
   out << YAML::EndMap;
 
-  WriteFileAtomic(out_dir / "design.yaml", SaveDesign(design, task.info));
+  std::filesystem::create_directories(out_dir);
   WriteFileAtomic(out_dir / kControllerFile, std::string(out.c_str()) + "\n");
   SynthesisResult result;
   result.out = out_dir;
@@ -100,7 +117,8 @@ SynthesisResult MppiSynthesizer::Synthesize(const TaskHandle& task, const Design
 }
 
 LoadedController MppiSynthesizer::Load(const TaskHandle& task, const Design& design,
-                                       const std::filesystem::path& dir) const {
+                                       const std::filesystem::path& dir,
+                                       const SynthesizerOptions*) const {
   // the runtime may not be built yet (the artifact is checked first): the controller then
   // binds to the BatchEnv's task at its first Reset.
   if (task.env != nullptr) PlannerTask(task);

@@ -1,8 +1,8 @@
-// The "mppi" synthesizer (engine/sim/synthesizer.h): nothing is trained. Synthesize checks
-// the design against the task (planner parameters in their domains, each error naming
-// file:line:col and the field), reads each mode's planner settings and writes
-// controller.yaml; Load reads it back, checks it against design.yaml and builds the
-// MppiController. The task's runtime must implement planners::MppiTask.
+// The "mppi" synthesizer (engine/sim/synthesizer.h): nothing is trained. Synthesize reads
+// each mode's planner settings of the (validated) design and writes controller.yaml; Load
+// reads it back, checks it against design.yaml and builds the MppiController. Its run.yaml
+// block `mppi: {}` has no settings yet (any key is refused). The task's runtime must
+// implement planners::MppiTask.
 //
 // controller.yaml:
 //   format: lemca-mppi-controller
@@ -26,18 +26,24 @@ namespace lemca::planners {
 
 inline constexpr const char* kControllerFile = "controller.yaml";
 
-// Each mode's planner settings; throws the first validation diagnostic of the design.
+// Each mode's planner settings of a validated design (ValidateDesign: every mode has a
+// planner with its parameters in their domains).
 std::vector<MppiSettings> DesignSettings(const TaskInfo& info, const Design& design);
 
 class MppiSynthesizer : public Synthesizer {
  public:
   std::string_view kind() const override { return "mppi"; }
   std::vector<std::string> outputs() const override { return {kControllerFile}; }
+  std::shared_ptr<const SynthesizerOptions> ParseOptions(const YAML::Node& block,
+                                                         const YAML::Node& root,
+                                                         const std::string& file,
+                                                         const TaskHandle& task) const override;
   SynthesisResult Synthesize(const TaskHandle& task, const Design& design,
                              const SynthesisOptions& options,
                              const std::filesystem::path& out_dir) const override;
   LoadedController Load(const TaskHandle& task, const Design& design,
-                        const std::filesystem::path& dir) const override;
+                        const std::filesystem::path& dir,
+                        const SynthesizerOptions* expected = nullptr) const override;
 };
 
 }  // namespace lemca::planners

@@ -19,6 +19,7 @@
 #include "engine/io/artifacts.h"
 #include "engine/rl/msc_checkpoint.h"
 #include "engine/rl/msc_controller.h"
+#include "engine/rl/msc_options.h"
 #include "engine/rl/trainer.h"
 
 namespace lemca::rl {
@@ -47,23 +48,19 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
   const double cpu_start = ProcessCpuSeconds();
   const TaskInfo& info = *task.info;
   const TaskEnv* task_env = task.env;
-  const Budget budget = LoadBudget(task.dir, options.budget);
-  const int seeds = options.seeds > 0 ? options.seeds : budget.seeds;
+  const std::shared_ptr<const MscOptions> msc = MscOptionsOf(options, task);
+  const Budget budget = LoadBudget(task.dir, msc->budget);
+  const int seeds = msc->seeds > 0 ? msc->seeds : budget.seeds;
   const std::string cost = ResolveCostStructure(info, options.cost_structure);
   const std::optional<double> target = options.J_target;
-  const MonitorInput monitors =
-      options.monitor_input.empty() || options.monitor_input == "task"
-          ? task_env->monitor_input()
-          : ParseMonitorInput(options.monitor_input);
+  const MonitorInput monitors = msc->monitors;
   if (budget.shaping_k != 0.0 && !task_env->has_potential()) {
     throw Error(budget.path + ": shaping_k needs a shaping potential, and task '" +
                 std::string(info.name()) + "' defines none");
   }
 
-  // the canonical design beside its results.
   fs::create_directories(out_dir);
-  const std::string design_yaml = SaveDesign(design, &info);
-  WriteFileAtomic(out_dir / "design.yaml", design_yaml);
+  const std::string design_yaml = SaveDesign(design, &info);  // canonical, in the checkpoint
 
   MscMeta meta;
   meta.task = std::string(info.name());
@@ -226,8 +223,32 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
   return result;
 }
 
+std::shared_ptr<const SynthesizerOptions> MscSynthesizer::ParseOptions(
+    const YAML::Node& block, const YAML::Node& root, const std::string& file,
+    const TaskHandle& task) const {
+  return ParseMscOptions(block, root, file, task);
+}
+
+void MscSynthesizer::Reuse(const TaskHandle& task, const Design& design, const fs::path& from,
+                           const fs::path& out_dir) const {
+  // the same weights and log, under this design's identity.
+  const std::string fingerprint = DesignFingerprint(design, *task.info);
+  io::TrainLog log = io::ReadTrainLog(from / "train.h5");
+  log.design_fingerprint = fingerprint;
+  io::WriteTrainLog(out_dir / "train.h5", log);  // and train.csv, train_eval.csv
+  io::Checkpoint checkpoint = io::ReadCheckpoint(from / "checkpoint.h5");
+  checkpoint.strings[ckpt::kDesignYaml] = SaveDesign(design, task.info);
+  checkpoint.strings[ckpt::kDesignFingerprint] = fingerprint;
+  io::WriteCheckpoint(out_dir / "checkpoint.h5", checkpoint);
+}
+
+std::optional<Design> MscSynthesizer::OracleDesign(const TaskInfo& task) const {
+  return rl::OracleDesign(task);
+}
+
 LoadedController MscSynthesizer::Load(const TaskHandle& task, const Design& design,
-                                      const fs::path& dir) const {
+                                      const fs::path& dir,
+                                      const SynthesizerOptions* expected) const {
   const TaskInfo& info = *task.info;
   const fs::path ckpt_path = dir / "checkpoint.h5";
   if (!fs::exists(ckpt_path)) throw Error(ckpt_path.string() + ": no such checkpoint");
@@ -250,8 +271,17 @@ LoadedController MscSynthesizer::Load(const TaskHandle& task, const Design& desi
   out.design = design;
   out.cost_structure = msc.meta.cost_structure;
   out.full_state_obs = msc.meta.oracle;
-  if (msc.policy.has_monitors()) {
-    out.monitor_input = MonitorInputName(msc.policy.shape().monitor_input);
+  // the evaluation's run asks for monitors of one input (a controller without learned
+  // monitors passes).
+  if (expected != nullptr && msc.policy.has_monitors()) {
+    const auto* want = dynamic_cast<const MscOptions*>(expected);
+    if (want == nullptr) throw Error("msc-ppo: the evaluation's options are another kind's");
+    if (want->monitors != msc.policy.shape().monitor_input) {
+      throw Error(ckpt_path.string() + ": its monitors were trained on the " +
+                  MonitorInputName(msc.policy.shape().monitor_input) +
+                  " input, but this evaluation asks for " + MonitorInputName(want->monitors) +
+                  " monitors");
+    }
   }
   for (const SeedSummary& s : msc.meta.per_seed) out.per_seed.push_back(s.metrics);
   out.controller = std::make_unique<MscController>(

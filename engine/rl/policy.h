@@ -25,6 +25,13 @@
 
 namespace lemca::rl {
 
+// What the learned monitors of an MSC read (the paper's per-task setup; checkpoints record it;
+// a task's default is its registry entry's msc-ppo `monitor_input`).
+enum class MonitorInput {
+  kObservation,  // the mode's normalised observation ⊕ the action (RF-DMC: rangefinder-based)
+  kPrivileged,   // the normalised privileged state (point-to-disk: the polar state)
+};
+
 struct PolicyShape {
   int num_modes = 1;
   int obs_dim = 0;   // W (0 when every mode is blind; the nets then read one zero column)

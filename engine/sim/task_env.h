@@ -50,12 +50,6 @@ enum class VariableSource {
               // readings (clutter-nav: the mode's own noisy detections)
 };
 
-// What the learned monitors of an MSC read (the paper's per-task setup; checkpoints record it).
-enum class MonitorInput {
-  kObservation,  // the mode's normalised observation ⊕ the action (RF-DMC: rangefinder-based)
-  kPrivileged,   // the normalised privileged state (point-to-disk: the polar state)
-};
-
 class TaskEnv {
  public:
   virtual ~TaskEnv() = default;
@@ -76,9 +70,6 @@ class TaskEnv {
   virtual StepOut Step(EnvInstance* env, const float* action, Rng* rng) const = 0;
 
   virtual void Privileged(const EnvInstance& env, float* priv) const = 0;  // (priv_dim)
-
-  // What this task's learned monitors read by default (a run may override it).
-  virtual MonitorInput monitor_input() const { return MonitorInput::kObservation; }
 
   // Predicate variables (TaskInfo::variables(), same order). kState tasks implement
   // Variables; kReadings tasks implement ReadingVariables, which the engine calls after it

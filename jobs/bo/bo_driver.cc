@@ -28,8 +28,9 @@ RunConfig ResolveConfig(FileSystem* fs, const RunTree& tree, const BoOptions& o)
       diffs += "\n  target: " + FormatNumber(frozen.target) +
                " (frozen) != " + FormatNumber(o.target) + " (given)";
     }
-    if (!o.budget.empty() && frozen.budget != o.budget) {
-      diffs += "\n  budget: " + frozen.budget + " (frozen) != " + o.budget + " (given)";
+    const std::string frozen_budget = SynthesizerSetting(frozen, "budget").value_or("");
+    if (!o.budget.empty() && frozen_budget != o.budget) {
+      diffs += "\n  budget: " + frozen_budget + " (frozen) != " + o.budget + " (given)";
     }
     if (!diffs.empty()) {
       throw Error(tree.run_yaml().string() + ": this BO run was started with other settings:" +
@@ -40,7 +41,7 @@ RunConfig ResolveConfig(FileSystem* fs, const RunTree& tree, const BoOptions& o)
   }
   RunConfig config = LoadRunConfig(o.config_file ? *o.config_file : DefaultConfigFile(tree.run()));
   config.target = o.target;
-  if (!o.budget.empty()) config.budget = o.budget;
+  if (!o.budget.empty()) SetSynthesizerSetting(&config, "budget", o.budget, "lemca bo --budget");
   config.designer = "offline";  // no designer proposes here; summarize does not run
   const std::string text = SaveRunConfig(config);
   ParseRunConfig(text, tree.run_yaml().string());  // the budget file exists, the task knows it
@@ -110,8 +111,9 @@ std::vector<GenerationOutcome> RunBo(const BoOptions& o) {
   progress.Note("bo run " + tree.run().string() + ": template " + t.name + " (" +
                 std::to_string(t.dims()) + " parameters), " + config.task + " [" +
                 config.cost_structure + "], target J >= " + FormatNumber(config.target) +
-                ", budget " + config.budget + ", rounds 0.." + std::to_string(o.rounds - 1) +
-                " x " + std::to_string(o.per_round) + ", executor " + config.executor.kind);
+                ", budget " + SynthesizerSetting(config, "budget").value_or("-") + ", rounds 0.." +
+                std::to_string(o.rounds - 1) + " x " + std::to_string(o.per_round) + ", executor " +
+                config.executor.kind);
   std::vector<DesignResult> all;
   RoundSource source;
   source.noun = "bo round";

@@ -12,6 +12,7 @@ namespace {
 struct OracleArgs {
   std::string task, out;
   SynthesisOptions options;
+  SynthesizerFlags flags;
 };
 
 const Registrar kOracle("oracle", "train the task's full-state reference controller (J_oracle)",
@@ -19,8 +20,10 @@ const Registrar kOracle("oracle", "train the task's full-state reference control
                           auto a = std::make_shared<OracleArgs>();
                           sub->add_option("TASK", a->task, "task, e.g. point-to-disk")->required();
                           sub->add_option("--out", a->out, "output folder")->required();
-                          AddTrainingOptions(sub, &a->options);
+                          AddTrainingOptions(sub, &a->options, &a->flags);
                           return [a]() {
+                            a->options.kind =
+                                jobs::CommandLineOptions(a->task, a->flags.Block(), "command line");
                             return PrintTrainingResult(
                                 a->out, jobs::SynthesizeOracle(a->task, a->out, a->options));
                           };

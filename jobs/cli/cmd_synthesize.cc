@@ -25,6 +25,7 @@ struct SynthesizeArgs {
   std::string file, out;
   bool force = false;
   SynthesisOptions options;
+  SynthesizerFlags flags;
 };
 
 // the evaluation files of a design folder: they describe one controller.
@@ -82,20 +83,24 @@ const Registrar kSynthesize(
                       "cost structure recorded with the result (default: the task's first)");
       sub->add_flag("--force", a->force,
                     "clear an --out folder that holds another design's results");
-      sub->add_option("--monitor-input", a->options.monitor_input,
-                      "what learned monitors read: task (its declaration), observation, "
+      sub->add_option("--monitor-input", a->flags.monitor_input,
+                      "msc-ppo: what learned monitors read: task (its default), observation, "
                       "privileged")
           ->check(CLI::IsMember({"task", "observation", "privileged"}));
       sub->add_option("--target", a->options.J_target,
                       "J_target: keep the checkpoint that reaches it at the lowest cost (default: "
                       "the highest J)");
-      AddTrainingOptions(sub, &a->options);
+      AddTrainingOptions(sub, &a->options, &a->flags);
       return [a]() {
         // retraining: the evaluation of the checkpoint being replaced goes first.
         if (PrepareOut(a->file, a->out, a->force)) {
           std::error_code ec;
           for (const char* name : kEvaluation) fs::remove(fs::path(a->out) / name, ec);
         }
+        // the flags are the settings of the design's synthesizer, checked by its kind.
+        const Validation v = ValidateDesignFile(a->file, Lookup);
+        if (!v.ok()) throw Error(v.Message());
+        a->options.kind = jobs::CommandLineOptions(v.design.task, a->flags.Block(), "command line");
         return PrintTrainingResult(a->out, jobs::SynthesizeDesign(a->file, a->options, a->out));
       };
     });

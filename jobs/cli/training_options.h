@@ -1,6 +1,9 @@
-// The options lemca synthesize and lemca oracle share (budget, seeds, first seed, quiet),
-// and the JSON line both print when training ends.
+// The options lemca synthesize and lemca oracle share (first seed, quiet, and the task's
+// synthesizer's own settings: --budget, --seeds), and the JSON line both print when training
+// ends.
 #pragma once
+
+#include <yaml-cpp/yaml.h>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -11,11 +14,29 @@
 
 namespace lemca::cli {
 
-inline void AddTrainingOptions(CLI::App* sub, SynthesisOptions* options) {
-  sub->add_option("--budget", options->budget,
-                  "budget name: tasks/<task>/budgets/<name>.yaml (smoke, cpu, paper)")
-      ->capture_default_str();
-  sub->add_option("--seeds", options->seeds, "independent runs (0 = the budget's)")
+// flags that set a key of the synthesizer's run.yaml block; the kind checks them.
+struct SynthesizerFlags {
+  std::string budget;         // "" = not given
+  int seeds = -1;             // -1 = not given
+  std::string monitor_input;  // "" = not given
+
+  // the flags given, as the block `msc-ppo: {...}` of a run.yaml would say them.
+  YAML::Node Block() const {
+    YAML::Node block(YAML::NodeType::Map);
+    if (!budget.empty()) block["budget"] = budget;
+    if (seeds >= 0) block["seeds"] = seeds;
+    if (!monitor_input.empty()) block["monitor_input"] = monitor_input;
+    // plain scalars, as a file's unquoted values are (the kind reads numbers only from those).
+    for (auto entry : block) entry.second.SetTag("?");
+    return block;
+  }
+};
+
+inline void AddTrainingOptions(CLI::App* sub, SynthesisOptions* options, SynthesizerFlags* flags) {
+  sub->add_option("--budget", flags->budget,
+                  "msc-ppo budget name: tasks/<task>/budgets/<name>.yaml (smoke, cpu, paper; "
+                  "default cpu)");
+  sub->add_option("--seeds", flags->seeds, "msc-ppo independent runs (0 = the budget's)")
       ->check(CLI::Range(0, 100));
   sub->add_option("--seed", options->seed, "first seed; runs use S, S+1, ...")
       ->capture_default_str();

@@ -8,7 +8,6 @@
 
 #include "engine/core/check.h"
 #include "engine/core/yaml_io.h"
-#include "engine/rl/budget.h"
 #include "jobs/bo/bo_run.h"
 #include "jobs/generation.h"
 #include "jobs/report/report.h"
@@ -39,15 +38,11 @@ struct RunSummary {
   int training_seeds = 0;      // MSC-PPO seeds per design (the run's, else its budget's); 0: none
 };
 
-// the seeds each design of the run is trained with: synthesis.seeds, else the budget's; 0
-// for a task without a training budget (a planner's).
+// the trainings of each design of the run: msc-ppo's seeds, else its budget's; 0 for a kind
+// that trains nothing (a planner).
 int TrainingSeeds(const RunConfig& config) {
-  if (config.synthesis_seeds > 0) return config.synthesis_seeds;
-  const fs::path file = BudgetFile(config);
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) return 0;
   try {
-    return rl::LoadBudget(file.parent_path().parent_path(), config.budget).seeds;
+    return SynthesizerOptionsOf(config)->trainings();
   } catch (const Error&) {
     return 0;
   }
@@ -268,7 +263,8 @@ fs::path WriteComparison(const std::vector<fs::path>& runs, const fs::path& out)
     const DesignResult* b = s.returned;
     h += "<tr><td>" + link + "</td><td>" + Escape(s.label) + "</td><td>" +
          std::to_string(s.config.seed) + "</td><td>" + Num(s.config.target) + "</td><td>" +
-         Escape(s.config.cost_structure) + "</td><td>" + Escape(s.config.budget) + "</td><td>" +
+         Escape(s.config.cost_structure) + "</td><td>" +
+         Escape(SynthesizerSetting(s.config, "budget").value_or("-")) + "</td><td>" +
          Escape(s.kind == "bo" ? "BayesOpt" : s.config.designer) + "</td><td>" +
          std::to_string(s.generations) + "</td><td>" + std::to_string(evaluated) + "</td><td>" +
          (b ? Escape(b->id) : "-") + "</td><td>" + (b ? Num(b->metrics->J_mean) : "") +

@@ -32,12 +32,12 @@ class Evaluate : public Stage {
     eval::EvaluationOptions options;
     options.episodes = c.config->eval_episodes;
     options.seed = c.config->eval_seed;
-    options.monitor_input = c.config->monitor_input;
     options.cost_structure = c.config->cost_structure;
     // only a property of the design is a verdict; an environment fault (disk full, I/O
     // error) stops the job unrecorded, so the next run retries it.
     try {
-      EvaluateDesign(dir, options);
+      // the run's synthesizer options: a controller it would not have made is refused.
+      EvaluateDesign(dir, options, SynthesizerOptionsOf(*c.config).get());
     } catch (const EnvironmentError&) {
       throw;
     } catch (const Error& e) {

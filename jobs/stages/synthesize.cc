@@ -1,15 +1,13 @@
 // synthesize: one design into its controller artifact by its task's synthesizer
 // (jobs/synthesis.h): MSC-PPO's checkpoint.h5 and train.h5, or a planner's controller file.
-// The synthesizer writes into a scratch folder first and its files are renamed into the
-// design folder, so a design folder never holds a half-trained checkpoint.
+// The synthesizer writes its outputs into a scratch folder first and they are renamed into
+// the design folder, so a design folder never holds a half-trained checkpoint; the design
+// folder's design.yaml is the one the stage read.
 #include "engine/core/check.h"
 #include "engine/core/environment_error.h"
 #include "engine/core/yaml_io.h"
 #include "engine/design/design_yaml.h"
 #include "engine/design/validate.h"
-#include "engine/io/artifacts.h"
-#include "engine/io/checkpoint.h"
-#include "engine/rl/msc_checkpoint.h"
 #include "jobs/search/offline_designer.h"
 #include "jobs/stages/stages.h"
 #include "jobs/synthesis.h"
@@ -25,7 +23,7 @@ bool Validated(const StageContext& c, const std::string& id) {
   return record && record->outcome == Outcome::kOk;
 }
 
-class Synthesize : public Stage {
+class Synthesis : public Stage {
  public:
   std::string_view name() const override { return "synthesize"; }
   bool per_design() const override { return true; }
@@ -34,28 +32,22 @@ class Synthesize : public Stage {
   JobSpec Spec(const StageContext& c) const override {
     const fs::path dir = c.tree.design(c.generation, c.design);
     const RunConfig& rc = *c.config;
+    const std::shared_ptr<const SynthesizerOptions> kind = SynthesizerOptionsOf(rc);
     JobSpec s = stage_util::DesignJob(c, "synthesize");
     s.inputs = {dir / "design.yaml"};
-    if (GetTask(rc.task).synthesizer == kMscPpo) s.inputs.push_back(BudgetFile(rc));
+    for (const fs::path& file : kind->Inputs()) s.inputs.push_back(file);
     s.upstream = {RunTree::Record(dir, "validate")};
     for (const std::string& file : SynthesizerOf(GetTask(rc.task)).outputs()) {
       s.outputs.push_back(dir / file);
     }
     s.scratch = {dir / ".lemca" / "synthesize.tmp"};
-    s.config = {{"budget", rc.budget},
-                {"synthesis.seeds", std::to_string(rc.synthesis_seeds)},
-                {"seed", std::to_string(rc.seed)},
-                {"monitor_input", rc.monitor_input},
-                {"cost_structure", rc.cost_structure}};
-    // msc-ppo keeps the checkpoint that is best for the run's objective.
-    if (GetTask(rc.task).synthesizer == kMscPpo) {
-      s.config.push_back({"select_target", FormatNumber(rc.target)});
-    }
+    s.config = {{"seed", std::to_string(rc.seed)}, {"cost_structure", rc.cost_structure}};
+    for (auto& entry : kind->JobConfig(rc.target)) s.config.push_back(std::move(entry));
     return s;
   }
 
   // the earliest design before this one in the plan that is the same controller and whose
-  // training is done and ok; its outputs, with this design's identity, are this one's.
+  // synthesis is done and ok; its outputs, with this design's identity, are this one's.
   std::optional<std::string> TrainedTwin(const StageContext& c) const {
     for (const PlanEntry& e : LoadPlan(*c.fs, c.tree, c.generation).designs) {
       if (e.id == c.design) break;
@@ -70,62 +62,49 @@ class Synthesize : public Stage {
     return std::nullopt;
   }
 
-  // the twin's train.h5 and checkpoint.h5 in `tmp`, naming this design as the one trained.
-  void ReuseTraining(const StageContext& c, const std::string& twin, const fs::path& tmp) const {
-    const fs::path from = c.tree.design(c.generation, twin);
-    const fs::path dir = c.tree.design(c.generation, c.design);
-    const TaskInfo* info = nullptr;
-    const Design design = LoadAndValidate(dir / "design.yaml", Lookup, &info);
-    const std::string fingerprint = rl::DesignFingerprint(design, *info);
-    io::TrainLog log = io::ReadTrainLog(from / "train.h5");
-    log.design_fingerprint = fingerprint;
-    io::WriteTrainLog(tmp / "train.h5", log);  // and train.csv, train_eval.csv
-    io::Checkpoint checkpoint = io::ReadCheckpoint(from / "checkpoint.h5");
-    checkpoint.strings[rl::ckpt::kDesignYaml] = SaveDesign(design, info);
-    checkpoint.strings[rl::ckpt::kDesignFingerprint] = fingerprint;
-    io::WriteCheckpoint(tmp / "checkpoint.h5", checkpoint);
-  }
-
   BodyResult Run(const StageContext& c) const override {
     const fs::path dir = c.tree.design(c.generation, c.design);
     const fs::path tmp = dir / ".lemca" / "synthesize.tmp";
+    const TaskEntry& task = GetTask(c.config->task);
+    const Synthesizer& synthesizer = SynthesizerOf(task);
     c.fs->Remove(tmp);
     c.fs->MakeDirs(tmp);
-    // an identical controller earlier in the generation is trained once.
+    // an identical controller earlier in the generation is synthesized once (where the kind
+    // reuses: msc-ppo's trainings).
     if (const std::optional<std::string> twin = TrainedTwin(c)) {
-      ReuseTraining(c, *twin, tmp);
+      const Design design = LoadAndValidate(dir / "design.yaml", Lookup);
+      synthesizer.Reuse(task.Handle(), design, c.tree.design(c.generation, *twin), tmp);
       Publish(c, dir, tmp);
       return {Outcome::kOk,
               "trained once: the same controller as " + *twin + ", its training reused"};
     }
-    SynthesisOptions options;
-    options.budget = c.config->budget;
-    options.seeds = c.config->synthesis_seeds;
-    options.seed = c.config->seed;
-    options.monitor_input = c.config->monitor_input;
-    options.cost_structure = c.config->cost_structure;
-    if (GetTask(c.config->task).synthesizer == kMscPpo) options.J_target = c.config->target;
-    options.quiet = c.quiet;
     // a property of the design (invalid, diverged) is a verdict; a fault of the environment
     // (disk full, I/O error) is not: it stops the job unrecorded, so the next run retries.
     try {
-      SynthesizeDesign(dir / "design.yaml", options, tmp);
+      // the design this job reads, validated once here (the synthesizer trusts it).
+      const Design design = LoadAndValidate(dir / "design.yaml", Lookup);
+      SynthesisOptions options;
+      options.seed = c.config->seed;
+      options.cost_structure = c.config->cost_structure;
+      options.J_target = c.config->target;
+      options.kind = SynthesizerOptionsOf(*c.config);
+      options.quiet = c.quiet;
+      jobs::Synthesize(design, options, tmp);
     } catch (const EnvironmentError&) {
       c.fs->Remove(tmp);
       throw;
     } catch (const Error& e) {
       // a failed retraining leaves no checkpoint of an earlier run beside its record.
       c.fs->Remove(tmp);
-      for (const std::string& file : SynthesizerOf(GetTask(c.config->task)).outputs()) {
-        c.fs->Remove(dir / file);
-      }
+      for (const std::string& file : synthesizer.outputs()) c.fs->Remove(dir / file);
       return {Outcome::kFailed, e.what()};
     }
     Publish(c, dir, tmp);
     return {};
   }
 
-  // same-filesystem renames in the synthesizer's order (the controller file last).
+  // same-filesystem renames in the synthesizer's order (the controller file last); the
+  // scratch folder holds nothing else.
   static void Publish(const StageContext& c, const fs::path& dir, const fs::path& tmp) {
     for (const std::string& file : SynthesizerOf(GetTask(c.config->task)).outputs()) {
       c.fs->Rename(tmp / file, dir / file);
@@ -137,7 +116,7 @@ class Synthesize : public Stage {
 }  // namespace
 
 bool SameControllerAs(const StageContext& c, const std::string& other) {
-  if (GetTask(c.config->task).synthesizer != kMscPpo) return false;
+  if (!SynthesizerOf(GetTask(c.config->task)).reuses()) return false;
   if (!Validated(c, c.design) || !Validated(c, other)) return false;
   try {
     const Design mine =
@@ -151,7 +130,7 @@ bool SameControllerAs(const StageContext& c, const std::string& other) {
 }
 
 const Stage& SynthesizeStage() {
-  static const Synthesize stage;
+  static const Synthesis stage;
   return stage;
 }
 

@@ -45,9 +45,6 @@ class PointToDiskEnv : public TaskEnv {
   void Reset(EnvInstance* env, Rng* rng, bool training) const override;
   StepOut Step(EnvInstance* env, const float* action, Rng* rng) const override;
   void Privileged(const EnvInstance& env, float* priv) const override;
-  // the paper's setup: "the privileged critic and monitors operate on the polar state"; a
-  // run may ask for observation monitors instead (`synthesis.monitor_input: observation`).
-  MonitorInput monitor_input() const override { return MonitorInput::kPrivileged; }
   void Variables(const EnvInstance& env, double* vars) const override;  // x y r theta
   std::unique_ptr<SensorReader> MakeSensor(const SensorSpec& spec) const override;
   // Φ₁ = -‖x‖ (priv[0]): moving inward raises the potential.

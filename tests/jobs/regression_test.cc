@@ -10,6 +10,8 @@
 // values are those of 2e453e6 (then -march=native on an AVX-512 host); the x86-64-v3 and
 // x86-64 values were measured on that host with the higher levels masked
 // (GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX512F and =-AVX512F,-AVX2,-FMA; .ci/run runs all three).
+#include <yaml-cpp/yaml.h>
+
 #include <catch2/catch.hpp>
 #include <map>
 #include <string>
@@ -87,7 +89,7 @@ TEST_CASE("smoke generation 0 and a two-mode smoke design give the recorded J an
   // aggregated under their own switching, evaluation switches with them. (Before the
   // aggregation and the smoke budget's 8 stage-II batches: J 50.5 with privileged monitors.)
   SynthesisOptions so;
-  so.budget = "smoke";
+  so.kind = CommandLineOptions("point-to-disk", YAML::Load("{budget: smoke}"), "test");
   so.quiet = true;
   const fs::path dir = run.parent_path() / "detector";
   SynthesizeDesign(SourceDir() / "tasks/point-to-disk/examples/detector-inside.yaml", so, dir);

@@ -42,7 +42,7 @@ fs::path TempDir(const std::string& name) {
 TEST_CASE("the shipped run configs parse", "[config]") {
   const fs::path runs = fs::path(TaskDir("point-to-disk")) / "runs";
   const RunConfig smoke = LoadRunConfig(runs / "smoke.yaml");
-  CHECK(smoke.budget == "smoke");
+  CHECK(SynthesizerSetting(smoke, "budget") == "smoke");
   CHECK(smoke.designer == "offline");
   CHECK(smoke.seeds.size() == 3);
   CHECK(SeedFiles(smoke).front().filename() == "sector3.yaml");
@@ -76,8 +76,8 @@ TEST_CASE("run config defaults and canonical round trip", "[config]") {
 TEST_CASE("run config errors name the file and line and column and cause", "[config]") {
   CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "varaint: ga\n", "r.yaml"),
                     "r.yaml:4:1: unknown key 'varaint' (did you mean 'variant'?); known: task, "
-                    "target, cost_structure, designer, variant, budget, synthesis, generations, "
-                    "seed, ga, evaluation, seeds, executor");
+                    "target, cost_structure, designer, variant, msc-ppo, mppi, generations, "
+                    "seed, ga, evaluation, seeds, executor, budget, synthesis");
   CHECK_THROWS_WITH(
       ParseRunConfig(kMinimal + "variant: ga+logg\n", "r.yaml"),
       Catch::StartsWith("r.yaml:4:10: variant: unknown value 'ga+logg' (did you mean 'ga+log'?)"));
@@ -96,6 +96,67 @@ TEST_CASE("run config errors name the file and line and column and cause", "[con
   CHECK_THROWS_WITH(ParseRunConfig(kMinimal + "seeds: [seeds/nope.yaml]\n", "r.yaml"),
                     Catch::StartsWith("r.yaml:4:9: seeds: no seed design 'seeds/nope.yaml'"));
   CHECK_THROWS_WITH(ParseRunConfig("", "r.yaml"), "r.yaml: empty run config");
+}
+
+TEST_CASE("the synthesizer's block is parsed by its kind, strictly, and the older spelling reads",
+          "[fast]") {
+  const std::string base = "task: point-to-disk\ntarget: 300\n";
+  // the block and the spelling before it are the same settings.
+  const RunConfig block = ParseRunConfig(
+      base + "msc-ppo: {budget: smoke, seeds: 2, monitor_input: observation}\n", "r.yaml");
+  const RunConfig old = ParseRunConfig(
+      base + "budget: smoke\nsynthesis: {seeds: 2, monitor_input: observation}\n", "old.yaml");
+  CHECK(DiffRunConfigs(old, block).empty());
+  CHECK(FlattenRunConfig(block, false) == FlattenRunConfig(old, false));
+  CHECK(SynthesizerSetting(block, "seeds") == "2");
+  CHECK(SynthesizerSetting(block, "horizon") == std::nullopt);
+  CHECK(SynthesizerOptionsOf(block)->trainings() == 2);
+  // the synthesize job's config keeps the keys earlier runs' records hold.
+  CHECK(SynthesizerOptionsOf(block)->JobConfig(300.0) ==
+        std::vector<std::pair<std::string, std::string>>{{"budget", "smoke"},
+                                                         {"synthesis.seeds", "2"},
+                                                         {"monitor_input", "observation"},
+                                                         {"select_target", "300"}});
+  // run.yaml holds the block, which reads back as the same settings.
+  const std::string saved = SaveRunConfig(old);
+  CHECK_THAT(saved,
+             Catch::Contains("\nmsc-ppo: {budget: smoke, seeds: 2, monitor_input: observation}\n"));
+  CHECK(saved.find("synthesis") == std::string::npos);
+  CHECK(DiffRunConfigs(ParseRunConfig(saved, "run.yaml"), old).empty());
+
+  // the kind's messages name file:line:col and the setting.
+  CHECK_THROWS_WITH(ParseRunConfig(base + "msc-ppo: {budgett: smoke}\n", "r.yaml"),
+                    Catch::StartsWith("r.yaml:3:11: msc-ppo: unknown key 'budgett' (did you "
+                                      "mean 'budget'?)"));
+  CHECK_THROWS_WITH(ParseRunConfig(base + "msc-ppo: {seeds: 65}\n", "r.yaml"),
+                    Catch::StartsWith("r.yaml:3:18: msc-ppo.seeds:"));
+  CHECK_THROWS_WITH(ParseRunConfig(base + "msc-ppo: {budget: fast}\n", "r.yaml"),
+                    Catch::StartsWith("r.yaml:3:19: msc-ppo.budget: unknown budget 'fast'"));
+  CHECK_THROWS_WITH(ParseRunConfig(base + "msc-ppo:\n  monitor_input: lidar\n", "r.yaml"),
+                    Catch::StartsWith("r.yaml:4:18: msc-ppo.monitor_input: unknown value 'lidar'"));
+  CHECK_THROWS_WITH(ParseRunConfig(base + "msc-ppo: [smoke]\n", "r.yaml"),
+                    Catch::StartsWith("r.yaml:3:10: msc-ppo: expected a mapping"));
+  // one setting both ways, and another kind's block.
+  CHECK_THROWS_WITH(ParseRunConfig(base + "budget: smoke\nmsc-ppo: {budget: cpu}\n", "r.yaml"),
+                    Catch::StartsWith("r.yaml:3:9: budget: given twice, here and as "
+                                      "msc-ppo.budget"));
+  CHECK_THROWS_WITH(ParseRunConfig(base + "mppi: {}\n", "r.yaml"),
+                    Catch::StartsWith("r.yaml:3:7: mppi: task point-to-disk is synthesized by "
+                                      "msc-ppo, whose options block is `msc-ppo:`"));
+
+  // mppi's block has no settings yet: any key is refused.
+  const std::string nav = "task: clutter-nav\ntarget: 30\n";
+  const RunConfig n = ParseRunConfig(nav + "mppi: {}\n", "n.yaml");
+  CHECK_THAT(SaveRunConfig(n), Catch::Contains("\nmppi: {}\n"));
+  CHECK(SynthesizerOptionsOf(n)->trainings() == 0);
+  CHECK_THROWS_WITH(ParseRunConfig(nav + "mppi: {horizon: 3}\n", "n.yaml"),
+                    Catch::StartsWith("n.yaml:3:8: mppi: unknown key 'horizon'"));
+  CHECK_THROWS_WITH(ParseRunConfig(nav + "msc-ppo: {budget: cpu}\n", "n.yaml"),
+                    Catch::StartsWith("n.yaml:3:10: msc-ppo: task clutter-nav is synthesized by "
+                                      "mppi"));
+  // a run.yaml frozen before the blocks held msc-ppo's settings for every task: it reads.
+  CHECK_NOTHROW(ParseRunConfig(
+      nav + "budget: \"cpu\"\nsynthesis: {seeds: 0, monitor_input: task}\n", "frozen.yaml"));
 }
 
 TEST_CASE("config values past the documented caps are refused when the config is loaded",
@@ -209,7 +270,7 @@ TEST_CASE("the RF-DMC run configs parse: RayScan, the paper's targets, one train
     CHECK(c.task == task);
     CHECK(c.cost_structure == "RayScan");
     CHECK(c.target == target);
-    CHECK(c.budget == "cpu");
+    CHECK(SynthesizerSetting(c, "budget") == "cpu");
     CHECK(SeedFiles(c).size() == 11);
     // 0 = as many one-thread trainings as cores (tasks/rf-dmc/README.md, "1 -> 2 threads").
     CHECK(c.executor.kind == "local");

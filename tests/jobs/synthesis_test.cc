@@ -4,6 +4,7 @@
 #include "jobs/synthesis.h"
 
 #include <tbb/global_control.h>
+#include <yaml-cpp/yaml.h>
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -63,9 +64,14 @@ fs::path WriteDesign(const fs::path& dir, const std::string& name, const std::st
   return p;
 }
 
+// the msc-ppo settings of a run.yaml block (point-to-disk).
+std::shared_ptr<const lemca::SynthesizerOptions> Msc(const std::string& block) {
+  return lemca::jobs::CommandLineOptions("point-to-disk", YAML::Load(block), "test");
+}
+
 lemca::SynthesisOptions Smoke() {
   lemca::SynthesisOptions o;
-  o.budget = "smoke";
+  o.kind = Msc("{budget: smoke}");
   o.quiet = true;
   return o;
 }
@@ -230,7 +236,7 @@ TEST_CASE("two seeds side by side on 2 threads train what one thread trains in t
   const fs::path dir = TempDir("side_by_side");
   const fs::path design = WriteDesign(dir, "d.yaml", kTwoMode);
   lemca::SynthesisOptions o = Smoke();
-  o.seeds = 2;
+  o.kind = Msc("{budget: smoke, seeds: 2}");
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     lemca::jobs::SynthesizeDesign(design, o, dir / "one");
@@ -300,10 +306,8 @@ TEST_CASE("evaluate refuses a foreign design or a broken checkpoint", "[rl][eval
   o.cost_structure = "FreeGPS";
   CHECK(ErrorOf([&] { lemca::jobs::EvaluateDesign(run, o); }) ==
         "unknown cost structure 'FreeGPS' for task 'point-to-disk'; known: CostlyGPS, CheapGPS");
-  auto bad_budget = Smoke();
-  bad_budget.budget = "huge";
-  CHECK_THAT(ErrorOf([&] { lemca::jobs::SynthesizeDesign(gps, bad_budget, dir / "x"); }),
-             Catch::Contains("unknown budget 'huge'"));
+  CHECK_THAT(ErrorOf([&] { Msc("{budget: huge}"); }),
+             Catch::Contains("test:1:10: msc-ppo.budget: unknown budget 'huge'"));
 
   // an invalid design: nothing is written.
   const fs::path invalid = WriteDesign(dir, "invalid.yaml", std::string(kGps) + "colour: red\n");

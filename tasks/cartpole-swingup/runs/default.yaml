@@ -7,8 +7,9 @@ cost_structure: RayScan
 target: 650                 # J_target: returns out of 1000 (dense reward in [0, 1] per step)
 designer: auto              # auto | offline | llm
 variant: ga+log
-budget: cpu                 # tasks/cartpole-swingup/budgets/cpu.yaml
-synthesis: {seeds: 0}       # 0 = the budget's (two, as the paper)
+# the synthesizer's settings (msc-ppo): tasks/<task>/budgets/<budget>.yaml; seeds per
+# design, 0 = the budget's; monitor_input: task (its default) | observation | privileged
+msc-ppo: {budget: cpu, seeds: 0}
 generations: 10             # the paper's run length
 seed: 1
 ga: {population: 20, offspring: 3, tournament: 5, inspirations: 3, explore: 0.2,

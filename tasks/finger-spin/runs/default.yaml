@@ -7,8 +7,9 @@ cost_structure: RayScan
 target: 750                 # J_target: steps spinning at 15 rad/s or faster out of 1000
 designer: auto              # auto | offline | llm
 variant: ga+log
-budget: cpu                 # tasks/finger-spin/budgets/cpu.yaml
-synthesis: {seeds: 0}       # 0 = the budget's (two, as the paper)
+# the synthesizer's settings (msc-ppo): tasks/<task>/budgets/<budget>.yaml; seeds per
+# design, 0 = the budget's; monitor_input: task (its default) | observation | privileged
+msc-ppo: {budget: cpu, seeds: 0}
 generations: 10             # the paper's run length
 seed: 1
 ga: {population: 20, offspring: 3, tournament: 5, inspirations: 3, explore: 0.2,

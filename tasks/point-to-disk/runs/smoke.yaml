@@ -6,7 +6,9 @@ cost_structure: CostlyGPS
 target: 300
 designer: offline
 variant: ga+log
-budget: smoke
+# the synthesizer's settings (msc-ppo): tasks/<task>/budgets/<budget>.yaml; seeds per
+# design, 0 = the budget's; monitor_input: task (here privileged, the paper) | observation | privileged
+msc-ppo: {budget: smoke}
 generations: 1
 seed: 7
 ga: {population: 20, offspring: 2, tournament: 5, inspirations: 3, explore: 0.2,

@@ -1,8 +1,10 @@
 // MSC-PPO on a task that is not point-to-disk (tests/engine/sim/fake_task.h), through the
 // synthesizer seam only: train a two-mode design, load it back as a Controller, evaluate it
 // with engine/eval; shaping needs the task's potential. Nothing here names a registered task.
-#include <catch2/catch.hpp>
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 
@@ -73,9 +75,14 @@ Design TwoMode(const test::FakeInfo& info) {
   return v.design;
 }
 
-SynthesisOptions Tiny() {
+// the msc-ppo settings of a run.yaml block, for `task`.
+std::shared_ptr<const SynthesizerOptions> Msc(const TaskHandle& task, const std::string& block) {
+  return rl::MscSynthesizer().ParseOptions(YAML::Load(block), YAML::Node(), "run.yaml", task);
+}
+
+SynthesisOptions Tiny(const TaskHandle& task) {
   SynthesisOptions o;
-  o.budget = "tiny";
+  o.kind = Msc(task, "{budget: tiny}");
   o.quiet = true;
   return o;
 }
@@ -88,9 +95,17 @@ TEST_CASE("msc-ppo synthesizes, loads and evaluates a design of any task", "[rl]
   const Design design = TwoMode(info);
   const rl::MscSynthesizer msc;
   const fs::path out = dir / "run";
-  const SynthesisResult r = msc.Synthesize(task, design, Tiny(), out);
+  const SynthesisResult r = msc.Synthesize(task, design, Tiny(task), out);
   CHECK(r.out == out);
-  for (const std::string& file : msc.outputs()) CHECK(fs::exists(out / file));
+  // its outputs and nothing else (the caller keeps the design's copy, synthesizer.h).
+  std::vector<std::string> written;
+  for (const auto& entry : fs::directory_iterator(out)) {
+    written.push_back(entry.path().filename().string());
+  }
+  std::vector<std::string> outputs = msc.outputs();
+  std::sort(written.begin(), written.end());
+  std::sort(outputs.begin(), outputs.end());
+  CHECK(written == outputs);
   CHECK(msc.outputs().back() == "checkpoint.h5");  // the controller file, published last
 
   LoadedController loaded = msc.Load(task, design, out);
@@ -163,7 +178,7 @@ TEST_CASE("stage I grows by plateau segments only while its evaluation return im
   WriteFileAtomic(dir / "budgets" / "tiny.yaml", text);
   const TaskHandle task{&info, &env, dir};
   const rl::MscSynthesizer msc;
-  msc.Synthesize(task, TwoMode(info), Tiny(), dir / "run");
+  msc.Synthesize(task, TwoMode(info), Tiny(task), dir / "run");
   const io::TrainLog log = io::ReadTrainLog(dir / "run" / "train.h5");
   std::vector<std::pair<int64_t, double>> evals;
   int64_t last = 0;
@@ -196,7 +211,7 @@ TEST_CASE("with the run's target the synthesis records selection by the objectiv
   const fs::path dir = TaskFolder("objective", "1.0");
   const TaskHandle task{&info, &env, dir};
   const rl::MscSynthesizer msc;
-  SynthesisOptions o = Tiny();
+  SynthesisOptions o = Tiny(task);
   o.J_target = 5.0;
   msc.Synthesize(task, TwoMode(info), o, dir / "run");
   const io::TrainLog log = io::ReadTrainLog(dir / "run" / "train.h5");
@@ -209,7 +224,7 @@ TEST_CASE("a checkpoint whose network does not fit says which layer differs", "[
   const fs::path dir = TaskFolder("shapes", "1.0");
   const TaskHandle task{&info, &env, dir};
   const rl::MscSynthesizer msc;
-  msc.Synthesize(task, TwoMode(info), Tiny(), dir / "run");
+  msc.Synthesize(task, TwoMode(info), Tiny(task), dir / "run");
   const io::Checkpoint good = io::ReadCheckpoint(dir / "run" / "checkpoint.h5");
   const std::string actor = rl::ckpt::ActorParams("far");
   const std::vector<int64_t> sizes = good.IntList(rl::ckpt::LayerSizes(actor));
@@ -245,37 +260,57 @@ TEST_CASE("shaping needs the task's potential, a missing checkpoint is named", "
   const TaskHandle task{&info, &flat, dir};
   const Design design = TwoMode(info);
   const rl::MscSynthesizer msc;
-  CHECK_THROWS_WITH(msc.Synthesize(task, design, Tiny(), dir / "run"),
+  CHECK_THROWS_WITH(msc.Synthesize(task, design, Tiny(task), dir / "run"),
                     Catch::Contains("tiny.yaml: shaping_k needs a shaping potential, and task "
                                     "'fake-line' defines none"));
   CHECK_THROWS_WITH(msc.Load(task, design, dir / "nothing"),
                     Catch::Contains("checkpoint.h5: no such checkpoint"));
 }
 
-TEST_CASE("monitors read what the task declares or the run asks, and the checkpoint says which",
-          "[rl][generic][monitors][slow]") {
+TEST_CASE(
+    "monitors read what the task's defaults or the run's block say, the checkpoint says "
+    "which, and an evaluation asking for the other is refused",
+    "[rl][generic][monitors][slow]") {
   const test::FakeInfo info;
   const test::FakeEnv env({.potential = true});
   const fs::path dir = TaskFolder("monitor_input", "1.0");
   const TaskHandle task{&info, &env, dir};
+  // a task whose registry entry says its monitors read the privileged state.
+  TaskHandle privileged = task;
+  privileged.synthesizer_defaults = "{monitor_input: privileged}";
   const Design design = TwoMode(info);
   const rl::MscSynthesizer msc;
-  for (const char* input : {"", "privileged", "observation"}) {
-    INFO(input);
-    SynthesisOptions o = Tiny();
-    o.monitor_input = input;
-    const fs::path out = dir / (std::string("run_") + (input[0] ? input : "task"));
-    msc.Synthesize(task, design, o, out);
-    const LoadedController loaded = msc.Load(task, design, out);
-    // the fake task declares nothing: its default is the observation (and the action).
-    CHECK(loaded.monitor_input == (input[0] ? std::string(input) : "observation"));
+  struct Case {
+    const TaskHandle* task;
+    const char* block;
+    std::string want;
+  };
+  int k = 0;
+  for (const Case& c :
+       {Case{&task, "{budget: tiny}", "observation"},
+        Case{&privileged, "{budget: tiny, monitor_input: task}", "privileged"},
+        Case{&task, "{budget: tiny, monitor_input: privileged}", "privileged"},
+        Case{&privileged, "{budget: tiny, monitor_input: observation}", "observation"}}) {
+    INFO(c.block << " want " << c.want);
+    SynthesisOptions o;
+    o.quiet = true;
+    o.kind = Msc(*c.task, c.block);
+    const fs::path out = dir / ("run_" + std::to_string(k++));
+    msc.Synthesize(*c.task, design, o, out);
     const io::TrainLog log = io::ReadTrainLog(out / "train.h5");
-    CHECK_THAT(log.config_yaml, Catch::Contains("monitor_input: " + loaded.monitor_input));
+    CHECK_THAT(log.config_yaml, Catch::Contains("monitor_input: " + c.want + "\n"));
+    CHECK_NOTHROW(msc.Load(task, design, out, o.kind.get()));
+    CHECK_NOTHROW(msc.Load(task, design, out));  // no evaluation options: any input
+    const std::string other = c.want == "observation" ? "privileged" : "observation";
+    const auto asked = Msc(task, "{budget: tiny, monitor_input: " + other + "}");
+    CHECK_THROWS_WITH(
+        msc.Load(task, design, out, asked.get()),
+        Catch::Contains("checkpoint.h5: its monitors were trained on the " + c.want +
+                        " input, but this evaluation asks for " + other + " monitors"));
   }
-  SynthesisOptions bad = Tiny();
-  bad.monitor_input = "lidar";
-  CHECK_THROWS_WITH(msc.Synthesize(task, design, bad, dir / "bad"),
-                    "unknown monitor input 'lidar'; known: observation, privileged");
+  CHECK_THROWS_WITH(Msc(task, "{budget: tiny, monitor_input: lidar}"),
+                    Catch::StartsWith("run.yaml:1:31: msc-ppo.monitor_input: unknown value "
+                                      "'lidar'"));
 }
 
 TEST_CASE("MSC-PPO names its checkpoint keys and checks the design a checkpoint is for",

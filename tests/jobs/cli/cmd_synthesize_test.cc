@@ -87,7 +87,9 @@ TEST_CASE("lemca synthesize and evaluate print the documented json", "[rl][cli][
   const Output budget = Lemca(
       "synthesize " + design.string() + " --out " + (dir / "x").string() + " --budget gpu", err);
   CHECK(budget.code == 2);
-  CHECK(lemca::ReadFile(err).rfind("lemca: unknown budget 'gpu'", 0) == 0);
+  CHECK(lemca::ReadFile(err).rfind(
+            "lemca: command line: msc-ppo.budget: unknown budget 'gpu' (did you mean 'cpu'?)", 0) ==
+        0);
   const Output task = Lemca("oracle pointtodisk --out " + (dir / "o").string(), err);
   CHECK(task.code == 2);
   CHECK(lemca::ReadFile(err).find("unknown task 'pointtodisk'") != std::string::npos);

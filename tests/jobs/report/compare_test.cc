@@ -131,9 +131,9 @@ TEST_CASE("lemca ablation runs variants x seeds as runs, and the pages render in
   fs::copy(out / "ga+log_s7", three, fs::copy_options::recursive);
   for (const fs::path& yaml : {three / "run.yaml", three / ".lemca" / "run.frozen.yaml"}) {
     const std::string text = Slurp(yaml);
-    REQUIRE(text.find("synthesis: {seeds: 0") != std::string::npos);
-    std::ofstream(yaml) << std::regex_replace(text, std::regex("synthesis: \\{seeds: 0"),
-                                              "synthesis: {seeds: 3");
+    REQUIRE(text.find("msc-ppo: {budget: smoke, seeds: 0") != std::string::npos);
+    std::ofstream(yaml) << std::regex_replace(text, std::regex("seeds: 0, monitor_input"),
+                                              "seeds: 3, monitor_input");
   }
   const auto warned = Lemca(
       {"report", (out / "ga+log_s7").string(), three.string(), "--out", (dir / "warned").string()},

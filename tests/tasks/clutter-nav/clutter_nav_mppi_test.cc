@@ -16,6 +16,7 @@
 #include "engine/design/validate.h"
 #include "engine/planners/mppi_controller.h"
 #include "engine/planners/mppi_synthesizer.h"
+#include "jobs/synthesis.h"
 #include "tasks/clutter-nav/clutter_nav_env.h"
 #include "tasks/clutter-nav/clutter_nav_eval.h"
 #include "tasks/task_registry.h"
@@ -162,7 +163,7 @@ TEST_CASE("the mppi synthesizer writes controller.yaml and loads it back", "[tas
   options.seed = 42;
   synth.Synthesize(handle, design, options, dir);
   REQUIRE(fs::exists(dir / "controller.yaml"));
-  REQUIRE(fs::exists(dir / "design.yaml"));
+  CHECK_FALSE(fs::exists(dir / "design.yaml"));  // only its outputs(): the caller writes it
   const LoadedController loaded = synth.Load(handle, design, dir);
   const auto* mppi = dynamic_cast<const planners::MppiController*>(loaded.controller.get());
   REQUIRE(mppi != nullptr);
@@ -187,16 +188,16 @@ TEST_CASE("the mppi synthesizer writes controller.yaml and loads it back", "[tas
   fs::remove_all(dir);
 }
 
-TEST_CASE("planner parameters out of domain or missing are named", "[tasks][nav][mppi]") {
-  const nav::ClutterNavEnv task;
-  const TaskHandle handle{&GetTaskInfo("clutter-nav"), &task, TaskDir("clutter-nav")};
-  const planners::MppiSynthesizer synth;
+TEST_CASE("planner parameters out of domain or missing are named before anything is synthesized",
+          "[tasks][nav][mppi]") {
   const fs::path dir = TempDir("bad");
+  // the design is validated once, where a design file is synthesized (jobs/synthesis.h); the
+  // synthesizer is handed a valid design.
   const auto synthesize = [&](const std::string& from, const std::string& to) {
     std::string text = kMonolith;
     text.replace(text.find(from), from.size(), to);
-    const Design d = ParseDesign(text, "bad.yaml");
-    synth.Synthesize(handle, d, {}, dir);
+    WriteFileAtomic(dir / "bad.yaml", text);
+    jobs::SynthesizeDesign(dir / "bad.yaml", {}, dir / "out");
   };
   CHECK_THROWS_WITH(synthesize("n_samples: 256", "n_samples: 300"),
                     Contains("bad.yaml:7:") && Contains("'n_samples'") && Contains("256"));
@@ -206,7 +207,7 @@ TEST_CASE("planner parameters out of domain or missing are named", "[tasks][nav]
   CHECK_THROWS_WITH(synthesize("period: 2", "period: 1.5"),
                     Contains("'period'") && Contains("integer"));
   CHECK_THROWS_WITH(synthesize(", period: 2", ""), Contains("missing required parameter 'period'"));
-  CHECK_FALSE(fs::exists(dir / "controller.yaml"));
+  CHECK_FALSE(fs::exists(dir / "out"));
   fs::remove_all(dir);
 }
 

@@ -3,6 +3,8 @@
 // beam mixture, rigid attachment to the site).
 #include "tasks/rf-dmc/rf_dmc_env.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -533,7 +535,8 @@ initial:
   - {mode: swing}
 )";
   SynthesisOptions options;
-  options.budget = "smoke";
+  options.kind =
+      jobs::CommandLineOptions("cartpole-swingup", YAML::Load("{budget: smoke}"), "test");
   options.quiet = true;
   jobs::SynthesizeDesign(design, options, dir / "run");
   CHECK(fs::exists(dir / "run" / "checkpoint.h5"));
@@ -589,7 +592,7 @@ TEST_CASE("rf-dmc: run configs carry the paper's targets and load", "[rfdmc]") {
     CHECK(config.task == kTasks[k]);
     CHECK(config.target == targets[k]);
     CHECK(config.cost_structure == "RayScan");
-    CHECK(config.budget == "cpu");
+    CHECK(jobs::SynthesizerSetting(config, "budget") == "cpu");
     CHECK(config.generations == 10);
   }
 }

@@ -6,8 +6,9 @@ cost_structure: CheapGPS
 target: 450                 # J_target: steps inside the disk out of 500
 designer: auto              # auto | offline | llm
 variant: ga+log             # ga+log | ga | refine-best+log | refine-latest+log | single-chat
-budget: cpu                 # tasks/point-to-disk/budgets/cpu.yaml
-synthesis: {seeds: 0}       # MSC-PPO seeds per design; 0 = the budget's
+# the synthesizer's settings (msc-ppo): tasks/<task>/budgets/<budget>.yaml; seeds per
+# design, 0 = the budget's; monitor_input: task (here privileged, the paper) | observation | privileged
+msc-ppo: {budget: cpu, seeds: 0}
 generations: 8              # --gen when it is not given
 seed: 1                     # selection, proposals and training derive their streams from it
 ga: {population: 20, offspring: 3, tournament: 5, inspirations: 3, explore: 0.2,

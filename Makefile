@@ -13,7 +13,7 @@ DESIGN_FLAG := $(if $(D),--design $(D),)
 GEN_FLAG := $(if $(G),--gen $(G),)
 EXECUTOR_FLAG := $(if $(EXECUTOR),--executor $(EXECUTOR),)
 
-.PHONY: deps build test test-fast bench generation grid stage report format clean
+.PHONY: deps build test test-fast bench generation grid stage report format format-check tidy clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -50,8 +50,19 @@ stage: build
 report: build
 	$(LEMCA) report $(RUN_DIR)
 
+# every tracked c++ file against .clang-format (debian's clang-format): format rewrites them,
+# format-check (ci) fails naming the files that differ.
+CXX_SOURCES = git ls-files -z '*.h' '*.cc'
 format:
-	find engine jobs tasks tests -name '*.h' -o -name '*.cc' | xargs clang-format -i
+	$(CXX_SOURCES) | xargs -0 clang-format -i
+
+format-check:
+	$(CXX_SOURCES) | xargs -0 clang-format --dry-run --Werror
+
+# clang-tidy with .clang-tidy's checks over the build's compile_commands.json (every .cc the
+# build compiles, with the headers it includes); some 7 minutes on 2 idle cores, so not in ci.
+tidy: $(BUILD)/CMakeCache.txt
+	run-clang-tidy -quiet -p $(BUILD) -j $(JOBS) '$(CURDIR)/(engine|jobs|tasks|tests)/'
 
 clean:
 	rm -rf $(BUILD)

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-namespace lemca::h5 {
+namespace lemca::io::h5 {
 class Group;
 class File;
-}  // namespace lemca::h5
+}  // namespace lemca::io::h5
 
 namespace lemca::io {
 

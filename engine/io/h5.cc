@@ -12,7 +12,7 @@
 #include "engine/core/clock.h"
 #include "engine/io/h5_error.h"
 
-namespace lemca::h5 {
+namespace lemca::io::h5 {
 namespace {
 
 using internal::Check;
@@ -599,4 +599,4 @@ File File::Open(const std::filesystem::path& path, const Format& expected) {
   return file;
 }
 
-}  // namespace lemca::h5
+}  // namespace lemca::io::h5

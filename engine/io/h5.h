@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-namespace lemca::h5 {
+namespace lemca::io::h5 {
 
 using Dims = std::vector<int64_t>;      // a dataset shape, outermost dimension first
 inline constexpr int64_t kAnyDim = -1;  // in an expected shape: any extent
@@ -171,4 +171,4 @@ class File : public Group {
 // Formats a shape as "(500, 2)".
 std::string DimsString(const Dims& dims);
 
-}  // namespace lemca::h5
+}  // namespace lemca::io::h5

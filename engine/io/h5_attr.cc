@@ -6,7 +6,7 @@
 #include "engine/io/h5.h"
 #include "engine/io/h5_error.h"
 
-namespace lemca::h5 {
+namespace lemca::io::h5 {
 namespace {
 
 using internal::Check;
@@ -237,4 +237,4 @@ std::vector<std::string> Object::GetStrings(std::string_view name) const {
   return ReadStrings(*this, name, attr, info.count);
 }
 
-}  // namespace lemca::h5
+}  // namespace lemca::io::h5

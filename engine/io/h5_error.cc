@@ -4,7 +4,7 @@
 
 #include "engine/core/check.h"
 
-namespace lemca::h5::internal {
+namespace lemca::io::h5::internal {
 namespace {
 
 // collects the first (innermost) description while walking the stack upward.
@@ -85,4 +85,4 @@ hid_t BoolEnumType() {
   return type;
 }
 
-}  // namespace lemca::h5::internal
+}  // namespace lemca::io::h5::internal

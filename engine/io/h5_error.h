@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-namespace lemca::h5::internal {
+namespace lemca::io::h5::internal {
 
 // Turns off HDF5's automatic error printing for the calling thread (the thread-safe build
 // keeps one error stack per thread). Cheap after the first call on a thread.
@@ -35,4 +35,4 @@ int64_t CheckRead(int64_t status, std::string_view file, std::string_view what);
 hid_t VlenStringType();
 hid_t BoolEnumType();
 
-}  // namespace lemca::h5::internal
+}  // namespace lemca::io::h5::internal

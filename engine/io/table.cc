@@ -9,7 +9,7 @@
 #include "engine/core/check.h"
 #include "engine/io/h5_error.h"
 
-namespace lemca::h5 {
+namespace lemca::io::h5 {
 namespace {
 
 using internal::Check;
@@ -364,4 +364,4 @@ Table ReadTable(const Group& at, std::string_view path) {
   return table;
 }
 
-}  // namespace lemca::h5
+}  // namespace lemca::io::h5

@@ -13,7 +13,7 @@
 
 #include "engine/io/h5.h"
 
-namespace lemca::h5 {
+namespace lemca::io::h5 {
 
 struct Column {
   std::string name;
@@ -75,4 +75,4 @@ void AppendTable(Group& at, std::string_view path, const Table& rows);
 // Reads a whole table; float fields read as double, integer fields as int64.
 Table ReadTable(const Group& at, std::string_view path);
 
-}  // namespace lemca::h5
+}  // namespace lemca::io::h5

@@ -8,7 +8,7 @@
 
 #include "engine/core/text.h"
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 using Json = nlohmann::json;
@@ -253,4 +253,4 @@ std::string Excerpt(const std::string& body, size_t max_chars) {
   return cut ? out + "..." : out;
 }
 
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -9,7 +9,7 @@
 
 #include "engine/llm/llm_client.h"
 
-namespace lemca {
+namespace lemca::llm {
 
 // The JSON body {model, messages, temperature?, <max_tokens_field>?, reasoning_effort?}.
 // Request values override the config's.
@@ -65,4 +65,4 @@ std::string Scrub(std::string text, const std::string& secret);
 // "..." when cut; for error messages.
 std::string Excerpt(const std::string& body, size_t max_chars = 300);
 
-}  // namespace lemca
+}  // namespace lemca::llm

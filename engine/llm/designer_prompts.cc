@@ -5,7 +5,7 @@
 #include "engine/core/text.h"
 #include "engine/llm/feedback_table.h"
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 // the text a template sees for an optional part left empty.
@@ -126,4 +126,4 @@ std::vector<ChatMessage> BuildCompactMessages(const PromptSet& prompts, const Co
   return {{"system", system}, {"user", user}};
 }
 
-}  // namespace lemca
+}  // namespace lemca::llm

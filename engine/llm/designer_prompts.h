@@ -18,7 +18,7 @@
 #include "engine/llm/llm_client.h"
 #include "engine/llm/prompt_template.h"
 
-namespace lemca {
+namespace lemca::llm {
 
 // A design shown to the LLM: its YAML and its measured metrics, as text.
 struct PromptDesign {
@@ -98,4 +98,4 @@ void AppendRetry(const PromptSet& prompts, const std::string& failed_reply,
 // [system, user] for the design-log compaction (compact_system.md, compact_user.md).
 std::vector<ChatMessage> BuildCompactMessages(const PromptSet& prompts, const CompactInputs& in);
 
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 std::string Num(double v) {
@@ -64,4 +64,4 @@ std::string FormatFeedback(const std::optional<io::Feedback>& feedback) {
   return out;
 }
 
-}  // namespace lemca
+}  // namespace lemca::llm

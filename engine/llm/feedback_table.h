@@ -9,7 +9,7 @@
 
 #include "engine/io/feedback.h"
 
-namespace lemca {
+namespace lemca::llm {
 
 inline constexpr const char* kFeedbackNotRecorded = "feedback: not recorded";
 
@@ -17,4 +17,4 @@ inline constexpr const char* kFeedbackNotRecorded = "feedback: not recorded";
 // kFeedbackNotRecorded for nullopt.
 std::string FormatFeedback(const std::optional<io::Feedback>& feedback);
 
-}  // namespace lemca
+}  // namespace lemca::llm

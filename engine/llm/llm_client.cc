@@ -14,7 +14,7 @@
 #include "engine/core/text.h"
 #include "engine/llm/chat_protocol.h"
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 constexpr size_t kMaxResponseBytes = 32u << 20;  // a chat reply is kilobytes; stop a runaway
@@ -243,4 +243,4 @@ ChatReply CurlLlmClient::Chat(const ChatRequest& request) {
   }
 }
 
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -15,7 +15,7 @@
 #include "engine/core/check.h"
 #include "engine/llm/llm_config.h"
 
-namespace lemca {
+namespace lemca::llm {
 
 // One message of a conversation.
 struct ChatMessage {
@@ -101,4 +101,4 @@ class CurlLlmClient : public LlmClient {
   uint64_t calls_ = 0;  // jitter stream index
 };
 
-}  // namespace lemca
+}  // namespace lemca::llm

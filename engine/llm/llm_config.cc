@@ -9,7 +9,7 @@
 #include "engine/core/text.h"
 #include "engine/llm/chat_protocol.h"
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 // values pasted into shells often carry blanks at either end.
@@ -174,4 +174,4 @@ std::string LlmConfig::Describe() const {
   return out.str();
 }
 
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-namespace lemca {
+namespace lemca::llm {
 
 struct LlmConfig {
   // endpoint
@@ -59,4 +59,4 @@ struct LlmConfig {
   std::string Describe() const;
 };
 
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -10,7 +10,7 @@
 #include "engine/core/hash.h"
 #include "engine/core/text.h"
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 bool IsNameChar(char c) {
@@ -147,4 +147,4 @@ PromptSet LoadPromptDir(const std::filesystem::path& dir) {
 
 std::filesystem::path DefaultPromptDir() { return DataDir("LEMCA_PROMPTS_DIR", "prompts"); }
 
-}  // namespace lemca
+}  // namespace lemca::llm

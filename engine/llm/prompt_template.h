@@ -8,7 +8,7 @@
 #include <set>
 #include <string>
 
-namespace lemca {
+namespace lemca::llm {
 
 // Replaces every {{name}} (name: letters, digits, '_'; blanks inside the braces allowed) by
 // vars.at(name). A placeholder without a value throws lemca::Error:
@@ -44,4 +44,4 @@ PromptSet LoadPromptDir(const std::filesystem::path& dir);
 // data_dirs.h; LEMCA_PROMPTS_DIR overrides).
 std::filesystem::path DefaultPromptDir();
 
-}  // namespace lemca
+}  // namespace lemca::llm

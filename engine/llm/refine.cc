@@ -4,7 +4,7 @@
 
 #include "engine/core/text.h"
 
-namespace lemca {
+namespace lemca::llm {
 
 std::string TruncatedReply(const std::string& content) {
   const std::string_view kept = text::Utf8Prefix(content, kMaxReplyBytes);
@@ -74,4 +74,4 @@ RefineOutcome RefineConversation(LlmClient* llm, const PromptSet& prompts,
   return out;
 }
 
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -11,7 +11,7 @@
 #include "engine/llm/designer_prompts.h"
 #include "engine/llm/reply.h"
 
-namespace lemca {
+namespace lemca::llm {
 
 // The first kMaxReplyBytes of an oversized reply (cut at a utf-8 boundary) and a line that
 // says so: what is stored of a reply over the limit, wherever it came from.
@@ -49,4 +49,4 @@ RefineOutcome RefineConversation(LlmClient* llm, const PromptSet& prompts,
                                  std::vector<ChatMessage> messages, const std::string& parent_yaml,
                                  const DesignValidator& validate, int max_retries = 1);
 
-}  // namespace lemca
+}  // namespace lemca::llm

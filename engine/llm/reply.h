@@ -10,7 +10,7 @@
 
 #include "engine/core/check.h"
 
-namespace lemca {
+namespace lemca::llm {
 
 // A reply that cannot be used; the message is written for the LLM's retry as much as for
 // people ("block 2: SEARCH text not found in the design (first line: `...`)").
@@ -72,4 +72,4 @@ std::string ParseDesignLog(const std::string& reply);
 // runs to the end) and with newlines normalised to "\n".
 std::string StripReasoning(const std::string& reply);
 
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -6,7 +6,7 @@
 #include "engine/core/text.h"
 #include "engine/llm/reply.h"
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 // marker lines, tolerant of blanks and of 5 to 9 marker characters.
@@ -344,4 +344,4 @@ std::string ParseDesignLog(const std::string& reply) {
   return log + "\n";
 }
 
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -6,7 +6,7 @@
 #include "engine/core/text.h"
 #include "engine/llm/reply.h"
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 // a line compared loosely: indentation cut, inner runs of blanks collapsed, trailing cut.
@@ -234,4 +234,4 @@ ProposalResult ApplyReply(const std::string& parent_yaml, const std::string& rep
   return result;
 }
 
-}  // namespace lemca
+}  // namespace lemca::llm

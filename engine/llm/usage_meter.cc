@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-namespace lemca {
+namespace lemca::llm {
 
 UsageMeter::UsageMeter(std::optional<PriceTable> prices, UsageBudget budget)
     : prices_(prices), budget_(budget) {
@@ -75,4 +75,4 @@ ChatReply MeteredLlmClient::Chat(const ChatRequest& request) {
   return reply;
 }
 
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -7,7 +7,7 @@
 
 #include "engine/llm/llm_client.h"
 
-namespace lemca {
+namespace lemca::llm {
 
 struct PriceTable {
   double prompt_usd_per_m = 0.0;      // USD per 1M prompt tokens
@@ -65,4 +65,4 @@ class MeteredLlmClient : public LlmClient {
   UsageMeter* meter_;
 };
 
-}  // namespace lemca
+}  // namespace lemca::llm

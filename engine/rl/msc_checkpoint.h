@@ -19,14 +19,11 @@
 #include <vector>
 
 #include "engine/design/design.h"
+#include "engine/design/task_info.h"
 #include "engine/io/artifacts.h"
 #include "engine/io/checkpoint.h"
 #include "engine/rl/budget.h"
 #include "engine/rl/policy.h"
-
-namespace lemca {
-class TaskInfo;
-}
 
 namespace lemca::rl {
 

@@ -29,9 +29,9 @@ const Registrar kFeedback(
       return [a]() {
         const std::filesystem::path dir(a->dir);
         if (a->stored) {
-          std::cout << FormatFeedback(io::ReadFeedback(dir / "metrics.h5")) << "\n";
+          std::cout << llm::FormatFeedback(io::ReadFeedback(dir / "metrics.h5")) << "\n";
         } else {
-          std::cout << FormatFeedback(eval::FeedbackFromRollouts(dir / "rollouts.h5"));
+          std::cout << llm::FormatFeedback(eval::FeedbackFromRollouts(dir / "rollouts.h5"));
         }
         return 0;
       };

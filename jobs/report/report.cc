@@ -114,7 +114,7 @@ std::string VerdictHtml(const ReportModel& m) {
 // the tokens and cost of an LLM run, and the proposals' calls.
 std::string UsageHtml(const ReportModel& m, const fs::path& out) {
   if (!m.llm_usage) return "";
-  const UsageTotals& u = *m.llm_usage;
+  const llm::UsageTotals& u = *m.llm_usage;
   std::string h = "<h2>LLM usage</h2><p>" + std::to_string(u.calls) + " calls, " +
                   std::to_string(u.prompt_tokens) + " prompt + " +
                   std::to_string(u.completion_tokens) + " completion tokens (" +
@@ -290,7 +290,7 @@ std::string DesignSection(const FileSystem& fs, const ReportModel& m, const Repo
     // what the rollouts said about the design: the share of steps in each mode, and the
     // feedback table the designers read (metrics.h5 /feedback; older files: not recorded).
     h += "<details open><summary>rollout feedback</summary><p>mode occupancy: " + occ + "</p>" +
-         MarkdownHtml(FormatFeedback(r.metrics->feedback)) + "</details>\n";
+         MarkdownHtml(llm::FormatFeedback(r.metrics->feedback)) + "</details>\n";
   } else if (!r.reason.empty()) {
     h += "<p class=bad>" + Escape(r.reason) + "</p>\n";
   }

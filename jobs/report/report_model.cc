@@ -24,8 +24,8 @@ std::vector<SeedCurve> ReadCurves(const fs::path& train_h5) {
   std::error_code ec;
   if (!fs::is_regular_file(train_h5, ec)) return curves;
   try {
-    const h5::File file = h5::File::Open(train_h5, io::kTrainFormat);
-    const h5::Table t = h5::ReadTable(file, "/iterations");
+    const io::h5::File file = io::h5::File::Open(train_h5, io::kTrainFormat);
+    const io::h5::Table t = io::h5::ReadTable(file, "/iterations");
     const std::vector<int64_t>& seed = t.Ints("seed");
     const std::vector<int64_t>& steps = t.Ints("env_steps");
     const std::vector<double>& j = t.Doubles("J_eval");

@@ -31,7 +31,7 @@ struct SeedCurve {
 
 // an LLM designer's proposal of one design: its usage and the saved exchange.
 struct ProposalUsage {
-  UsageTotals usage;
+  llm::UsageTotals usage;
   std::vector<std::filesystem::path> prompts;  // proposal/call_<n>.prompt.md, call order
   std::vector<std::filesystem::path> replies;  // proposal/call_<n>.reply.md
 };
@@ -80,7 +80,7 @@ struct ReportModel {
   std::vector<const DesignResult*> best_so_far;
   std::optional<BoVerdict> bo;           // a BO-MSC run
   FrontierVerdict frontier;              // GA runs
-  std::optional<UsageTotals> llm_usage;  // the run's usage.json, when the designer is an LLM
+  std::optional<llm::UsageTotals> llm_usage;  // the run's usage.json, when the designer is an LLM
 
   // the design the run returns: the archive argmin after the last generation.
   const DesignResult* returned() const;

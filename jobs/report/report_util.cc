@@ -20,7 +20,7 @@ std::string RenderPage(const std::string& name, std::map<std::string, std::strin
   vars["style"] = ReadTemplate("style.css");
   vars["page_head"] = kPageHead;
   vars["page_tail"] = kPageTail;
-  return Fill(ReadTemplate(name), vars, name);
+  return llm::Fill(ReadTemplate(name), vars, name);
 }
 
 Captured DrawPlots(const fs::path& script, const fs::path& data, const fs::path& out) {

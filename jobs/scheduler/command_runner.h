@@ -46,7 +46,7 @@ class CommandRunner {
 class SubprocessRunner : public CommandRunner {
  public:
   using LineCallback = std::function<void(int id, const std::string& line)>;
-  SubprocessRunner(int parallelism, LineCallback on_line = nullptr);
+  explicit SubprocessRunner(int parallelism, LineCallback on_line = nullptr);
   ~SubprocessRunner() override;
 
   int CanRunMore() const override;

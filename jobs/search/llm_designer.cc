@@ -51,22 +51,22 @@ std::string MetricsText(const io::MetricsSummary& m, bool feasible) {
   for (size_t i = 0; i < m.mode_names.size() && i < m.mode_occupancy.size(); ++i) {
     rows.push_back({"occupancy of mode " + m.mode_names[i], m.mode_occupancy[i]});
   }
-  std::string text = FormatMetrics(rows);
+  std::string text = llm::FormatMetrics(rows);
   text += std::string("- feasible (J meets the target): ") + (feasible ? "yes" : "no") + "\n";
   return text;
 }
 
-PromptDesign PromptOf(const DesignerInput& in) {
+llm::PromptDesign PromptOf(const DesignerInput& in) {
   return {in.id, in.design.name, in.yaml, MetricsText(in.metrics, in.feasible),
-          FormatFeedback(in.metrics.feedback)};
+          llm::FormatFeedback(in.metrics.feedback)};
 }
 
-TaskBrief BriefOf(const TaskInfo& task, const RunConfig& config) {
-  TaskBrief b;
+llm::TaskBrief BriefOf(const TaskInfo& task, const RunConfig& config) {
+  llm::TaskBrief b;
   b.task_name = config.task;
   // the card without the other cost structures' text (the prompt gives the run's own).
   b.task_card =
-      TaskCardForRun(ReadFile(std::filesystem::path(TaskDir(config.task)) / "task_card.md"),
+      llm::TaskCardForRun(ReadFile(std::filesystem::path(TaskDir(config.task)) / "task_card.md"),
                      config.cost_structure);
   b.cost_structure = config.cost_structure;
   b.cost_model = task.CostModelText(config.cost_structure);
@@ -74,21 +74,21 @@ TaskBrief BriefOf(const TaskInfo& task, const RunConfig& config) {
   return b;
 }
 
-std::string Readable(const std::vector<ChatMessage>& messages) {
+std::string Readable(const std::vector<llm::ChatMessage>& messages) {
   std::string md;
-  for (const ChatMessage& m : messages) md += "## " + m.role + "\n\n" + m.content + "\n\n";
+  for (const llm::ChatMessage& m : messages) md += "## " + m.role + "\n\n" + m.content + "\n\n";
   return md;
 }
 
 // a client that reports each call while it is in flight: "llm call 1: 35 s (timeout 600 s)"
 // every few seconds, so a slow or dripping endpoint is never a silent stall.
-class HeartbeatClient : public LlmClient {
+class HeartbeatClient : public llm::LlmClient {
  public:
-  HeartbeatClient(LlmClient* inner, std::function<void(const std::string&)> progress,
+  HeartbeatClient(llm::LlmClient* inner, std::function<void(const std::string&)> progress,
                   double timeout_s)
       : inner_(inner), progress_(std::move(progress)), timeout_s_(timeout_s) {}
 
-  ChatReply Chat(const ChatRequest& request) override {
+  llm::ChatReply Chat(const llm::ChatRequest& request) override {
     if (!progress_) return inner_->Chat(request);
     const int call = ++calls_;
     std::mutex mu;
@@ -113,7 +113,7 @@ class HeartbeatClient : public LlmClient {
       ticker.join();
     };
     try {
-      ChatReply reply = inner_->Chat(request);
+      llm::ChatReply reply = inner_->Chat(request);
       stop();
       return reply;
     } catch (...) {
@@ -123,7 +123,7 @@ class HeartbeatClient : public LlmClient {
   }
 
  private:
-  LlmClient* inner_;
+  llm::LlmClient* inner_;
   std::function<void(const std::string&)> progress_;
   double timeout_s_;
   int calls_ = 0;
@@ -131,9 +131,9 @@ class HeartbeatClient : public LlmClient {
 
 // a client that appends every answered call to its generation's ledger (llm_usage.h) as
 // soon as it returns, so no rerun, cleared folder or crash later can hide what it cost.
-class LedgerClient : public LlmClient {
+class LedgerClient : public llm::LlmClient {
  public:
-  LedgerClient(LlmClient* inner, const UsageMeter* meter, RunTree tree, int generation,
+  LedgerClient(llm::LlmClient* inner, const llm::UsageMeter* meter, RunTree tree, int generation,
                std::string where)
       : inner_(inner),
         meter_(meter),
@@ -141,9 +141,9 @@ class LedgerClient : public LlmClient {
         generation_(generation),
         where_(std::move(where)) {}
 
-  ChatReply Chat(const ChatRequest& request) override {
-    ChatReply reply = inner_->Chat(request);
-    UsageTotals call;
+  llm::ChatReply Chat(const llm::ChatRequest& request) override {
+    llm::ChatReply reply = inner_->Chat(request);
+    llm::UsageTotals call;
     call.calls = 1;
     call.prompt_tokens = reply.prompt_tokens;
     call.completion_tokens = reply.completion_tokens;
@@ -154,23 +154,23 @@ class LedgerClient : public LlmClient {
   }
 
  private:
-  LlmClient* inner_;
-  const UsageMeter* meter_;
+  llm::LlmClient* inner_;
+  const llm::UsageMeter* meter_;
   RunTree tree_;
   int generation_;
   std::string where_;
 };
 
 // writes one call's artifacts under dir/call_<n>.*, with the key scrubbed from every byte.
-void SaveCall(const std::filesystem::path& dir, int n, const RefineAttempt& a,
+void SaveCall(const std::filesystem::path& dir, int n, const llm::RefineAttempt& a,
               const std::string& key) {
   const std::string stem = "call_" + std::to_string(n);
   json messages = json::array();
-  for (const ChatMessage& m : a.messages)
+  for (const llm::ChatMessage& m : a.messages)
     messages.push_back({{"role", m.role}, {"content", m.content}});
-  WriteFileAtomic(dir / (stem + ".messages.json"), Scrub(messages.dump(2) + "\n", key));
-  WriteFileAtomic(dir / (stem + ".prompt.md"), Scrub(Readable(a.messages), key));
-  WriteFileAtomic(dir / (stem + ".reply.md"), Scrub(a.reply.content, key));
+  WriteFileAtomic(dir / (stem + ".messages.json"), llm::Scrub(messages.dump(2) + "\n", key));
+  WriteFileAtomic(dir / (stem + ".prompt.md"), llm::Scrub(Readable(a.messages), key));
+  WriteFileAtomic(dir / (stem + ".reply.md"), llm::Scrub(a.reply.content, key));
   const json meta = {{"call", n},
                      {"retry_round", n - 1},
                      {"model", a.reply.model},
@@ -185,16 +185,16 @@ void SaveCall(const std::filesystem::path& dir, int n, const RefineAttempt& a,
                      {"accepted", a.error.empty()},
                      {"error", a.error},
                      {"warnings", a.reply.warnings}};
-  WriteFileAtomic(dir / (stem + ".json"), Scrub(meta.dump(2) + "\n", key));
+  WriteFileAtomic(dir / (stem + ".json"), llm::Scrub(meta.dump(2) + "\n", key));
   for (const std::string& w : a.reply.warnings) {
-    std::fprintf(stderr, "warning: %s: %s\n", (dir / stem).c_str(), Scrub(w, key).c_str());
+    std::fprintf(stderr, "warning: %s: %s\n", (dir / stem).c_str(), llm::Scrub(w, key).c_str());
   }
 }
 
-void SaveUsage(const std::filesystem::path& dir, const std::vector<RefineAttempt>& attempts,
-               const UsageMeter& meter, const std::string& key) {
+void SaveUsage(const std::filesystem::path& dir, const std::vector<llm::RefineAttempt>& attempts,
+               const llm::UsageMeter& meter, const std::string& key) {
   long long prompt = 0, completion = 0;
-  for (const RefineAttempt& a : attempts) {
+  for (const llm::RefineAttempt& a : attempts) {
     prompt += a.reply.prompt_tokens;
     completion += a.reply.completion_tokens;
   }
@@ -203,7 +203,7 @@ void SaveUsage(const std::filesystem::path& dir, const std::vector<RefineAttempt
                       {"completion_tokens", completion},
                       {"total_tokens", prompt + completion},
                       {"usd", meter.CostUsd(prompt, completion)}};
-  WriteFileAtomic(dir / "usage.json", Scrub(usage.dump(2) + "\n", key));
+  WriteFileAtomic(dir / "usage.json", llm::Scrub(usage.dump(2) + "\n", key));
 }
 
 // the validator RefineDesign calls: the design checker plus "is it for this run's task".
@@ -217,7 +217,7 @@ void ValidateFor(const std::string& yaml, const std::string& task) {
 }
 
 // the accepted YAML with NAME/DESCRIPTION captured as the design's name and rationale.
-std::string WithNameAndRationale(const ProposalResult& r, const TaskInfo* task) {
+std::string WithNameAndRationale(const llm::ProposalResult& r, const TaskInfo* task) {
   const Validation v = ValidateDesignText(r.new_yaml, "design.yaml", Lookup);
   if (!v.ok()) return r.new_yaml;
   Design d = v.design;
@@ -238,16 +238,16 @@ std::string StatusText(const DesignResult& r) {
   return "not evaluated yet (proposed earlier in this generation; its result comes later)";
 }
 
-size_t TurnChars(const ChatTurn& t) {
+size_t TurnChars(const llm::ChatTurn& t) {
   return t.user.size() + t.reply.size() + t.design.metrics.size() + t.design.feedback.size() +
          t.status.size();
 }
 
 // single-chat: the earlier exchanges of the run (exchange.json of each offspring in
 // context.chat_history), with what came of them; the oldest dropped past kSingleChatMaxChars.
-std::vector<ChatTurn> ChatHistory(const ProposalContext& c) {
+std::vector<llm::ChatTurn> ChatHistory(const ProposalContext& c) {
   const RunTree tree(c.run_dir);
-  std::vector<ChatTurn> turns;
+  std::vector<llm::ChatTurn> turns;
   for (const DesignResult& r : c.chat_history) {
     const fs::path file = tree.design(r.generation, r.id) / "proposal" / "exchange.json";
     std::error_code ec;
@@ -262,20 +262,20 @@ std::vector<ChatTurn> ChatHistory(const ProposalContext& c) {
         !j["reply"].is_string()) {
       throw Error(file.string() + ": an exchange record needs string fields 'user' and 'reply'");
     }
-    ChatTurn t;
+    llm::ChatTurn t;
     t.user = j["user"].get<std::string>();
     t.reply = j["reply"].get<std::string>();
     t.design.id = r.id;
     t.design.name = r.name;
     if (r.metrics) {
       t.design.metrics = MetricsText(*r.metrics, Feasible(ToCandidate(r), c.config->target));
-      t.design.feedback = FormatFeedback(r.metrics->feedback);
+      t.design.feedback = llm::FormatFeedback(r.metrics->feedback);
     }
     t.status = StatusText(r);
     turns.push_back(std::move(t));
   }
   size_t total = 0;
-  for (const ChatTurn& t : turns) total += TurnChars(t);
+  for (const llm::ChatTurn& t : turns) total += TurnChars(t);
   while (turns.size() > 1 && total > kSingleChatMaxChars) {
     total -= TurnChars(turns.front());
     turns.erase(turns.begin());
@@ -287,14 +287,14 @@ std::vector<ChatTurn> ChatHistory(const ProposalContext& c) {
 
 std::string TargetText(const RunConfig& config) { return "J >= " + Num(config.target); }
 
-LlmDesigner::LlmDesigner(LlmConfig config, PromptSet prompts)
+LlmDesigner::LlmDesigner(llm::LlmConfig config, llm::PromptSet prompts)
     : config_(std::move(config)),
       prompts_(std::move(prompts)),
-      meter_(UsageMeter::FromConfig(config_)) {
+      meter_(llm::UsageMeter::FromConfig(config_)) {
   config_.Check();
 }
 
-LlmDesigner::LlmDesigner(LlmConfig config, PromptSet prompts, LlmClient* client)
+LlmDesigner::LlmDesigner(llm::LlmConfig config, llm::PromptSet prompts, llm::LlmClient* client)
     : LlmDesigner(std::move(config), std::move(prompts)) {
   client_ = client;
 }
@@ -303,9 +303,9 @@ std::string LlmDesigner::Fingerprint() const {
   return "llm:" + config_.model + ":prompts=" + prompts_.hash;
 }
 
-LlmClient* LlmDesigner::ClientFor(std::unique_ptr<LlmClient>* owned) const {
+llm::LlmClient* LlmDesigner::ClientFor(std::unique_ptr<llm::LlmClient>* owned) const {
   if (client_ != nullptr) return client_;
-  *owned = std::make_unique<CurlLlmClient>(config_);
+  *owned = std::make_unique<llm::CurlLlmClient>(config_);
   return owned->get();
 }
 
@@ -314,37 +314,37 @@ Proposal LlmDesigner::Propose(const ProposalContext& c) {
               "LlmDesigner::Propose needs a task and config");
   // the conversation: system + user (parent, inspirations, log), or for single-chat the
   // run's earlier exchanges and results before this proposal's own user turn.
-  const PromptDesign parent = PromptOf(c.parent);
-  std::vector<ChatMessage> messages;
+  const llm::PromptDesign parent = PromptOf(c.parent);
+  std::vector<llm::ChatMessage> messages;
   std::string own_turn;  // this proposal's user turn, for later single-chat conversations
   if (c.config->variant == "single-chat") {
-    ChatInputs in;
+    llm::ChatInputs in;
     in.task = BriefOf(*c.task, *c.config);
     in.explore = c.objective == "explore";
     in.history = ChatHistory(c);
     in.parent = parent;
-    messages = BuildChatMessages(prompts_, in);
-    own_turn = BuildChatUserTurn(prompts_, parent);
+    messages = llm::BuildChatMessages(prompts_, in);
+    own_turn = llm::BuildChatUserTurn(prompts_, parent);
   } else {
-    ProposalInputs in;
+    llm::ProposalInputs in;
     in.task = BriefOf(*c.task, *c.config);
     in.explore = c.objective == "explore";
     in.parent = parent;
     for (const DesignerInput& insp : c.inspirations) in.inspirations.push_back(PromptOf(insp));
     in.design_log = c.design_log;
-    messages = BuildProposalMessages(prompts_, in);
+    messages = llm::BuildProposalMessages(prompts_, in);
     own_turn = messages.back().content;
   }
 
-  std::unique_ptr<LlmClient> owned;
+  std::unique_ptr<llm::LlmClient> owned;
   HeartbeatClient watched(ClientFor(&owned), c.progress, config_.timeout_s);
   // proposal_dir is gen_<g>/designs/<id>/proposal: the run folder is four up.
   const fs::path gen_dir = c.proposal_dir.parent_path().parent_path().parent_path();
   LedgerClient recorded(&watched, &meter_, RunTree(gen_dir.parent_path()), c.generation,
                         "designs/" + c.offspring_id + "/proposal");
-  MeteredLlmClient llm(&recorded, &meter_);
+  llm::MeteredLlmClient llm(&recorded, &meter_);
   const std::string task = c.config->task;
-  const RefineOutcome out = RefineConversation(
+  const llm::RefineOutcome out = llm::RefineConversation(
       &llm, prompts_, std::move(messages), c.parent.yaml,
       [&](const std::string& yaml) { ValidateFor(yaml, task); }, c.config->ga.validation_retries);
 
@@ -364,9 +364,9 @@ Proposal LlmDesigner::Propose(const ProposalContext& c) {
   }
   if (!out.llm_error.empty()) {
     outcome += "endpoint error: " + out.llm_error + "\n";
-    WriteFileAtomic(c.proposal_dir / "outcome.md", Scrub(outcome, config_.api_key));
+    WriteFileAtomic(c.proposal_dir / "outcome.md", llm::Scrub(outcome, config_.api_key));
     const std::string why =
-        " while proposing " + c.offspring_id + ": " + Scrub(out.llm_error, config_.api_key);
+        " while proposing " + c.offspring_id + ": " + llm::Scrub(out.llm_error, config_.api_key);
     if (out.budget_exceeded) throw LimitReached("llm usage budget reached" + why);
     throw Error("llm endpoint failed" + why);
   }
@@ -383,7 +383,7 @@ Proposal LlmDesigner::Propose(const ProposalContext& c) {
     const std::string reason = out.attempts.empty() ? "no reply" : out.attempts.back().error;
     if (!out.attempts.empty()) {
       try {
-        p.yaml = ApplyReply(c.parent.yaml, out.attempts.back().reply.content).new_yaml;
+        p.yaml = llm::ApplyReply(c.parent.yaml, out.attempts.back().reply.content).new_yaml;
         ValidateFor(p.yaml, task);
         p.yaml.clear();
       } catch (const Error&) {
@@ -402,23 +402,23 @@ Proposal LlmDesigner::Propose(const ProposalContext& c) {
                            {"reply", out.attempts.back().reply.content},
                            {"accepted", out.result.has_value()}};
     WriteFileAtomic(c.proposal_dir / "exchange.json",
-                    Scrub(exchange.dump(2) + "\n", config_.api_key));
+                    llm::Scrub(exchange.dump(2) + "\n", config_.api_key));
   }
-  WriteFileAtomic(c.proposal_dir / "outcome.md", Scrub(outcome, config_.api_key));
+  WriteFileAtomic(c.proposal_dir / "outcome.md", llm::Scrub(outcome, config_.api_key));
   return p;
 }
 
 std::string LlmDesigner::Summarize(const SummaryContext& c) {
   LEMCA_CHECK(c.task != nullptr && c.config != nullptr,
               "LlmDesigner::Summarize needs a task and config");
-  CompactInputs in;
+  llm::CompactInputs in;
   in.task = BriefOf(*c.task, *c.config);
   in.generation = c.generation;
   in.design_log = c.previous_log;
   // save_dir is gen_<g>/summary: the run folder is two up.
   const RunTree tree(c.save_dir.parent_path().parent_path());
   for (const DesignResult& r : c.new_designs) {
-    PromptDesign d;
+    llm::PromptDesign d;
     d.id = r.id;
     d.name = r.name;
     const auto yaml = tree.design(r.generation, r.id) / "design.yaml";
@@ -432,34 +432,34 @@ std::string LlmDesigner::Summarize(const SummaryContext& c) {
     in.new_designs.push_back(std::move(d));
   }
 
-  RefineAttempt call;
-  call.messages = BuildCompactMessages(prompts_, in);
-  std::unique_ptr<LlmClient> owned;
+  llm::RefineAttempt call;
+  call.messages = llm::BuildCompactMessages(prompts_, in);
+  std::unique_ptr<llm::LlmClient> owned;
   HeartbeatClient watched(ClientFor(&owned), c.progress, config_.timeout_s);
   LedgerClient recorded(&watched, &meter_, tree, c.generation, "summary");
-  MeteredLlmClient llm(&recorded, &meter_);
+  llm::MeteredLlmClient llm(&recorded, &meter_);
   std::filesystem::create_directories(c.save_dir);
   try {
-    ChatRequest request;
+    llm::ChatRequest request;
     request.messages = call.messages;
     call.reply = llm.Chat(request);
-  } catch (const LlmError& e) {
+  } catch (const llm::LlmError& e) {
     call.error = e.what();
     SaveCall(c.save_dir, 1, call, config_.api_key);
     const std::string why = " while compacting the design log of generation " +
-                            std::to_string(c.generation) + ": " + Scrub(e.what(), config_.api_key);
-    if (dynamic_cast<const LlmBudgetExceeded*>(&e)) {
+                            std::to_string(c.generation) + ": " + llm::Scrub(e.what(), config_.api_key);
+    if (dynamic_cast<const llm::LlmBudgetExceeded*>(&e)) {
       throw LimitReached("llm usage budget reached" + why);
     }
     throw Error("llm endpoint failed" + why);
   }
   // an oversized reply is stored once, truncated, like a proposal's (refine.h).
   const size_t reply_bytes = call.reply.content.size();
-  if (reply_bytes > kMaxReplyBytes) {
-    call.reply.content = TruncatedReply(call.reply.content);
+  if (reply_bytes > llm::kMaxReplyBytes) {
+    call.reply.content = llm::TruncatedReply(call.reply.content);
     call.reply.raw_json.clear();
     call.error = "the reply is " + std::to_string(reply_bytes) + " bytes, more than the " +
-                 std::to_string(kMaxReplyBytes) + "-byte limit";
+                 std::to_string(llm::kMaxReplyBytes) + "-byte limit";
   }
   SaveCall(c.save_dir, 1, call, config_.api_key);
   SaveUsage(c.save_dir, {call}, meter_, config_.api_key);
@@ -468,29 +468,29 @@ std::string LlmDesigner::Summarize(const SummaryContext& c) {
                 call.error + " (kept truncated in " + (c.save_dir / "call_1.reply.md").string() +
                 ")");
   }
-  const std::string log = ParseDesignLog(call.reply.content);
+  const std::string log = llm::ParseDesignLog(call.reply.content);
   if (log.empty()) {
     throw Error("the LLM's design-log reply for generation " + std::to_string(c.generation) +
                 " is empty (see " + (c.save_dir / "call_1.reply.md").string() + ")");
   }
-  return Scrub(log, config_.api_key);
+  return llm::Scrub(log, config_.api_key);
 }
 
 std::unique_ptr<Designer> MakeLlmDesigner(const RunConfig& config, std::string* announcement,
                                           const std::filesystem::path& run_dir) {
-  const std::optional<LlmConfig> llm = LlmConfig::FromEnv();
+  const std::optional<llm::LlmConfig> llm = llm::LlmConfig::FromEnv();
   if (!llm) {
     throw Error(
         "designer: llm needs an OpenAI-compatible endpoint in LEMCA_LLM_BASE_URL (and "
         "LEMCA_LLM_MODEL); set them, or use designer: offline or auto in the run config");
   }
-  PromptSet prompts = LoadPromptDir(DefaultPromptDir());
+  llm::PromptSet prompts = llm::LoadPromptDir(llm::DefaultPromptDir());
   if (config.variant == "single-chat") {
     prompts.Get("chat_user");  // the variant's templates, checked before any work
     prompts.Get("chat_result");
   }
   auto designer = std::make_unique<LlmDesigner>(*llm, std::move(prompts));
-  UsageTotals earlier;
+  llm::UsageTotals earlier;
   std::error_code ec;
   if (!run_dir.empty() && fs::is_directory(run_dir, ec)) earlier = RunUsage(RunTree(run_dir));
   designer->SeedUsage(earlier);

@@ -27,9 +27,9 @@ class LlmDesigner : public Designer {
  public:
   // Talks to config's endpoint through a CurlLlmClient made per call (a curl client is not
   // thread-safe; proposals may run in parallel). Prices and caps come from the config.
-  LlmDesigner(LlmConfig config, PromptSet prompts);
+  LlmDesigner(llm::LlmConfig config, llm::PromptSet prompts);
   // Talks through `client` instead (not owned; must outlive the designer). For replays.
-  LlmDesigner(LlmConfig config, PromptSet prompts, LlmClient* client);
+  LlmDesigner(llm::LlmConfig config, llm::PromptSet prompts, llm::LlmClient* client);
 
   std::string_view kind() const override { return "llm"; }
   // "llm:<model>:prompts=<hash>": a new model or an edited template re-runs proposals.
@@ -51,19 +51,19 @@ class LlmDesigner : public Designer {
   // saves call_1.* in save_dir like a proposal. Throws lemca::Error when the call fails.
   std::string Summarize(const SummaryContext& context) override;
 
-  const UsageMeter& meter() const { return meter_; }
+  const llm::UsageMeter& meter() const { return meter_; }
   // Counts usage spent before this designer existed (earlier processes of the run) against
   // the budget cap.
-  void SeedUsage(const UsageTotals& earlier) { meter_.Add(earlier); }
+  void SeedUsage(const llm::UsageTotals& earlier) { meter_.Add(earlier); }
 
  private:
   // A client for one stage: the injected one, or a fresh curl client.
-  LlmClient* ClientFor(std::unique_ptr<LlmClient>* owned) const;
+  llm::LlmClient* ClientFor(std::unique_ptr<llm::LlmClient>* owned) const;
 
-  LlmConfig config_;
-  PromptSet prompts_;
-  LlmClient* client_ = nullptr;
-  UsageMeter meter_;
+  llm::LlmConfig config_;
+  llm::PromptSet prompts_;
+  llm::LlmClient* client_ = nullptr;
+  llm::UsageMeter meter_;
 };
 
 // The "J >= <target>" text the prompts show for a run.

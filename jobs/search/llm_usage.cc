@@ -24,7 +24,7 @@ using json = nlohmann::json;
 // the largest count a usage.json may hold (far beyond any real run; 1e308 is not one).
 constexpr long long kMaxSavedCount = 1'000'000'000'000LL;
 
-void AddTo(UsageTotals* sum, const UsageTotals& u) {
+void AddTo(llm::UsageTotals* sum, const llm::UsageTotals& u) {
   sum->calls += u.calls;
   sum->prompt_tokens += u.prompt_tokens;
   sum->completion_tokens += u.completion_tokens;
@@ -84,7 +84,7 @@ void WriteIfChanged(const fs::path& path, const std::string& text) {
 namespace {
 
 // the totals of one usage object (a usage.json, a ledger line); `source` names it.
-UsageTotals UsageOf(const json& j, const std::string& source) {
+llm::UsageTotals UsageOf(const json& j, const std::string& source) {
   if (!j.is_object()) throw Error(source + ": not a usage.json (not an object)");
   // a count outside [0, kMaxSavedCount] (written by older code from an endpoint's numbers)
   // is clamped with a warning instead of stopping every later run on this file.
@@ -101,7 +101,7 @@ UsageTotals UsageOf(const json& j, const std::string& source) {
                  source.c_str(), key, v.dump().substr(0, 40).c_str(), kMaxSavedCount, kept);
     return kept;
   };
-  UsageTotals u;
+  llm::UsageTotals u;
   u.calls = count("calls");
   u.prompt_tokens = count("prompt_tokens");
   u.completion_tokens = count("completion_tokens");
@@ -119,15 +119,15 @@ UsageTotals UsageOf(const json& j, const std::string& source) {
 }
 
 // the usage.json files of generation g summed; `files` gets how many.
-UsageTotals FileUsage(const RunTree& tree, int generation, int* files) {
-  UsageTotals sum;
+llm::UsageTotals FileUsage(const RunTree& tree, int generation, int* files) {
+  llm::UsageTotals sum;
   const std::vector<fs::path> found = UsageFiles(tree, generation);
   for (const fs::path& f : found) AddTo(&sum, ReadUsage(f));
   if (files) *files = static_cast<int>(found.size());
   return sum;
 }
 
-json UsageObject(const UsageTotals& u) {
+json UsageObject(const llm::UsageTotals& u) {
   json j = json::object();
   j["calls"] = u.calls;
   j["prompt_tokens"] = u.prompt_tokens;
@@ -160,7 +160,7 @@ bool AppendLine(const fs::path& file, const std::string& line, bool create) {
 
 }  // namespace
 
-UsageTotals ReadUsage(const fs::path& usage_json) {
+llm::UsageTotals ReadUsage(const fs::path& usage_json) {
   json j;
   try {
     j = json::parse(ReadFile(usage_json));
@@ -175,7 +175,7 @@ fs::path CallLedger(const RunTree& tree, int generation) {
 }
 
 void AppendCallUsage(const RunTree& tree, int generation, const std::string& where,
-                     const UsageTotals& call) {
+                     const llm::UsageTotals& call) {
   const fs::path file = CallLedger(tree, generation);
   std::error_code ec;
   fs::create_directories(file.parent_path(), ec);
@@ -190,13 +190,13 @@ void AppendCallUsage(const RunTree& tree, int generation, const std::string& whe
   AppendLine(file, line.dump(), /*create=*/false);
 }
 
-std::string UsageJson(const UsageTotals& u) { return UsageObject(u).dump(2) + "\n"; }
+std::string UsageJson(const llm::UsageTotals& u) { return UsageObject(u).dump(2) + "\n"; }
 
-UsageTotals GenerationUsage(const RunTree& tree, int generation, int* files) {
+llm::UsageTotals GenerationUsage(const RunTree& tree, int generation, int* files) {
   const fs::path ledger = CallLedger(tree, generation);
   std::error_code ec;
   if (!fs::is_regular_file(ledger, ec)) return FileUsage(tree, generation, files);
-  UsageTotals sum;
+  llm::UsageTotals sum;
   const std::vector<std::string> lines = text::SplitLines(ReadFile(ledger));
   for (size_t i = 0; i < lines.size(); ++i) {
     const std::string where = ledger.string() + ":" + std::to_string(i + 1);
@@ -217,8 +217,8 @@ UsageTotals GenerationUsage(const RunTree& tree, int generation, int* files) {
   return sum;
 }
 
-UsageTotals RunUsage(const RunTree& tree, int* files) {
-  UsageTotals sum;
+llm::UsageTotals RunUsage(const RunTree& tree, int* files) {
+  llm::UsageTotals sum;
   int n = 0;
   for (int g : Generations(tree)) {
     int k = 0;
@@ -231,8 +231,8 @@ UsageTotals RunUsage(const RunTree& tree, int* files) {
 
 void WriteUsageTotals(const RunTree& tree, int generation, bool always) {
   int gen_files = 0, run_files = 0;
-  const UsageTotals gen = GenerationUsage(tree, generation, &gen_files);
-  const UsageTotals run = RunUsage(tree, &run_files);
+  const llm::UsageTotals gen = GenerationUsage(tree, generation, &gen_files);
+  const llm::UsageTotals run = RunUsage(tree, &run_files);
   std::error_code ec;
   if ((always || gen_files > 0) && fs::is_directory(tree.gen(generation), ec)) {
     WriteIfChanged(tree.gen(generation) / "usage.json", UsageJson(gen));
@@ -240,7 +240,7 @@ void WriteUsageTotals(const RunTree& tree, int generation, bool always) {
   if (always || run_files > 0) WriteIfChanged(tree.run() / "usage.json", UsageJson(run));
 }
 
-std::string DescribeUsage(const UsageTotals& u) {
+std::string DescribeUsage(const llm::UsageTotals& u) {
   std::string text =
       std::to_string(u.total_tokens) + " tokens in " + std::to_string(u.calls) + " calls";
   if (u.usd > 0.0) {

@@ -19,10 +19,10 @@ namespace lemca::jobs {
 
 // The totals of one usage.json ({calls, prompt_tokens, completion_tokens, total_tokens,
 // usd}); throws lemca::Error naming the file when it is not such an object.
-UsageTotals ReadUsage(const fs::path& usage_json);
+llm::UsageTotals ReadUsage(const fs::path& usage_json);
 
 // The usage.json text of `totals` (2-space JSON, the fields above).
-std::string UsageJson(const UsageTotals& totals);
+std::string UsageJson(const llm::UsageTotals& totals);
 
 // gen_<g>/llm_calls.jsonl.
 fs::path CallLedger(const RunTree& tree, int generation);
@@ -32,15 +32,15 @@ fs::path CallLedger(const RunTree& tree, int generation);
 // usage.json files already held (calls made by older code). Throws lemca::Error naming the
 // file when it cannot be written.
 void AppendCallUsage(const RunTree& tree, int generation, const std::string& where,
-                     const UsageTotals& call);
+                     const llm::UsageTotals& call);
 
 // Generation g's usage: its ledger's sum, or without a ledger the sum over its proposal/ and
 // summary/ usage.json files; `files` gets how many files were read.
-UsageTotals GenerationUsage(const RunTree& tree, int generation, int* files = nullptr);
+llm::UsageTotals GenerationUsage(const RunTree& tree, int generation, int* files = nullptr);
 
 // The sum over every generation folder of the run (recomputed from the ledgers and per-call
 // files, not from the written totals); `files` gets how many files were summed.
-UsageTotals RunUsage(const RunTree& tree, int* files = nullptr);
+llm::UsageTotals RunUsage(const RunTree& tree, int* files = nullptr);
 
 // Writes gen_<g>/usage.json for generation g and the run's usage.json (every generation),
 // when some usage.json exists or `always`. A file whose text would not change is left
@@ -48,6 +48,6 @@ UsageTotals RunUsage(const RunTree& tree, int* files = nullptr);
 void WriteUsageTotals(const RunTree& tree, int generation, bool always = false);
 
 // "1234 tokens in 5 calls" (+ ", 0.0123 USD" when priced).
-std::string DescribeUsage(const UsageTotals& totals);
+std::string DescribeUsage(const llm::UsageTotals& totals);
 
 }  // namespace lemca::jobs

@@ -65,7 +65,7 @@ void WriteNavArtifacts(const std::filesystem::path& dir, const Design& design,
       {"success_rate", m.success_rate}, {"inv_cpt90", m.inv_cpt90}, {"cpt90", m.cpt90}};
   io::WriteMetrics(dir / "metrics.h5", summary);
 
-  h5::File::Publish(dir / "rollouts.h5", kNavRolloutsFormat, [&](h5::Group& root) {
+  io::h5::File::Publish(dir / "rollouts.h5", kNavRolloutsFormat, [&](io::h5::Group& root) {
     root.SetString("task", "clutter-nav");
     root.SetString("design", design.name);
     root.SetStrings("mode_names", evaluation.mode_names);
@@ -76,7 +76,7 @@ void WriteNavArtifacts(const std::filesystem::path& dir, const Design& design,
       const NavTrace& t = evaluation.traces[i];
       const NavEpisode& e = evaluation.episodes[i];
       const int64_t steps = static_cast<int64_t>(t.modes.size());
-      h5::Group g = root.CreateGroup("/episode_" + std::to_string(i));
+      io::h5::Group g = root.CreateGroup("/episode_" + std::to_string(i));
       g.Write("pose", t.pose, {steps, 3});
       g.Write("commands", t.commands, {steps, 2});
       g.Write("modes", t.modes);

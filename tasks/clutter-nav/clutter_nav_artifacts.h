@@ -22,7 +22,7 @@
 
 namespace lemca::nav {
 
-inline const h5::Format kNavRolloutsFormat{"lemca-nav-rollouts", 1};
+inline const io::h5::Format kNavRolloutsFormat{"lemca-nav-rollouts", 1};
 
 struct NavEvalOptions {
   int episodes = 1000;         // one env each

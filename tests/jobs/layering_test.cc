@@ -8,7 +8,7 @@
 
 #include "engine/core/atomic_file.h"
 
-namespace lemca {
+namespace lemca::jobs {
 namespace {
 
 namespace fs = std::filesystem;
@@ -92,4 +92,4 @@ TEST_CASE("the layering test finds an upward include", "[layering]") {
 }
 
 }  // namespace
-}  // namespace lemca
+}  // namespace lemca::jobs

@@ -69,18 +69,18 @@ TEST_CASE("llm generation: a smoke generation with the llm designer saves every 
   const fs::path dir = ScratchDir("llm_generation");
   const fs::path run = dir / "run";
   const RunTree tree(run);
-  LocalChatServer server;
+  llm::LocalChatServer server;
   const std::string key = "sk-e2e-marker-" + std::to_string(::getpid()) + "-b4c1";
   llm_testing::Endpoint env(server.base_url(), {{"LEMCA_LLM_API_KEY", key}});
 
   // the calls in the driver's order: the log of gen 0, the three proposals, the log of gen 1.
-  server.Push(Completion(Log(0)));
-  server.Push(Completion(kRename));
-  server.Push(Completion(kNoMatch));
-  server.Push(Completion(kRename));
-  server.Push(Completion(kBrokenYaml));
-  server.Push(Completion(kBrokenYaml));
-  server.Push(Completion(Log(1)));
+  server.Push(llm::Completion(Log(0)));
+  server.Push(llm::Completion(kRename));
+  server.Push(llm::Completion(kNoMatch));
+  server.Push(llm::Completion(kRename));
+  server.Push(llm::Completion(kBrokenYaml));
+  server.Push(llm::Completion(kBrokenYaml));
+  server.Push(llm::Completion(Log(1)));
 
   const RunResult result = Lemca({"generation", "--run", run.string(), "--gen", "1", "--config",
                                   LlmSmokeConfig(dir).string(), "--quiet", "--no-report"},
@@ -185,16 +185,16 @@ TEST_CASE("llm generation: single-chat proposes the offspring in one conversatio
   const fs::path dir = ScratchDir("llm_single_chat_generation");
   const fs::path run = dir / "run";
   const RunTree tree(run);
-  LocalChatServer server;
+  llm::LocalChatServer server;
   llm_testing::Endpoint env(server.base_url());
   const std::string cruise =
       "NAME: cruise\nDESCRIPTION: another name\n"
       "<<<<<<< SEARCH\nmodes:\n  monolith:\n=======\nmodes:\n  cruise:\n>>>>>>> REPLACE\n"
       "<<<<<<< SEARCH\n  - {mode: monolith}\n=======\n  - {mode: cruise}\n>>>>>>> REPLACE\n";
-  server.Push(Completion(Log(0)));
-  server.Push(Completion(kRename));
-  server.Push(Completion(cruise));
-  server.Push(Completion(Log(1)));
+  server.Push(llm::Completion(Log(0)));
+  server.Push(llm::Completion(kRename));
+  server.Push(llm::Completion(cruise));
+  server.Push(llm::Completion(Log(1)));
   const RunResult result =
       Lemca({"generation", "--run", run.string(), "--gen", "1", "--config",
              LlmSmokeConfig(dir, "single-chat").string(), "--quiet", "--no-report"},

@@ -13,7 +13,7 @@
 #include "engine/core/check.h"
 #include "engine/core/text.h"
 
-namespace lemca {
+namespace lemca::llm {
 
 using Json = nlohmann::json;
 
@@ -136,4 +136,4 @@ void LocalChatServer::Stop() {
   if (state_->thread.joinable()) state_->thread.join();
 }
 
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-namespace lemca {
+namespace lemca::llm {
 
 struct ScriptedResponse {
   int status = 200;
@@ -62,4 +62,4 @@ class LocalChatServer {
   std::unique_ptr<State> state_;
 };
 
-}  // namespace lemca
+}  // namespace lemca::llm

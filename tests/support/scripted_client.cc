@@ -1,6 +1,6 @@
 #include "tests/support/scripted_client.h"
 
-namespace lemca {
+namespace lemca::llm {
 
 void ScriptedLlmClient::PushContent(const std::string& content) {
   ChatReply reply;
@@ -60,4 +60,4 @@ size_t ScriptedLlmClient::pending() const {
   return script_.size();
 }
 
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -10,7 +10,7 @@
 
 #include "engine/llm/llm_client.h"
 
-namespace lemca {
+namespace lemca::llm {
 
 class ScriptedLlmClient : public LlmClient {
  public:
@@ -40,4 +40,4 @@ class ScriptedLlmClient : public LlmClient {
   std::vector<ChatRequest> requests_;
 };
 
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -16,7 +16,7 @@
 #include "tests/engine/io/io_test_util.h"
 #include "tests/small_fs.h"
 
-namespace lemca::h5 {
+namespace lemca::io::h5 {
 namespace {
 
 using lemca::testing::CountFiles;
@@ -112,4 +112,4 @@ TEST_CASE("rollouts that cannot fit the disk are refused before the file is buil
 }
 
 }  // namespace
-}  // namespace lemca::h5
+}  // namespace lemca::io::h5

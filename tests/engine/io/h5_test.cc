@@ -8,7 +8,7 @@
 #include "engine/core/rng.h"
 #include "tests/engine/io/io_test_util.h"
 
-namespace lemca::h5 {
+namespace lemca::io::h5 {
 namespace {
 
 using lemca::testing::CountFiles;
@@ -312,4 +312,4 @@ TEST_CASE("publish is atomic: a writer that throws leaves nothing and keeps the 
 }
 
 }  // namespace
-}  // namespace lemca::h5
+}  // namespace lemca::io::h5

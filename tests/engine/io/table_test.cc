@@ -6,7 +6,7 @@
 
 #include "tests/engine/io/io_test_util.h"
 
-namespace lemca::h5 {
+namespace lemca::io::h5 {
 namespace {
 
 using lemca::testing::ErrorOf;
@@ -105,4 +105,4 @@ TEST_CASE("bad tables and bad appends are errors naming the table", "[io][table]
 }
 
 }  // namespace
-}  // namespace lemca::h5
+}  // namespace lemca::io::h5

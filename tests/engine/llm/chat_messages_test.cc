@@ -8,7 +8,7 @@
 #include "engine/llm/refine.h"
 #include "tests/support/scripted_client.h"
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -81,4 +81,4 @@ TEST_CASE("refining from a conversation edits the given parent and retries in it
 }
 
 }  // namespace
-}  // namespace lemca
+}  // namespace lemca::llm

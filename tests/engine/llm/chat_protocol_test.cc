@@ -8,7 +8,7 @@
 #include "tests/support/scripted_client.h"
 #include "engine/llm/usage_meter.h"
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 using Headers = std::map<std::string, std::string>;
@@ -226,4 +226,4 @@ TEST_CASE("scripted client serves its script and records requests", "[llm][scrip
 }
 
 }  // namespace
-}  // namespace lemca
+}  // namespace lemca::llm

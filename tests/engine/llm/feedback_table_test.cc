@@ -8,7 +8,7 @@
 
 #include "engine/llm/designer_prompts.h"
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -89,4 +89,4 @@ TEST_CASE("proposal prompts carry each design's feedback or say it was not recor
 }
 
 }  // namespace
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -12,7 +12,7 @@
 #include "engine/llm/reply.h"
 #include "engine/llm/usage_meter.h"
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 const char* kKey = "sk-test-SECRET-0123456789abcdef";
@@ -374,4 +374,4 @@ TEST_CASE("the usage meter counts real calls and stops at the cap", "[llm][clien
 }
 
 }  // namespace
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -8,7 +8,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/llm/designer_prompts.h"
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -127,4 +127,4 @@ TEST_CASE("every template variable is documented in prompts/README.md", "[llm][p
 }
 
 }  // namespace
-}  // namespace lemca
+}  // namespace lemca::llm

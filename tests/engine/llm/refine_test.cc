@@ -8,7 +8,7 @@
 #include "tests/support/scripted_client.h"
 #include "engine/llm/usage_meter.h"
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 const char* kParent = R"(task: point-to-disk
@@ -136,4 +136,4 @@ TEST_CASE("an oversized reply is kept once, truncated, and never sent back", "[l
 }
 
 }  // namespace
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -3,7 +3,7 @@
 
 #include <catch2/catch.hpp>
 
-namespace lemca {
+namespace lemca::llm {
 namespace {
 
 const std::string kParent = R"(task: point-to-disk
@@ -181,4 +181,4 @@ TEST_CASE("design log replies", "[llm][reply]") {
 }
 
 }  // namespace
-}  // namespace lemca
+}  // namespace lemca::llm

@@ -18,7 +18,7 @@
 #include "engine/rl/msc_synthesizer.h"
 #include "tests/engine/sim/fake_task.h"
 
-namespace lemca {
+namespace lemca::rl {
 namespace {
 
 namespace fs = std::filesystem;
@@ -333,4 +333,4 @@ TEST_CASE("MSC-PPO names its checkpoint keys and checks the design a checkpoint 
 }
 
 }  // namespace
-}  // namespace lemca
+}  // namespace lemca::rl

@@ -5,10 +5,11 @@
 
 #include "tests/jobs/run_util.h"
 
-namespace lemca::jobs {
+namespace lemca::cli {
 namespace {
 
 namespace fs = std::filesystem;
+namespace testing = jobs::testing;
 using testing::Lemca;
 using testing::ScratchDir;
 
@@ -77,4 +78,4 @@ TEST_CASE("make names its own variables, and G defaults to the config's generati
 }
 
 }  // namespace
-}  // namespace lemca::jobs
+}  // namespace lemca::cli

@@ -281,7 +281,7 @@ TEST_CASE("offline proposals with feedback are reproducible and use it", "[searc
 
 TEST_CASE("the llm prompt shows the feedback table, or says it was not recorded", "[search]") {
   const fs::path run = Scratch("feedback_prompt");
-  LocalChatServer server;
+  llm::LocalChatServer server;
   Endpoint env(server.base_url());
   const RunConfig config = Config();
   std::string announcement;
@@ -309,7 +309,7 @@ TEST_CASE("the llm prompt shows the feedback table, or says it was not recorded"
   c.objective = "improve";
   c.proposal_dir = run / "gen_001" / "designs" / "g001_o0" / "proposal";
   c.run_dir = run;
-  server.Push(Completion(kGood));
+  server.Push(llm::Completion(kGood));
   REQUIRE(!designer->Propose(c).yaml.empty());
   const std::string prompt = ReadFile(c.proposal_dir / "call_1.prompt.md");
   INFO(prompt);

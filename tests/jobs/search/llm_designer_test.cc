@@ -43,7 +43,7 @@ ProposalContext Context(const fs::path& run, const RunConfig& config, const Desi
 
 TEST_CASE("llm designer: a good diff is accepted and every call is saved", "[search]") {
   const fs::path run = Scratch("good");
-  LocalChatServer server;
+  llm::LocalChatServer server;
   Endpoint env(server.base_url());
   const RunConfig config = Config();
   std::string announcement;
@@ -52,7 +52,7 @@ TEST_CASE("llm designer: a good diff is accepted and every call is saved", "[sea
   CHECK(announcement.find("designer: llm") == 0);
   CHECK(announcement.find(kKey) == std::string::npos);
 
-  server.Push(Completion(kGood));
+  server.Push(llm::Completion(kGood));
   const DesignerInput parent = Parent(run);
   const ProposalContext c = Context(run, config, parent, "g001_o0");
   const Proposal p = designer->Propose(c);
@@ -105,12 +105,12 @@ TEST_CASE("llm designer: a good diff is accepted and every call is saved", "[sea
 
 TEST_CASE("llm designer: a diff that does not apply is retried with the error", "[search]") {
   const fs::path run = Scratch("retry");
-  LocalChatServer server;
+  llm::LocalChatServer server;
   Endpoint env(server.base_url());
   const RunConfig config = Config();
   std::unique_ptr<Designer> designer = MakeDesigner(config, nullptr);
-  server.Push(Completion(kMisses));
-  server.Push(Completion(kGood));
+  server.Push(llm::Completion(kMisses));
+  server.Push(llm::Completion(kGood));
   const ProposalContext c = Context(run, config, Parent(run), "g001_o1");
   const Proposal p = designer->Propose(c);
   CHECK(p.name == "sector7 monolith");
@@ -134,11 +134,11 @@ TEST_CASE("llm designer: a diff that does not apply is retried with the error", 
 
 TEST_CASE("llm designer: a call in flight is shown with its elapsed time", "[llm]") {
   const fs::path run = Scratch("heartbeat");
-  LocalChatServer server;
+  llm::LocalChatServer server;
   Endpoint env(server.base_url());
   const RunConfig config = Config();
   std::unique_ptr<Designer> designer = MakeDesigner(config, nullptr);
-  ScriptedResponse slow = Completion(kGood);
+  llm::ScriptedResponse slow = llm::Completion(kGood);
   slow.delay_s = 6.0;  // one progress line comes every 5 s
   server.Push(slow);
   ProposalContext c = Context(run, config, Parent(run), "g001_o1");
@@ -153,12 +153,12 @@ TEST_CASE("llm designer: a call in flight is shown with its elapsed time", "[llm
 
 TEST_CASE("llm designer: a reply that fails twice leaves an invalid offspring", "[search]") {
   const fs::path run = Scratch("invalid");
-  LocalChatServer server;
+  llm::LocalChatServer server;
   Endpoint env(server.base_url());
   const RunConfig config = Config();
   std::unique_ptr<Designer> designer = MakeDesigner(config, nullptr);
-  server.Push(Completion(kMisses));
-  server.Push(Completion(kInvalid));
+  server.Push(llm::Completion(kMisses));
+  server.Push(llm::Completion(kInvalid));
   const ProposalContext c = Context(run, config, Parent(run), "g001_o2");
   const Proposal p = designer->Propose(c);
   CHECK(server.pending() == 0);
@@ -174,12 +174,12 @@ TEST_CASE("llm designer: a reply that fails twice leaves an invalid offspring", 
 
 TEST_CASE("llm designer: replies that never apply leave no design and say why", "[search]") {
   const fs::path run = Scratch("noapply");
-  LocalChatServer server;
+  llm::LocalChatServer server;
   Endpoint env(server.base_url());
   const RunConfig config = Config();
   std::unique_ptr<Designer> designer = MakeDesigner(config, nullptr);
-  server.Push(Completion(kMisses));
-  server.Push(Completion(kMisses));
+  server.Push(llm::Completion(kMisses));
+  server.Push(llm::Completion(kMisses));
   const ProposalContext c = Context(run, config, Parent(run), "g001_o4");
   const Proposal p = designer->Propose(c);
   CHECK(p.yaml.empty());
@@ -192,14 +192,14 @@ TEST_CASE("llm designer: replies that never apply leave no design and say why", 
 
 TEST_CASE("llm designer: endpoint failures stop the stage with a clear error", "[search]") {
   const fs::path run = Scratch("down");
-  LocalChatServer server;
+  llm::LocalChatServer server;
   Endpoint env(server.base_url());
   ::setenv("LEMCA_LLM_MAX_RETRIES", "1", 1);
   const RunConfig config = Config();
   std::unique_ptr<Designer> designer = MakeDesigner(config, nullptr);
   ::unsetenv("LEMCA_LLM_MAX_RETRIES");
-  server.Push(ErrorResponse(500, "server_error", "boom"));
-  server.Push(ErrorResponse(500, "server_error", "boom again"));
+  server.Push(llm::ErrorResponse(500, "server_error", "boom"));
+  server.Push(llm::ErrorResponse(500, "server_error", "boom again"));
   const ProposalContext c = Context(run, config, Parent(run), "g001_o3");
   try {
     designer->Propose(c);
@@ -215,7 +215,7 @@ TEST_CASE("llm designer: endpoint failures stop the stage with a clear error", "
 
 TEST_CASE("llm designer: the design log is one compaction call, saved", "[search]") {
   const fs::path run = Scratch("summary");
-  LocalChatServer server;
+  llm::LocalChatServer server;
   Endpoint env(server.base_url());
   const RunConfig config = Config();
   std::unique_ptr<Designer> designer = MakeDesigner(config, nullptr);
@@ -234,7 +234,7 @@ TEST_CASE("llm designer: the design log is one compaction call, saved", "[search
   c.archive = {r};
   c.save_dir = run / "gen_000" / "summary";
   server.Push(
-      Completion("<think>scratch</think>\n# Design log\n\n- five sectors: J 287 at R 0.073\n"));
+      llm::Completion("<think>scratch</think>\n# Design log\n\n- five sectors: J 287 at R 0.073\n"));
   const std::string log = designer->Summarize(c);
   CHECK(log.find("- five sectors: J 287 at R 0.073") != std::string::npos);
   CHECK(log.find("scratch") == std::string::npos);
@@ -246,7 +246,7 @@ TEST_CASE("llm designer: the design log is one compaction call, saved", "[search
   CHECK(FilesContaining(run, kKey).empty());
 
   // a slow compaction call is shown while it is in flight, as a proposal's is
-  ScriptedResponse slow = Completion("# Design log\n\n- slow\n");
+  llm::ScriptedResponse slow = llm::Completion("# Design log\n\n- slow\n");
   slow.delay_s = 6.0;  // one progress line comes every 5 s
   server.Push(slow);
   std::vector<std::string> lines;

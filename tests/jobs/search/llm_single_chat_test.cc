@@ -35,7 +35,7 @@ JobRun RunStage(StageContext ctx, const char* name, const std::string& design) {
 }
 
 // the messages of the n-th request the server received.
-json Sent(const LocalChatServer& server, size_t n) {
+json Sent(const llm::LocalChatServer& server, size_t n) {
   REQUIRE(server.requests().size() > n);
   return json::parse(server.requests()[n].body)["messages"];
 }
@@ -76,7 +76,7 @@ struct ChatRun {
 
 TEST_CASE("llm single-chat: each proposal replays the earlier exchanges and results", "[search]") {
   ChatRun r("single_chat");
-  LocalChatServer server;
+  llm::LocalChatServer server;
   Endpoint env(server.base_url());
   auto designer = MakeDesigner(r.config, nullptr, r.run);
   r.ctx.designer = designer.get();
@@ -89,7 +89,7 @@ TEST_CASE("llm single-chat: each proposal replays the earlier exchanges and resu
                     Catch::Contains("upstream job has not run") && Catch::Contains("g001_o0"));
   CHECK(server.requests().empty());
 
-  server.Push(Completion(kGood));
+  server.Push(llm::Completion(kGood));
   REQUIRE(RunStage(r.ctx, "propose", "g001_o0").record.outcome == Outcome::kOk);
   const json first = Sent(server, 0);
   REQUIRE(first.size() == 2);  // system + its own turn: nothing earlier in the run
@@ -103,8 +103,8 @@ TEST_CASE("llm single-chat: each proposal replays the earlier exchanges and resu
 
   // the second offspring: the first one's turn, its reply, then "not evaluated yet" merged
   // with its own turn (roles alternate).
-  server.Push(Completion(kMisses));
-  server.Push(Completion(kMisses));
+  server.Push(llm::Completion(kMisses));
+  server.Push(llm::Completion(kMisses));
   REQUIRE(RunStage(r.ctx, "propose", "g001_o1").record.outcome == Outcome::kOk);
   const json second = Sent(server, 1);
   REQUIRE(second.size() == 4);
@@ -127,7 +127,7 @@ TEST_CASE("llm single-chat: each proposal replays the earlier exchanges and resu
   Candidate newest = {"g001_o0", 1, 305.25, 0.0512, std::nullopt};
   WritePlan(&r.files, r.tree, PlanOf(2, "single-chat", newest, {"g002_o0"}));
   r.ctx.generation = 2;
-  server.Push(Completion(kNine));
+  server.Push(llm::Completion(kNine));
   REQUIRE(RunStage(r.ctx, "propose", "g002_o0").record.outcome == Outcome::kOk);
   CHECK(ReadFile(r.tree.design(2, "g002_o0") / "design.yaml").find("sectors: 9") !=
         std::string::npos);
@@ -157,7 +157,7 @@ TEST_CASE("llm single-chat: each proposal replays the earlier exchanges and resu
 
 TEST_CASE("llm single-chat: the conversation keeps the newest turns", "[search]") {
   ChatRun r("single_chat_window");
-  LocalChatServer server;
+  llm::LocalChatServer server;
   Endpoint env(server.base_url());
   auto designer = MakeDesigner(r.config, nullptr, r.run);
   r.ctx.designer = designer.get();
@@ -178,7 +178,7 @@ TEST_CASE("llm single-chat: the conversation keeps the newest turns", "[search]"
     propose.fingerprint = "0000000000000000";
     WriteRecord(&r.files, RunTree::Record(dir, "propose"), propose);
   }
-  server.Push(Completion(kGood));
+  server.Push(llm::Completion(kGood));
   REQUIRE(RunStage(r.ctx, "propose", ids.back()).record.outcome == Outcome::kOk);
   const json sent = Sent(server, 0);
   REQUIRE(sent.size() == 2 + 2 * static_cast<size_t>(kSingleChatTurns));
@@ -189,14 +189,14 @@ TEST_CASE("llm single-chat: the conversation keeps the newest turns", "[search]"
 
 TEST_CASE("llm single-chat: a damaged exchange record is named", "[search]") {
   ChatRun r("single_chat_bad");
-  LocalChatServer server;
+  llm::LocalChatServer server;
   Endpoint env(server.base_url());
   auto designer = MakeDesigner(r.config, nullptr, r.run);
   r.ctx.designer = designer.get();
   WritePlan(&r.files, r.tree,
             PlanOf(1, "single-chat", CandidateOf(r.parent), {"g001_o0", "g001_o1"}));
   r.ctx.generation = 1;
-  server.Push(Completion(kGood));
+  server.Push(llm::Completion(kGood));
   REQUIRE(RunStage(r.ctx, "propose", "g001_o0").record.outcome == Outcome::kOk);
   const fs::path file = r.tree.design(1, "g001_o0") / "proposal" / "exchange.json";
   WriteFileAtomic(file, "{\"user\": 3}");

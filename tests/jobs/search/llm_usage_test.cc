@@ -33,7 +33,7 @@ TEST_CASE("llm usage: the budget cap is the run's and raising it resumes", "[sea
   const fs::path run = Scratch("budget");
   RealFileSystem files;
   const RunTree tree(run);
-  LocalChatServer server;
+  llm::LocalChatServer server;
   RunConfig config = Config();
   const DesignerInput parent = WriteDesign(run, 0, "d03");
   WritePlan(&files, tree, PlanOf(1, "ga+log", CandidateOf(parent), {"g001_o0", "g001_o1"}));
@@ -58,9 +58,9 @@ TEST_CASE("llm usage: the budget cap is the run's and raising it resumes", "[sea
     sc.config = &config;
     sc.generation = 0;
     sc.save_dir = tree.gen(0) / "summary";
-    server.Push(Completion("# Design log\n\n- five sectors: J 287\n", "stop", 20, 10));
+    server.Push(llm::Completion("# Design log\n\n- five sectors: J 287\n", "stop", 20, 10));
     designer->Summarize(sc);
-    server.Push(Completion(kGood, "stop", 100, 80));
+    server.Push(llm::Completion(kGood, "stop", 100, 80));
     ctx.generation = 1;
     CHECK(RunStage("propose", ctx, "g001_o0").record.outcome == Outcome::kOk);
     CHECK_THROWS_WITH(RunStage("propose", ctx, "g001_o1"),
@@ -116,7 +116,7 @@ TEST_CASE("llm usage: the budget cap is the run's and raising it resumes", "[sea
     Endpoint env(server.base_url(), {{"LEMCA_LLM_BUDGET_TOKENS", "1000"}});
     auto designer = MakeDesigner(config, nullptr, run);
     ctx.designer = designer.get();
-    server.Push(Completion(kGood, "stop", 100, 50));
+    server.Push(llm::Completion(kGood, "stop", 100, 50));
     CHECK_FALSE(RunStage("propose", ctx, "g001_o0").ran);
     CHECK(RunStage("propose", ctx, "g001_o1").record.outcome == Outcome::kOk);
     CHECK(server.requests().size() == 3);
@@ -134,7 +134,7 @@ TEST_CASE("llm usage: reruns accumulate, an oversized compaction is cut, and the
   const fs::path run = Scratch("reruns");
   RealFileSystem files;
   const RunTree tree(run);
-  LocalChatServer server;
+  llm::LocalChatServer server;
   RunConfig config = Config();
   const DesignerInput parent = WriteDesign(run, 0, "d03");
   WritePlan(&files, tree, PlanOf(1, "ga+log", CandidateOf(parent), {"g001_o0"}));
@@ -151,7 +151,7 @@ TEST_CASE("llm usage: reruns accumulate, an oversized compaction is cut, and the
   for (int rerun = 0; rerun < 4; ++rerun) {
     Endpoint env(server.base_url(), {{"LEMCA_LLM_BUDGET_TOKENS", "70"}});
     auto designer = MakeDesigner(config, nullptr, run);
-    if (rerun < 3) server.Push(Completion(huge, "stop", 20, 10));
+    if (rerun < 3) server.Push(llm::Completion(huge, "stop", 20, 10));
     INFO("rerun " << rerun);
     CHECK_THROWS_WITH(designer->Summarize(sc),
                       Catch::Contains(rerun < 3 ? "more than the 262144-byte limit"
@@ -159,7 +159,7 @@ TEST_CASE("llm usage: reruns accumulate, an oversized compaction is cut, and the
     if (rerun == 2) {
       // the reply is stored once, cut to the limit.
       const std::string stored = ReadFile(tree.gen(0) / "summary" / "call_1.reply.md");
-      CHECK(stored.size() < kMaxReplyBytes + 200);
+      CHECK(stored.size() < llm::kMaxReplyBytes + 200);
       CHECK_THAT(stored, Catch::Contains("reply truncated here: it was 307215 bytes"));
     }
   }
@@ -181,7 +181,7 @@ TEST_CASE("llm usage: reruns accumulate, an oversized compaction is cut, and the
     ctx.design = "g001_o0";
     const Stage& propose = GetStage("propose");
     for (int attempt = 0; attempt < 2; ++attempt) {
-      server.Push(Completion(kGood, "stop", 100, 80));
+      server.Push(llm::Completion(kGood, "stop", 100, 80));
       CHECK(RunJob(
                 &files, propose.Spec(ctx), [&]() { return propose.Run(ctx); }, true)
                 .record.outcome == Outcome::kOk);
@@ -200,7 +200,7 @@ TEST_CASE("llm usage: totals are rewritten only when they change", "[search]") {
   const fs::path run = Scratch("usage_files");
   const RunTree tree(run);
   fs::create_directories(tree.design(2, "g002_o0") / "proposal");
-  UsageTotals u;
+  llm::UsageTotals u;
   u.calls = 2;
   u.prompt_tokens = 300;
   u.completion_tokens = 45;
@@ -209,7 +209,7 @@ TEST_CASE("llm usage: totals are rewritten only when they change", "[search]") {
   WriteFileAtomic(tree.design(2, "g002_o0") / "proposal" / "usage.json", UsageJson(u));
   WriteUsageTotals(tree, 2);
   const auto before = fs::last_write_time(run / "usage.json");
-  const UsageTotals back = ReadUsage(tree.gen(2) / "usage.json");
+  const llm::UsageTotals back = ReadUsage(tree.gen(2) / "usage.json");
   CHECK(back.calls == 2);
   CHECK(back.total_tokens == 345);
   CHECK(back.usd == Approx(0.25));
@@ -229,7 +229,7 @@ TEST_CASE("llm usage: totals are rewritten only when they change", "[search]") {
   WriteFileAtomic(tree.design(2, "g002_o0") / "proposal" / "usage.json",
                   R"({"calls": -1, "prompt_tokens": 1e308, "completion_tokens": -5,)"
                   R"( "total_tokens": 7, "usd": -3})");
-  const UsageTotals clamped = RunUsage(tree);
+  const llm::UsageTotals clamped = RunUsage(tree);
   CHECK(clamped.calls == 0);
   CHECK(clamped.prompt_tokens == 1'000'000'000'000LL);
   CHECK(clamped.completion_tokens == 0);

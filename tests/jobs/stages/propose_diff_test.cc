@@ -38,7 +38,7 @@ TEST_CASE("propose: diff.patch describes the design.yaml that was written", "[pr
   const fs::path run = Scratch("propose_diff");
   RealFileSystem files;
   const RunTree tree(run);
-  LocalChatServer server;
+  llm::LocalChatServer server;
   Endpoint env(server.base_url());
   RunConfig config = Config();
   const DesignerInput parent = WriteDesign(run, 0, "d03");
@@ -60,7 +60,7 @@ TEST_CASE("propose: diff.patch describes the design.yaml that was written", "[pr
   ctx.designer = llm.get();
 
   // accepted: the reply's NAME and DESCRIPTION are written into the file after the edit.
-  server.Push(Completion(kGood));
+  server.Push(llm::Completion(kGood));
   REQUIRE(Propose(ctx, ids[0]).record.outcome == Outcome::kOk);
   const std::string accepted = CheckDiffOfWritten(tree, parent, ids[0]);
   CHECK(accepted.find("sector7 monolith") != std::string::npos);
@@ -68,14 +68,14 @@ TEST_CASE("propose: diff.patch describes the design.yaml that was written", "[pr
         std::string::npos);
 
   // rejected twice: the last candidate is written (validation records why), and diffed.
-  server.Push(Completion(kMisses));
-  server.Push(Completion(kInvalid));
+  server.Push(llm::Completion(kMisses));
+  server.Push(llm::Completion(kInvalid));
   REQUIRE(Propose(ctx, ids[1]).record.outcome == Outcome::kOk);
   CHECK(CheckDiffOfWritten(tree, parent, ids[1]).find("sectors: -3") != std::string::npos);
 
   // nothing applied: the file is the explanatory comment, and the diff says so.
-  server.Push(Completion(kMisses));
-  server.Push(Completion(kMisses));
+  server.Push(llm::Completion(kMisses));
+  server.Push(llm::Completion(kMisses));
   REQUIRE(Propose(ctx, ids[2]).record.outcome == Outcome::kOk);
   CHECK(CheckDiffOfWritten(tree, parent, ids[2]).rfind("# no design was proposed", 0) == 0);
 

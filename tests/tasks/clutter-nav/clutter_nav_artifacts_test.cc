@@ -48,14 +48,14 @@ TEST_CASE("nav evaluation writes metrics.h5 and a plottable rollouts.h5", "[task
   CHECK(m.task_metrics.at("inv_cpt90") == eval.metrics.inv_cpt90);
   CHECK(m.R_per_step_mean == Approx(info.ModeCost(design.modes[0], "Default")));
 
-  const h5::File file = h5::File::Open(dir / "rollouts.h5", nav::kNavRolloutsFormat);
+  const io::h5::File file = io::h5::File::Open(dir / "rollouts.h5", nav::kNavRolloutsFormat);
   for (int i = 0; i < 6; ++i) {
-    const h5::Group g = file.OpenGroup("/episode_" + std::to_string(i));
+    const io::h5::Group g = file.OpenGroup("/episode_" + std::to_string(i));
     const int64_t steps = g.GetInt("steps");
     CHECK(steps == eval.episodes[i].steps);
-    h5::Dims shape;
+    io::h5::Dims shape;
     g.Read<float>("pose", &shape);
-    CHECK(shape == h5::Dims{steps, 3});
+    CHECK(shape == io::h5::Dims{steps, 3});
     CHECK(g.Read<int32_t>("modes").size() == size_t(steps));
     CHECK(g.Read<uint8_t>("collided").size() == size_t(steps));
     int collided = 0;

@@ -12,11 +12,16 @@
 //     nominal = clamp(sum w_s knots_s / sum w_s, -1, 1)   (the mean of the unclamped knots:
 //     a nominal on a limit, e.g. stopped, is not biased off it by the clamp)
 // cost(tau) = 50 C_hit + 2 C_soft + 5 C_goal + 3 C_prog + 1 C_ctrl over the rollout
-// p_1..p_T from the ego origin (heading 0), obstacles moving at constant velocity:
-//   C_hit  = #{t : min_m d_tm < 0}     d = centre distance - agent radius - obstacle radius
-//   C_soft = sum_t exp(-(max(min_m d_tm, 0) / 0.1)^2), off when the goal is within 1 m
-//   C_goal = min_t |p_t - g|,  C_prog = mean_t max(|p_t - g| - goal_tolerance, 0)
-//   C_ctrl = sum_k (v_k + 1)^2 + omega_k^2 over the knots (knot space)
+// p_1..p_T from the ego origin (heading 0), obstacles moving at constant velocity, priced up
+// to the step t* that first comes within goal_tolerance of g (reaching ends the episode; t* =
+// T + 1 when it never does):
+//   C_hit  = #{t < t* : min_m d_tm < 0}     d = centre distance - agent radius - obstacle radius
+//   C_soft = sum_{t < t*} exp(-(max(min_m d_tm, 0) / 0.1)^2), off when the goal is within 1 m
+//   C_goal = min_t |p_t - g|, 0 when reached
+//   C_prog = (1 / T) sum_t max(|p_t - g| - goal_tolerance, 0) over t < t*
+//   C_ctrl = mean_k (v_k + 1)^2 + omega_k^2 over the knots (knot space)
+// The paper prints C_ctrl as the sum over the knots and prices every step; both made stopping
+// short of the goal a minimum (README.md, "Departures from the paper's cost").
 // Rollouts run over samples as float lanes (mppi_rollout.cc); weights and means in double.
 #pragma once
 

@@ -22,7 +22,7 @@ struct KernelArgs {
   float* costs;            // (n)
 };
 
-constexpr int kLanes = 10;
+constexpr int kLanes = 11;
 
 // exp(-q) for q >= 0 without libm: exp(-q / 16) by its degree-8 series, squared four times
 // (relative error < 5e-5); 0 beyond q = 16.
@@ -54,6 +54,7 @@ inline float ExpNeg(float q) {
   float* __restrict soft = hit + n;
   float* __restrict mind = soft + n;
   float* __restrict ctrl = mind + n;
+  float* __restrict alive = ctrl + n;  // 1 until the rollout reaches the goal, then 0
   const float* __restrict kn = a.knots;
   // members into locals: a store through a lane pointer may not alias them.
   const float dt = a.dt, v_mid = a.v_mid, v_half = a.v_half, half_turn = 0.5f * a.dt * a.w_max;
@@ -71,8 +72,9 @@ inline float ExpNeg(float q) {
     hit[s] = 0;
     soft[s] = 0;
     ctrl[s] = 0;
+    alive[s] = 1;
   }
-  // knot-space control effort.
+  // knot-space control effort, summed here (the cost takes its mean).
   for (int k = 0; k < kKnots; ++k) {
     const float* __restrict kv = kn + size_t(k) * n;
     const float* __restrict kw = kn + size_t(kKnots + k) * n;
@@ -94,7 +96,9 @@ inline float ExpNeg(float q) {
   for (int t = 0; t < a.steps; ++t) {
     const float* b = a.basis + size_t(t) * kKnots;
     const float b0 = b[0], b1 = b[1], b2 = b[2], b3 = b[3], b4 = b[4], b5 = b[5];
-// controls from the spline, the unicycle step (midpoint heading), the goal terms.
+// controls from the spline, the unicycle step (midpoint heading), the goal terms. A rollout
+// that comes within the goal tolerance has reached the goal: C_goal is 0 and the steps after
+// it add nothing (reaching ends the episode).
 #pragma GCC ivdep
     for (int s = 0; s < n; ++s) {
       const float uv = std::min(
@@ -117,8 +121,11 @@ inline float ExpNeg(float q) {
       hs[s] = ms * ch + mc * sh;
       const float gx = x[s] - goal_x, gy = y[s] - goal_y;
       const float gd = std::sqrt(gx * gx + gy * gy);
-      gmin[s] = gd < gmin[s] ? gd : gmin[s];
-      prog[s] += std::max(gd - goal_tol, 0.0f);
+      const float live = alive[s];
+      const float next = gd <= goal_tol ? 0.0f : live;
+      gmin[s] = next == 0.0f ? 0.0f : (gd < gmin[s] ? gd : gmin[s]);
+      prog[s] += live * std::max(gd - goal_tol, 0.0f);
+      alive[s] = next;
       mind[s] = inf;
     }
     // clearance to every obstacle at its constant-velocity position after this step.
@@ -137,18 +144,18 @@ inline float ExpNeg(float q) {
     if (m_count > 0) {
 #pragma GCC ivdep
       for (int s = 0; s < n; ++s) {
-        hit[s] += mind[s] < 0.0f ? 1.0f : 0.0f;
+        hit[s] += mind[s] < 0.0f ? alive[s] : 0.0f;
         const float q = std::max(mind[s], 0.0f) * (1.0f / float(kSoftEta));
-        soft[s] += soft_on ? ExpNeg(q * q) : 0.0f;
+        soft[s] += soft_on ? alive[s] * ExpNeg(q * q) : 0.0f;
       }
     }
   }
-  const float inv_steps = 1.0f / a.steps;
+  const float inv_steps = 1.0f / a.steps, inv_knots = 1.0f / kKnots;
 #pragma GCC ivdep
   for (int s = 0; s < n; ++s) {
     a.costs[s] = float(kWeightHit) * hit[s] + float(kWeightSoft) * soft[s] +
                  float(kWeightGoal) * gmin[s] + float(kWeightProgress) * prog[s] * inv_steps +
-                 float(kWeightControl) * ctrl[s];
+                 float(kWeightControl) * ctrl[s] * inv_knots;
   }
 }
 

@@ -13,7 +13,7 @@ namespace lemca::planners {
 namespace {
 
 constexpr const char* kFormat = "lemca-mppi-controller";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2: C_ctrl a mean over knots, reaching ends a rollout
 
 const MppiTask& PlannerTask(const TaskHandle& task) {
   LEMCA_CHECK(task.info != nullptr && task.env != nullptr, "mppi synthesizer without a runtime");
@@ -104,6 +104,8 @@ SynthesisResult MppiSynthesizer::Synthesize(const TaskHandle& task, const Design
   out << YAML::Key << "w_goal" << YAML::Value << kWeightGoal;
   out << YAML::Key << "w_prog" << YAML::Value << kWeightProgress;
   out << YAML::Key << "w_ctrl" << YAML::Value << kWeightControl;
+  out << YAML::Key << "ctrl" << YAML::Value << "mean over knots";
+  out << YAML::Key << "reach_ends_rollout" << YAML::Value << true;
   out << YAML::Key << "eta" << YAML::Value << kSoftEta;
   out << YAML::EndMap;
   out << YAML::EndMap;

@@ -53,6 +53,7 @@ std::vector<NavEpisode> RunNavEpisodes(BatchEnv* env, Controller* controller,
   controller->Reset(*env, nullptr);
   std::vector<NavEpisode> episodes(E);
   std::vector<uint8_t> active(E, 1), done(E, 0);
+  for (int e = 0; e < E; ++e) episodes[e].closest_goal_dist = env->priv()[size_t(e) * P + 4];
   if (traces != nullptr) traces->assign(E, {});
   if (mppi != nullptr) mppi->SetIdle(nullptr);
   std::vector<float> actions(size_t(E) * 2);
@@ -98,6 +99,7 @@ std::vector<NavEpisode> RunNavEpisodes(BatchEnv* env, Controller* controller,
         tr.collided.push_back(static_cast<int>(priv[7]) > episodes[e].collision_steps ? 1 : 0);
       }
       episodes[e].collision_steps = static_cast<int>(priv[7]);
+      episodes[e].closest_goal_dist = std::min<double>(episodes[e].closest_goal_dist, priv[4]);
       if (term[e] || trunc[e]) {
         NavEpisode& ep = episodes[e];
         ep.success = term[e] != 0;

@@ -21,7 +21,8 @@ Plan Constant(float v, float w, double horizon) {
   return plan;
 }
 
-// the cost of the paper's five terms, written out step by step in double.
+// the cost of the five terms (mppi.h, with its departures from the paper), written out step
+// by step in double.
 double ReferenceCost(const UnicycleModel& m, const PlanningInput& in, const Plan& plan) {
   const int steps = static_cast<int>(std::lround(plan.horizon / m.dt));
   double x = 0, y = 0, th = 0, hit = 0, soft = 0, gmin = 1e300, prog = 0;
@@ -38,6 +39,10 @@ double ReferenceCost(const UnicycleModel& m, const PlanningInput& in, const Plan
     const double gd = std::hypot(x - in.goal_x, y - in.goal_y);
     gmin = std::min(gmin, gd);
     prog += std::max(gd - m.goal_tolerance, 0.0);
+    if (gd <= m.goal_tolerance) {  // reached: the rollout ends here
+      gmin = 0;
+      break;
+    }
     if (in.obstacles.empty()) continue;
     double clear = 1e300;
     for (const DiskObstacle& o : in.obstacles) {
@@ -53,7 +58,7 @@ double ReferenceCost(const UnicycleModel& m, const PlanningInput& in, const Plan
     ctrl += std::pow(plan.knots[k] + 1.0, 2) + std::pow(plan.knots[kKnots + k], 2);
   }
   return kWeightHit * hit + kWeightSoft * soft + kWeightGoal * gmin +
-         kWeightProgress * prog / steps + kWeightControl * ctrl;
+         kWeightProgress * prog / steps + kWeightControl * ctrl / kKnots;
 }
 
 }  // namespace
@@ -175,4 +180,74 @@ TEST_CASE("mppi re-plans are reproducible from the stream", "[planners][mppi]") 
   Replan(model, settings, input, &rng_a, &ws_a, &a);
   Replan(model, settings, input, &rng_b, &ws_b, &b);
   CHECK(a.knots == b.knots);
+}
+
+namespace {
+
+// drives the unicycle of `model` without noise from the origin (heading 0) towards a fixed goal,
+// re-planning every step from the shifted plan; returns the closest approach within `steps`.
+double ClosedLoopClosest(const UnicycleModel& model, const MppiSettings& settings, float goal_x,
+                         float goal_y, Plan plan, uint64_t seed, int steps) {
+  MppiWorkspace ws;
+  lemca::Rng rng(seed);
+  double x = 0, y = 0, th = 0, closest = std::hypot(goal_x, goal_y);
+  for (int t = 0; t < steps && closest > model.goal_tolerance; ++t) {
+    PlanningInput input;  // the goal in the ego frame
+    const double dx = goal_x - x, dy = goal_y - y;
+    input.goal_x = static_cast<float>(std::cos(th) * dx + std::sin(th) * dy);
+    input.goal_y = static_cast<float>(-std::sin(th) * dx + std::cos(th) * dy);
+    if (t > 0) plan = ShiftPlan(plan, model.dt, settings.horizon);
+    Replan(model, settings, input, &rng, &ws, &plan);
+    float a[2];
+    PlanAction(plan, 0.0, a);
+    const double v = model.v_min + 0.5 * (a[0] + 1) * (model.v_max - model.v_min);
+    const double w = model.w_max * a[1];
+    x += v * model.dt * std::cos(th + 0.5 * w * model.dt);
+    y += v * model.dt * std::sin(th + 0.5 * w * model.dt);
+    th += w * model.dt;
+    closest = std::min(closest, std::hypot(goal_x - x, goal_y - y));
+  }
+  return closest;
+}
+
+}  // namespace
+
+TEST_CASE("a rollout ends where it reaches the goal", "[planners][mppi]") {
+  // straight at 5 m/s through a goal 3.1 m ahead and on into an obstacle behind it: what the
+  // plan does after reaching the goal costs nothing, as the episode ends there.
+  const UnicycleModel model;
+  PlanningInput input;
+  input.goal_x = 3.1f;
+  MppiWorkspace ws;
+  const Plan straight = Constant(1.0f, 0.0f, 2.0);
+  const double clear = PlanCost(model, input, straight, &ws);
+  input.obstacles = {{6.0f, 0.0f, 1.0f, 0.0f, 0.0f}};
+  CHECK(PlanCost(model, input, straight, &ws) == clear);
+  // C_goal is 0 and C_prog counts the 11 steps before reaching (step 12 is 0.1 m from the
+  // goal); C_ctrl is 4 per knot.
+  double prog = 0;
+  for (int t = 1; t <= 11; ++t) prog += std::max(3.1 - 0.25 * t - model.goal_tolerance, 0.0);
+  CHECK(clear == Approx(kWeightProgress * prog / 40 + kWeightControl * 4.0).epsilon(1e-5));
+  // a plan stopping short of the goal pays its distance.
+  input.goal_x = 12.0f;
+  CHECK(PlanCost(model, input, straight, &ws) > kWeightGoal * 2.0);
+}
+
+TEST_CASE("mppi reaches a goal just behind the stopped robot", "[planners][mppi]") {
+  // the issue-29 scene: the robot has passed the goal and stands with it 0.43 m behind. Under
+  // the paper's printed cost (effort summed over the knots, every step priced) standing still
+  // was cheaper than every sampled plan; the planner must turn and reach it.
+  const UnicycleModel model;
+  const Plan stopped = Constant(-1.0f, 0.0f, 2.0);
+  for (const MppiSettings& settings :
+       {MppiSettings{256, 1, 5.0, 1}, MppiSettings{256, 3, 5.0, 1}, MppiSettings{256, 1, 2.0, 1}}) {
+    for (uint64_t seed : {1, 2, 3}) {
+      for (const auto& [gx, gy] : {std::pair{-0.43f, 0.0f}, std::pair{-0.3f, -0.32f}}) {
+        INFO("n_iters " << settings.n_iters << " horizon " << settings.horizon << " seed "
+                        << seed << " goal " << gx << " " << gy);
+        CHECK(ClosedLoopClosest(model, settings, gx, gy, stopped, seed, 100) <=
+              model.goal_tolerance);
+      }
+    }
+  }
 }

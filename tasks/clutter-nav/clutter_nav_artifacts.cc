@@ -88,6 +88,7 @@ void WriteNavArtifacts(const std::filesystem::path& dir, const Design& design,
       g.SetInt("steps", e.steps);
       g.SetInt("collision_steps", e.collision_steps);
       g.SetDouble("final_goal_dist", e.final_goal_dist);
+      g.SetDouble("closest_goal_dist", e.closest_goal_dist);
       if (t.num_obstacles > 0) {
         g.Write("obstacles", t.obstacles, {steps, t.num_obstacles, 3});
         g.Write("dynamic", t.dynamic);

@@ -6,7 +6,7 @@
 //   /episode_<i>/commands  (T, 2) float  actions in [-1, 1] (v, omega)
 //   /episode_<i>/modes     (T) int32, costs (T) float, collided (T) uint8 (state t+1),
 //                detections (T) int32 (n_detections at state t), goal (2) float
-//                attrs success, steps, collision_steps, final_goal_dist
+//                attrs success, steps, collision_steps, final_goal_dist, closest_goal_dist
 //   /episode_<i>/obstacles (T, M, 3) float x y radius, dynamic (M) uint8   (tracked ones)
 #pragma once
 

@@ -111,6 +111,8 @@ TEST_CASE("mppi drives the nav robot to its goal in an open world", "[tasks][nav
   CHECK(steps[steps.size() / 2] < 130);
   for (const nav::NavEpisode& e : run.episodes) {
     CHECK(e.collision_steps == 0);
+    CHECK(e.closest_goal_dist <= e.final_goal_dist);
+    CHECK(e.closest_goal_dist <= 0.25);
     CHECK(e.cost / e.steps ==
           Approx(GetTaskInfo("clutter-nav").ModeCost(Load(kMonolith).modes[0], "Default")));
   }

@@ -153,7 +153,7 @@ RunConfig ParseRunConfig(std::string_view text, const std::string& path) {
   if (root["seed"]) c.seed = static_cast<uint64_t>(ReadInt(root["seed"], path, "seed", 0));
   if (root["ga"]) ParseGa(root["ga"], path, &c.ga);
   if (const YAML::Node e = root["evaluation"]) {
-    CheckKeys(e, path, {}, {"episodes", "seed"}, "evaluation");
+    CheckKeys(e, path, {}, {"episodes", "seed", "stop_early"}, "evaluation");
     if (e["episodes"]) {
       // the evaluation limits of engine/design/limits.h, checked now: an evaluation past them
       // would fail every design, a fault of the config recorded as verdicts on the designs.
@@ -170,6 +170,14 @@ RunConfig ParseRunConfig(std::string_view text, const std::string& path) {
     }
     if (e["seed"])
       c.eval_seed = static_cast<uint64_t>(ReadInt(e["seed"], path, "evaluation.seed", 0));
+    if (const YAML::Node s = e["stop_early"]) {
+      CheckKeys(s, path, {"confidence", "look"}, {}, "evaluation.stop_early");
+      eval::StopRule rule;
+      rule.confidence = ReadDouble(s["confidence"], path, "evaluation.stop_early.confidence",
+                                   eval::kMinConfidence, eval::kMaxConfidence);
+      rule.look = ReadIntIn(s["look"], path, "evaluation.stop_early.look", 1, c.eval_episodes);
+      c.stop_early = rule;
+    }
   }
   if (const YAML::Node seeds = root["seeds"]) {
     RequireSequence(seeds, path, "seeds");
@@ -190,6 +198,12 @@ RunConfig ParseRunConfig(std::string_view text, const std::string& path) {
 
 RunConfig LoadRunConfig(const std::filesystem::path& path) {
   return ParseRunConfig(ReadFile(path), path.string());
+}
+
+std::string StopEarlyText(const RunConfig& c) {
+  if (!c.stop_early) return "off";
+  return "{confidence: " + FormatNumber(c.stop_early->confidence) +
+         ", look: " + std::to_string(c.stop_early->look) + "}";
 }
 
 std::vector<std::pair<std::string, std::string>> FlattenRunConfig(const RunConfig& c,
@@ -215,6 +229,7 @@ std::vector<std::pair<std::string, std::string>> FlattenRunConfig(const RunConfi
       {"ga.validation_retries", std::to_string(c.ga.validation_retries)},
       {"evaluation.episodes", std::to_string(c.eval_episodes)},
       {"evaluation.seed", std::to_string(c.eval_seed)},
+      {"evaluation.stop_early", StopEarlyText(c)},
   };
   out.insert(out.end(), rest.begin(), rest.end());
   std::string seeds = "[";
@@ -250,7 +265,9 @@ std::string SaveRunConfig(const RunConfig& c) {
        ", explore: " + FormatNumber(c.ga.explore) +
        ", validation_retries: " + std::to_string(c.ga.validation_retries) + "}\n";
   y += "evaluation: {episodes: " + std::to_string(c.eval_episodes) +
-       ", seed: " + std::to_string(c.eval_seed) + "}\n";
+       ", seed: " + std::to_string(c.eval_seed);
+  if (c.stop_early) y += ", stop_early: " + StopEarlyText(c);
+  y += "}\n";
   y += "seeds: [";
   for (size_t i = 0; i < c.seeds.size(); ++i) y += (i ? ", " : "") + Quote(c.seeds[i]);
   y += "]\n";

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/eval/sequential.h"
 #include "engine/sim/synthesizer.h"
 #include "jobs/scheduler/slurm_params.h"
 #include "tasks/task_registry.h"
@@ -50,6 +51,9 @@ struct RunConfig {
   GaParams ga;
   int eval_episodes = 1000;
   uint64_t eval_seed = 12345;
+  // evaluation.stop_early: decide feasibility at `target` with a confidence bound every
+  // `look` episodes (engine/eval/sequential.h); nullopt = every design runs eval_episodes.
+  std::optional<eval::StopRule> stop_early;
   std::vector<std::string> seeds;  // seed designs, relative to the task folder; [] = seeds/*.yaml
   ExecutorParams executor;
   std::string source;  // the file it came from (not part of the config)
@@ -67,6 +71,9 @@ RunConfig LoadRunConfig(const std::filesystem::path& path);
 
 // Canonical YAML with every key (what run.yaml holds).
 std::string SaveRunConfig(const RunConfig& config);
+
+// evaluation.stop_early as flow YAML ("{confidence: 0.95, look: 100}"), or "off".
+std::string StopEarlyText(const RunConfig& config);
 
 // Every setting as "dotted.key" -> canonical value text, in file order.
 std::vector<std::pair<std::string, std::string>> FlattenRunConfig(const RunConfig& config,

@@ -55,14 +55,18 @@ io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* loaded, co
   const std::string cost = ResolveCostStructure(
       info, options.cost_structure.empty() ? loaded->cost_structure : options.cost_structure);
 
-  // fresh episodes in batches; batch b's environments draw from (seed, b).
+  // fresh episodes in batches; batch b's environments draw from (seed, b). Stopping early,
+  // a batch is one look and the task's feasibility tests are decided after each.
+  if (options.stop) CheckStopRule(*options.stop, options.episodes, "evaluate");
+  const int batch = options.stop ? options.stop->look : kEvalBatch;
+  std::optional<io::SequentialRecord> sequential;
   EpisodeStats stats;
   std::vector<io::EpisodeRecord> episodes;
   episodes.reserve(options.episodes);
   io::RolloutsInfo rinfo;
-  for (int first = 0, b = 0; first < options.episodes; first += kEvalBatch, ++b) {
+  for (int first = 0, b = 0; first < options.episodes; first += batch, ++b) {
     BatchConfig cfg;
-    cfg.num_envs = std::min(kEvalBatch, options.episodes - first);
+    cfg.num_envs = std::min(batch, options.episodes - first);
     cfg.seed = StreamKey(options.seed, static_cast<uint64_t>(b));
     cfg.training = false;
     cfg.cost_structure = cost;
@@ -79,6 +83,20 @@ io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* loaded, co
     rinfo.obs_width = env.obs_dim();
     rinfo.mode_names = env.mode_names();
     rinfo.learned_switching = rec.learned_switching;
+    if (!options.stop) continue;
+    const std::vector<ProportionTest> tests =
+        task.env->FeasibilityTests(stats.metrics, stats.lengths, options.target);
+    if (tests.empty()) continue;  // the task has no feasibility tests: every episode runs
+    const int looks = NumLooks(options.episodes, options.stop->look);
+    const double alpha = (1 - options.stop->confidence) / (looks * double(tests.size()));
+    const LookDecision d = DecideLook(tests, alpha);
+    sequential = io::SequentialRecord{options.stop->confidence, options.stop->look,
+                                      options.episodes, alpha, VerdictName(d.verdict), {}};
+    for (size_t t = 0; t < tests.size(); ++t) {
+      sequential->tests.push_back({tests[t].name, tests[t].hits, tests[t].n, tests[t].bar,
+                                   d.intervals[t].lo, d.intervals[t].hi});
+    }
+    if (d.verdict != Verdict::kUndecided) break;
   }
   for (const VariableSpec& v : info.variables()) rinfo.variable_names.push_back(v.name);
 
@@ -106,6 +124,7 @@ io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* loaded, co
   }
   m.per_seed = loaded->per_seed;
   m.feedback = ComputeFeedback(rinfo, episodes);
+  m.sequential = sequential;
   io::WriteMetrics(dir / "metrics.h5", m);
   return m;
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/design/limits.h"
+#include "engine/eval/sequential.h"
 #include "engine/io/metrics.h"
 #include "engine/sim/synthesizer.h"
 
@@ -27,6 +28,10 @@ struct EvaluationOptions {
   uint64_t seed = 12345;
   std::string cost_structure;  // "" = the one the controller was synthesized with
   int keep_observations = 5;   // episodes whose observations rollouts.h5 keeps
+  // stop once the task's feasibility at `target` is settled (sequential.h); episodes then run
+  // in batches of stop->look and `episodes` is the most it runs. nullopt: every episode.
+  std::optional<StopRule> stop;
+  double target = 0.0;
 };
 
 // J_oracle of a task, from its oracle.yaml.
@@ -38,8 +43,9 @@ struct OracleReference {
 // Reads `file` (strict), or nullopt when it does not exist.
 std::optional<OracleReference> LoadOracleReference(const std::filesystem::path& file);
 
-// Runs `controller` (loaded from `dir`) on options.episodes fresh episodes in batches of 1024;
-// batch b's environments draw from StreamKey(seed, b). Writes dir/rollouts.h5 and
+// Runs `controller` (loaded from `dir`) on options.episodes fresh episodes in batches of 1024
+// (of options.stop->look when stopping early, up to options.episodes; metrics.h5 /sequential
+// records the decision); batch b's environments draw from StreamKey(seed, b). Writes dir/rollouts.h5 and
 // dir/metrics.h5 and returns what metrics.h5 holds. Throws lemca::Error for an unknown cost
 // structure, a bad episode count or a NaN in an episode.
 io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* controller,

@@ -33,6 +33,57 @@ bool IsSummaryKey(const std::string& name) {
   return false;
 }
 
+// /sequential: attributes of the rule and the verdict, one entry per test in each list.
+void WriteSequentialGroup(h5::Group& root, const SequentialRecord& q) {
+  h5::Group g = root.CreateGroup("/sequential");
+  g.SetDouble("confidence", q.confidence);
+  g.SetInt("look", q.look);
+  g.SetInt("max_episodes", q.max_episodes);
+  g.SetDouble("alpha", q.alpha);
+  g.SetString("verdict", q.verdict);
+  std::vector<std::string> names;
+  std::vector<int64_t> hits, n;
+  std::vector<double> bar, lo, hi;
+  for (const ProportionBound& t : q.tests) {
+    names.push_back(t.name);
+    hits.push_back(t.hits);
+    n.push_back(t.n);
+    bar.push_back(t.bar);
+    lo.push_back(t.lo);
+    hi.push_back(t.hi);
+  }
+  g.SetStrings("test_names", names);
+  g.SetInts("test_hits", hits);
+  g.SetInts("test_n", n);
+  g.SetDoubles("test_bar", bar);
+  g.SetDoubles("test_lo", lo);
+  g.SetDoubles("test_hi", hi);
+}
+
+std::optional<SequentialRecord> ReadSequentialGroup(const h5::File& file) {
+  if (!file.Has("/sequential")) return std::nullopt;
+  const h5::Group g = file.OpenGroup("/sequential");
+  SequentialRecord q;
+  q.confidence = g.GetDouble("confidence");
+  q.look = g.GetInt("look");
+  q.max_episodes = g.GetInt("max_episodes");
+  q.alpha = g.GetDouble("alpha");
+  q.verdict = g.GetString("verdict");
+  const auto names = g.GetStrings("test_names");
+  const auto hits = g.GetInts("test_hits"), n = g.GetInts("test_n");
+  const auto bar = g.GetDoubles("test_bar"), lo = g.GetDoubles("test_lo"),
+             hi = g.GetDoubles("test_hi");
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (i >= hits.size() || i >= n.size() || i >= bar.size() || i >= lo.size() ||
+        i >= hi.size()) {
+      throw Error("metrics.h5: /sequential lists " + std::to_string(names.size()) +
+                  " tests but fewer values");
+    }
+    q.tests.push_back({names[i], hits[i], n[i], bar[i], lo[i], hi[i]});
+  }
+  return q;
+}
+
 }  // namespace
 
 void WriteMetrics(const std::filesystem::path& path, const MetricsSummary& m) {
@@ -74,6 +125,7 @@ void WriteMetrics(const std::filesystem::path& path, const MetricsSummary& m) {
         .AddInts("best_iter", best_iter);
     h5::WriteTable(root, "/per_seed", table, {.title = "per-seed metrics"});
     if (m.feedback) WriteFeedbackGroup(root, *m.feedback);
+    if (m.sequential) WriteSequentialGroup(root, *m.sequential);
     DescribeValues(root, "metrics.h5");
   });
 }
@@ -108,6 +160,7 @@ MetricsSummary ReadMetrics(const std::filesystem::path& path) {
                           table.Ints("best_iter")[r]});
   }
   m.feedback = ReadFeedbackGroup(file);
+  m.sequential = ReadSequentialGroup(file);
   return m;
 }
 
@@ -123,6 +176,22 @@ std::string MetricsDigest(const MetricsSummary& m) {
   for (const auto& [name, value] : m.task_metrics) DigestLine(name, value, &d);
   // the feedback the designers read (an older file without it digests as before).
   if (m.feedback) d += FeedbackDigest(*m.feedback);
+  // the early-stopping decision (a record without one digests as before).
+  if (const auto& q = m.sequential) {
+    DigestLine("sequential.confidence", q->confidence, &d);
+    DigestLine("sequential.look", double(q->look), &d);
+    DigestLine("sequential.max_episodes", double(q->max_episodes), &d);
+    DigestLine("sequential.alpha", q->alpha, &d);
+    d += "sequential.verdict=" + q->verdict + "\n";
+    for (const ProportionBound& t : q->tests) {
+      const std::string k = "sequential." + t.name + ".";
+      DigestLine(k + "hits", double(t.hits), &d);
+      DigestLine(k + "n", double(t.n), &d);
+      DigestLine(k + "bar", t.bar, &d);
+      DigestLine(k + "lo", t.lo, &d);
+      DigestLine(k + "hi", t.hi, &d);
+    }
+  }
   return d;
 }
 

@@ -33,6 +33,28 @@ struct SeedMetrics {
   bool operator==(const SeedMetrics&) const = default;
 };
 
+// How an evaluation that stops early decided (engine/eval/sequential.h): metrics.h5
+// /sequential. Absent from evaluations that run every episode, and from older files.
+struct ProportionBound {
+  std::string name;  // the task's test, e.g. "success"
+  int64_t hits = 0, n = 0;
+  double bar = kNaN;     // feasibility needs the proportion >= bar
+  double lo = kNaN, hi = kNaN;  // its interval at the last look (per-interval level)
+
+  bool operator==(const ProportionBound&) const = default;
+};
+
+struct SequentialRecord {
+  double confidence = kNaN;  // of the whole decision (all looks and tests)
+  int64_t look = 0;          // episodes between looks
+  int64_t max_episodes = 0;  // what the evaluation would have run
+  double alpha = kNaN;       // per-interval level: (1 - confidence) / (looks x tests)
+  std::string verdict;       // feasible | infeasible (by the bounds) | undecided (all run)
+  std::vector<ProportionBound> tests;
+
+  bool operator==(const SequentialRecord&) const = default;
+};
+
 struct MetricsSummary {
   std::string task;            // registry key
   std::string cost_structure;  // e.g. "CostlyGPS"
@@ -52,6 +74,8 @@ struct MetricsSummary {
   // the rollout-derived /feedback group (feedback.h); nullopt when not computed, and when
   // read from a metrics.h5 written before the group existed.
   std::optional<Feedback> feedback;
+  // the early-stopping decision; nullopt when every episode was run by design.
+  std::optional<SequentialRecord> sequential;
 };
 
 void WriteMetrics(const std::filesystem::path& path, const MetricsSummary& metrics);

@@ -9,6 +9,7 @@
 // batch engine decides which stream each call reads.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -19,6 +20,13 @@
 #include "engine/design/design.h"
 
 namespace lemca {
+
+// A binomial proportion that feasibility requires to reach `bar`: hits of n episodes.
+struct ProportionTest {
+  std::string name;  // e.g. "success"
+  int64_t hits = 0, n = 0;
+  double bar = 0;
+};
 
 // The mutable state of one environment. Tasks derive their own and downcast in their
 // methods (the batch engine only ever hands a task the instances it created).
@@ -97,6 +105,14 @@ class TaskEnv {
   virtual void EpisodeMetrics(const EnvInstance& env, double* out) const {}
   virtual std::vector<std::pair<std::string, double>> SummarizeEpisodes(
       const std::vector<double>& per_episode, const std::vector<double>& lengths) const {
+    return {};
+  }
+  // Feasibility at a run's target as proportions over the episodes (per_episode and lengths
+  // as for SummarizeEpisodes), for evaluations that stop early (engine/eval/sequential.h);
+  // {} = the task has none and evaluates every episode.
+  virtual std::vector<ProportionTest> FeasibilityTests(const std::vector<double>& per_episode,
+                                                       const std::vector<double>& lengths,
+                                                       double target) const {
     return {};
   }
 };

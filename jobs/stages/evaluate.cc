@@ -24,6 +24,12 @@ class Evaluate : public Stage {
     s.config = {{"episodes", std::to_string(rc.eval_episodes)},
                 {"evaluation.seed", std::to_string(rc.eval_seed)},
                 {"cost_structure", rc.cost_structure}};
+    // stopping early, the verdict depends on the target too (absent otherwise, so the
+    // fingerprints of evaluations that run every episode stay as they were).
+    if (rc.stop_early) {
+      s.config.push_back({"evaluation.stop_early", StopEarlyText(rc)});
+      s.config.push_back({"target", FormatNumber(rc.target)});
+    }
     return s;
   }
 
@@ -33,6 +39,8 @@ class Evaluate : public Stage {
     options.episodes = c.config->eval_episodes;
     options.seed = c.config->eval_seed;
     options.cost_structure = c.config->cost_structure;
+    options.stop = c.config->stop_early;
+    options.target = c.config->target;
     // only a property of the design is a verdict; an environment fault (disk full, I/O
     // error) stops the job unrecorded, so the next run retries it.
     try {

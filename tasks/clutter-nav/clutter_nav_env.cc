@@ -217,6 +217,21 @@ std::vector<std::pair<std::string, double>> ClutterNavEnv::SummarizeEpisodes(
   return {{"success_rate", m.success_rate}, {"inv_cpt90", m.inv_cpt90}, {"cpt90", m.cpt90}};
 }
 
+std::vector<ProportionTest> ClutterNavEnv::FeasibilityTests(
+    const std::vector<double>& per_episode, const std::vector<double>& lengths,
+    double target) const {
+  // success >= 0.8; cpt90 <= 1 / target, i.e. at least 90 % of the episodes collide in at
+  // most steps / target of their steps (every episode when the target is not positive).
+  ProportionTest success{"success", 0, int64_t(lengths.size()), kSuccessBar};
+  ProportionTest collisions{"collision_rate_within_target", 0, int64_t(lengths.size()), 0.9};
+  for (size_t e = 0; e < lengths.size(); ++e) {
+    success.hits += per_episode[2 * e] != 0.0 ? 1 : 0;
+    const double collision_steps = per_episode[2 * e + 1];
+    collisions.hits += target <= 0 || collision_steps * target <= lengths[e] ? 1 : 0;
+  }
+  return {success, collisions};
+}
+
 std::unique_ptr<SensorReader> ClutterNavEnv::MakeSensor(const SensorSpec& spec) const {
   return std::make_unique<RadarReader>(RadarOf(spec));
 }

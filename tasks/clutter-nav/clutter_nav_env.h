@@ -113,6 +113,10 @@ class ClutterNavEnv : public TaskEnv, public planners::MppiTask {
   void EpisodeMetrics(const EnvInstance& env, double* out) const override;
   std::vector<std::pair<std::string, double>> SummarizeEpisodes(
       const std::vector<double>& per_episode, const std::vector<double>& lengths) const override;
+  // success >= 0.8 and cpt90 <= 1 / target as proportions (engine/eval/sequential.h).
+  std::vector<ProportionTest> FeasibilityTests(const std::vector<double>& per_episode,
+                                               const std::vector<double>& lengths,
+                                               double target) const override;
 
   planners::UnicycleModel model() const override;
   std::unique_ptr<planners::PlanningDecoder> MakeDecoder(const Mode& mode) const override;

@@ -159,6 +159,35 @@ TEST_CASE("the synthesizer's block is parsed by its kind, strictly, and the olde
       nav + "budget: \"cpu\"\nsynthesis: {seeds: 0, monitor_input: task}\n", "frozen.yaml"));
 }
 
+TEST_CASE("evaluation.stop_early parses, round-trips and names bad values", "[config]") {
+  const RunConfig off = ParseRunConfig(kMinimal, "run.yaml");
+  CHECK_FALSE(off.stop_early.has_value());
+  CHECK(StopEarlyText(off) == "off");
+  const RunConfig on = ParseRunConfig(
+      kMinimal + "evaluation: {episodes: 1000, stop_early: {confidence: 0.99, look: 50}}\n",
+      "run.yaml");
+  REQUIRE(on.stop_early.has_value());
+  CHECK(on.stop_early->confidence == 0.99);
+  CHECK(on.stop_early->look == 50);
+  const RunConfig back = ParseRunConfig(SaveRunConfig(on), "frozen.yaml");
+  CHECK(FlattenRunConfig(back) == FlattenRunConfig(on));
+  CHECK(StopEarlyText(back) == "{confidence: 0.99, look: 50}");
+  const auto bad = [&](const std::string& stop) {
+    return ParseRunConfig(kMinimal + "evaluation:\n  episodes: 200\n  stop_early: " + stop + "\n",
+                          "r.yaml");
+  };
+  CHECK_THROWS_WITH(bad("{confidence: 1.5, look: 100}"),
+                    Catch::StartsWith("r.yaml:6:28: evaluation.stop_early.confidence:"));
+  CHECK_THROWS_WITH(bad("{confidence: 0.2, look: 100}"),
+                    Catch::StartsWith("r.yaml:6:28: evaluation.stop_early.confidence:"));
+  CHECK_THROWS_WITH(bad("{confidence: 0.95, look: 0}"),
+                    Catch::StartsWith("r.yaml:6:40: evaluation.stop_early.look:"));
+  CHECK_THROWS_WITH(bad("{confidence: 0.95, look: 500}"),
+                    Catch::StartsWith("r.yaml:6:40: evaluation.stop_early.look:") &&
+                        Catch::Contains("200"));
+  CHECK_THROWS_WITH(bad("{look: 100}"), Catch::Contains("missing required key 'confidence'"));
+}
+
 TEST_CASE("config values past the documented caps are refused when the config is loaded",
           "[config]") {
   // an evaluation larger than engine/design/limits.h allows would fail every design.

@@ -153,5 +153,32 @@ TEST_CASE("a design's metrics round-trip through metrics.h5 as one record", "[fa
   CHECK(io::MetricsDigest(other) != io::MetricsDigest(m));
 }
 
+TEST_CASE("an early-stopping decision round-trips through metrics.h5 and is digested",
+          "[fast][tree]") {
+  const fs::path dir = ScratchDir("metrics_sequential");
+  io::MetricsSummary m = FullRecord();
+  m.episodes = 300;
+  m.sequential = io::SequentialRecord{
+      0.95, 100, 1000, 0.0025, "infeasible",
+      {{"success", 200, 300, 0.8, 0.58, 0.74}, {"collision_rate_within_target", 280, 300, 0.9,
+                                                0.88, 0.96}}};
+  io::WriteMetrics(dir / "metrics.h5", m);
+  const io::MetricsSummary r = io::ReadMetrics(dir / "metrics.h5");
+  REQUIRE(r.sequential.has_value());
+  CHECK(*r.sequential == *m.sequential);
+  CHECK(io::MetricsDigest(r) == io::MetricsDigest(m));
+  // the decision's lines follow the record's; without one the digest is the pinned text.
+  const std::string digest = io::MetricsDigest(r);
+  CHECK_THAT(digest, Catch::Contains("sequential.verdict=infeasible\n") &&
+                         Catch::Contains("sequential.success.hi=0.74\n") &&
+                         Catch::Contains("sequential.max_episodes=1000\n"));
+  io::MetricsSummary without = r;
+  without.sequential.reset();
+  without.episodes = 1000;
+  CHECK(io::MetricsDigest(without) == kFullRecordDigest);
+  io::WriteMetrics(dir / "plain.h5", FullRecord());
+  CHECK_FALSE(io::ReadMetrics(dir / "plain.h5").sequential.has_value());
+}
+
 }  // namespace
 }  // namespace lemca::jobs

@@ -12,7 +12,7 @@ generations: 3
 seed: 1
 ga: {population: 20, offspring: 3, tournament: 5, inspirations: 3, explore: 0.2,
      validation_retries: 1}
-evaluation: {episodes: 1000, seed: 12345}
+evaluation: {episodes: 1000, seed: 12345, stop_early: {confidence: 0.95, look: 100}}
 seeds: []                   # [] = every tasks/clutter-nav/seeds/*.yaml
 executor:
   kind: local

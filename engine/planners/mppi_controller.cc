@@ -1,5 +1,7 @@
 #include "engine/planners/mppi_controller.h"
 
+#include <fmt/format.h>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -22,6 +24,17 @@ MppiController::MppiController(const Design& design, std::vector<MppiSettings> s
   if (settings_.size() != design.modes.size()) {
     throw Error("mppi controller: " + std::to_string(settings_.size()) + " planner settings for " +
                 std::to_string(design.modes.size()) + " modes");
+  }
+  // a planner that samples nothing or looks no time ahead cannot plan (the design's domain
+  // is narrower; this guards settings built in code).
+  for (size_t m = 0; m < settings_.size(); ++m) {
+    const MppiSettings& s = settings_[m];
+    if (s.n_samples < 1 || s.n_iters < 1 || !(s.horizon > 0) || s.period < 1) {
+      throw Error(fmt::format(
+          "mppi controller: mode '{}' has n_samples {}, n_iters {}, horizon {:g} s, period {}; "
+          "each must be positive",
+          design.modes[m].name, s.n_samples, s.n_iters, s.horizon, s.period));
+    }
   }
 }
 

@@ -206,11 +206,25 @@ TEST_CASE("planner parameters out of domain or missing are named before anything
   CHECK_THROWS_WITH(synthesize("n_iters: 2", "n_iters: 9"),
                     Contains("bad.yaml:7:") && Contains("'n_iters'"));
   CHECK_THROWS_WITH(synthesize("horizon: 2", "horizon: 0.5"), Contains("'horizon'"));
+  CHECK_THROWS_WITH(synthesize("n_samples: 256", "n_samples: 0"),
+                    Contains("bad.yaml:7:") && Contains("'n_samples'"));
+  CHECK_THROWS_WITH(synthesize("horizon: 2", "horizon: 0"),
+                    Contains("bad.yaml:7:") && Contains("'horizon'"));
   CHECK_THROWS_WITH(synthesize("period: 2", "period: 1.5"),
                     Contains("'period'") && Contains("integer"));
   CHECK_THROWS_WITH(synthesize(", period: 2", ""), Contains("missing required parameter 'period'"));
   CHECK_FALSE(fs::exists(dir / "out"));
   fs::remove_all(dir);
+}
+
+TEST_CASE("an mppi controller built with zero samples or horizon is refused", "[tasks][nav][mppi]") {
+  const nav::ClutterNavEnv task;
+  const Design design = Load(kMonolith);
+  for (const planners::MppiSettings& s :
+       {planners::MppiSettings{0, 1, 2.0, 1}, planners::MppiSettings{256, 1, 0.0, 1}}) {
+    CHECK_THROWS_WITH(planners::MppiController(task, design, {s}, 1),
+                      Contains("mode 'only'") && Contains("each must be positive"));
+  }
 }
 
 TEST_CASE("nav metrics: success rate, cpt90 and 1/cpt90", "[tasks][nav][metrics]") {

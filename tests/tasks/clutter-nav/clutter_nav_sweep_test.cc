@@ -54,6 +54,8 @@ TEST_CASE("a sweep file with a bad row is named by line", "[tasks][nav][sweep]")
   CHECK_THROWS_WITH(bad("2,ten,1.2,256,1,2,1\n")(),
                     Contains("s.csv:2: max_range: 'ten' is not a number"));
   CHECK_THROWS_WITH(bad("2,10,1.2,256,1,2,0\n")(), Contains("s.csv:2: ") && Contains("'period'"));
+  CHECK_THROWS_WITH(bad("2,10,1.2,0,1,2,1\n")(), Contains("s.csv:2: ") && Contains("'n_samples'"));
+  CHECK_THROWS_WITH(bad("2,10,1.2,256,1,0,1\n")(), Contains("s.csv:2: ") && Contains("'horizon'"));
   WriteFileAtomic(dir / "s.csv", "R0,fov\n");
   CHECK_THROWS_WITH(nav::ReadSweepFile(dir / "s.csv"), Contains("s.csv:1: the header must be"));
   fs::remove_all(dir);

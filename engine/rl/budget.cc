@@ -23,8 +23,9 @@ class Section {
     CheckKeys(node_, file_, keys, optional, what_);
   }
   bool Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
-  Section Child(const std::string& key, const std::vector<std::string>& keys) const {
-    return Section(file_, node_[key], Name(key), keys);
+  Section Child(const std::string& key, const std::vector<std::string>& keys,
+                const std::vector<std::string>& optional = {}) const {
+    return Section(file_, node_[key], Name(key), keys, optional);
   }
   double Real(const std::string& key, double lo, double hi) const {
     return ReadDouble(node_[key], file_, Name(key), lo, hi);
@@ -90,11 +91,13 @@ Budget ParseBudget(std::string_view text, const std::string& path, const std::st
   b.value_bins = nets.Int("value_bins", 3, 4096);
   b.value_support = nets.Real("value_support", 1.0, 100.0);
 
-  const Section ppo = top.Child("ppo", {"gamma", "gae_lambda", "clip", "entropy"});
+  const Section ppo = top.Child("ppo", {"gamma", "gae_lambda", "clip", "entropy"}, {"target_kl"});
   b.gamma = ppo.Real("gamma", 0.0, 1.0);
   b.gae_lambda = ppo.Real("gae_lambda", 0.0, 1.0);
   b.clip = ppo.Real("clip", 1e-6, 10.0);
   b.entropy = ppo.Real("entropy", 0.0, 10.0);
+  // optional: the actor's epochs stop once a minibatch's KL to the rollout policy passes it.
+  if (ppo.Has("target_kl")) b.target_kl = ppo.Real("target_kl", 1e-6, 10.0);
 
   const Section opt = top.Child("optimizer", {"lr", "beta1", "beta2", "weight_decay", "grad_clip"});
   b.lr = opt.Real("lr", 1e-9, 1.0);
@@ -175,7 +178,8 @@ std::string Budget::ToYaml() const {
     << "  value_bins: " << value_bins << "\n"
     << "  value_support: " << FormatNumber(value_support) << "\n"
     << "ppo: {gamma: " << FormatNumber(gamma) << ", gae_lambda: " << FormatNumber(gae_lambda)
-    << ", clip: " << FormatNumber(clip) << ", entropy: " << FormatNumber(entropy) << "}\n"
+    << ", clip: " << FormatNumber(clip) << ", entropy: " << FormatNumber(entropy)
+    << (target_kl > 0.0 ? ", target_kl: " + FormatNumber(target_kl) : std::string()) << "}\n"
     << "optimizer: {lr: " << FormatNumber(lr) << ", beta1: " << FormatNumber(beta1)
     << ", beta2: " << FormatNumber(beta2) << ", weight_decay: " << FormatNumber(weight_decay)
     << ", grad_clip: " << FormatNumber(grad_clip) << "}\n"

@@ -157,6 +157,7 @@ void Learner::UpdateActors(const Rollout& b, Rng* rng, UpdateStats* stats) {
   std::vector<float> adv(m), x, u, old_logp, gadv;
   nn::PpoLossStats total;
   int count = 0;
+  bool stop = false;
   for (int epoch = 0; epoch < budget_.actor_epochs; ++epoch) {
     Permutation(rows, rng, &perm);
     for (int mb = 0; mb < mbs; ++mb) {
@@ -176,9 +177,11 @@ void Learner::UpdateActors(const Rollout& b, Rng* rng, UpdateStats* stats) {
         mb_modes[i] = b.modes[idx[i]];
       }
 
-      // each mode's rows go to its actor.
+      // each mode's rows go to its actor: every actor's gradient first (they share no
+      // parameters), so the minibatch's KL can veto the step before any actor moves.
       GroupByMode(mb_modes.data(), m, nm, &groups);
       const float norm = 1.0f / m;
+      nn::PpoLossStats mb_total;
       for (int mode = 0; mode < nm; ++mode) {
         const auto& g = groups[mode];
         const int n = static_cast<int>(g.size());
@@ -204,21 +207,34 @@ void Learner::UpdateActors(const Rollout& b, Rng* rng, UpdateStats* stats) {
               return parts[c].loss;
             },
             &caches_, &out_, &dout_);
-        for (const auto& part : parts) total += part;
-        if (!std::isfinite(total.loss)) {
-          stats->finite = false;
-          stats->bad = "actor loss";
-          return;
-        }
+        for (const auto& part : parts) mb_total += part;
+      }
+      if (!std::isfinite(mb_total.loss)) {
+        stats->finite = false;
+        stats->bad = "actor loss";
+        return;
+      }
+
+      // a policy already past 1.5x the KL target ends this batch's actor epochs; the
+      // schedule's tick still advances over the skipped steps, so the stage ends on time.
+      if (budget_.target_kl > 0.0 && mb_total.approx_kl > 1.5 * budget_.target_kl) {
+        actor_tick_ += static_cast<int64_t>(budget_.actor_epochs - epoch) * mbs - mb;
+        stop = true;
+        break;
+      }
+      for (int mode = 0; mode < nm; ++mode) {
+        if (groups[mode].empty()) continue;
         if (!SafeStep(&actor_opt_[mode], actor_tick_)) {
           stats->finite = false;
           stats->bad = "actor gradient";
           return;
         }
       }
+      total += mb_total;
       ++actor_tick_;
       ++count;
     }
+    if (stop) break;
   }
   if (count > 0) {
     stats->policy_loss = total.policy_loss / count;

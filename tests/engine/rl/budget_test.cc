@@ -97,7 +97,7 @@ TEST_CASE("budget loading is strict and names file:line:col", "[rl][budget]") {
         "b.yaml:1:17: rollout.envs: expected an integer, got 6.5");
   CHECK(ErrorOf(SmokeWith("ppo: {", "ppo: {gama: 0.9, ")) ==
         "b.yaml:10:7: ppo: unknown key 'gama' (did you mean 'gamma'?); known: gamma, "
-        "gae_lambda, clip, entropy");
+        "gae_lambda, clip, entropy, target_kl");
   CHECK(ErrorOf(SmokeWith("seeds: 1\n", "")) == "b.yaml:1:1: missing required key 'seeds'");
   CHECK(ErrorOf(SmokeWith("minibatch: 2048", "minibatch: 99999")) ==
         "b.yaml:1:63: rollout.minibatch: 99999 exceeds envs*steps (8192)");
@@ -129,4 +129,17 @@ TEST_CASE("an optional plateau rule loads, round-trips and is checked", "[rl][bu
              Catch::Contains("plateau.max_stage1: 5 is below batches.stage1 (30)"));
   CHECK_THAT(ErrorOf(SmokeWith("seeds: ", "plateau: {segment: 10, min_gain: 1}\nseeds: ")),
              Catch::Contains("max_stage1"));
+}
+
+TEST_CASE("an optional KL target loads, round-trips and is checked", "[rl][budget]") {
+  const std::string text = SmokeWith("entropy: 0.001}", "entropy: 0.001, target_kl: 0.02}");
+  const Budget b = ParseBudget(text, "b.yaml", "b");
+  CHECK(b.target_kl == 0.02);
+  CHECK(ParseBudget(b.ToYaml(), "again.yaml", "b").ToYaml() == b.ToYaml());
+  // without it every actor epoch runs, and the canonical text does not mention it.
+  const Budget smoke = LoadBudget(lemca::TaskDir("point-to-disk"), "smoke");
+  CHECK(smoke.target_kl == 0.0);
+  CHECK(smoke.ToYaml().find("target_kl") == std::string::npos);
+  CHECK_THAT(ErrorOf(SmokeWith("entropy: 0.001}", "entropy: 0.001, target_kl: 0}")),
+             Catch::Contains("b.yaml:") && Catch::Contains("ppo.target_kl"));
 }

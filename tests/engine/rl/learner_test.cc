@@ -158,3 +158,45 @@ TEST_CASE("each stage warms up, holds, and cools off over its last steps", "[rl]
   CHECK_THAT(flat.Factor(29), WithinAbs(1.0, 1e-12));
   CHECK_THAT(flat.Step(500).lr, WithinAbs(config.lr, 1e-12));
 }
+
+TEST_CASE("a KL target ends the actor's epochs once the policy has moved past it",
+          "[rl][learner]") {
+  auto run = [](double target_kl, lemca::rl::UpdateStats* stats) {
+    lemca::rl::Budget b = SmallBudget();
+    b.target_kl = target_kl;
+    lemca::rl::MscPolicy policy({1, 6, 2, 3}, b, 1);
+    lemca::rl::Learner learner(&policy, b);
+    learner.BeginStage(512, 512, 1);
+    lemca::Rng rng(1);
+    *stats = learner.UpdatePpo(Batch(policy, 0), &rng);
+    REQUIRE(stats->finite);
+    return policy;
+  };
+  lemca::rl::UpdateStats off_stats, loose_stats, tight_stats;
+  const lemca::rl::MscPolicy off = run(0.0, &off_stats);
+  const lemca::rl::MscPolicy loose = run(10.0, &loose_stats);
+  const lemca::rl::MscPolicy tight = run(1e-6, &tight_stats);
+  const lemca::rl::MscPolicy start({1, 6, 2, 3}, SmallBudget(), 1);
+  auto params = [](const lemca::rl::MscPolicy& p) { return p.actors()[0].params(); };
+
+  // a target never reached changes nothing, to the bit.
+  CHECK(std::equal(params(off).begin(), params(off).end(), params(loose).begin()));
+  CHECK(loose_stats.approx_kl == off_stats.approx_kl);
+
+  // a tight one lets the first minibatch (still the rollout policy, KL ~ 0) step and stops
+  // the next: the actor moves, less than all epochs move it, and the critic is untouched by it.
+  auto distance = [&](const lemca::rl::MscPolicy& p) {
+    double d = 0.0;
+    for (size_t i = 0; i < params(p).size(); ++i) {
+      const double z = params(p)[i] - params(start)[i];
+      d += z * z;
+    }
+    return std::sqrt(d);
+  };
+  CHECK(distance(tight) > 0.0);
+  CHECK(distance(tight) < 0.5 * distance(off));
+  CHECK(tight_stats.approx_kl < 1.5e-6);
+  CHECK(off_stats.approx_kl > 1.5e-6);
+  CHECK(std::equal(tight.critic().params().begin(), tight.critic().params().end(),
+                   off.critic().params().begin()));
+}

@@ -81,6 +81,11 @@ std::vector<Result> Train() {
       {"p2d_actor_3x64", {.in = 24, .out = 4, .hidden = 64, .depth = 3}, 4096},
       {"p2d_critic_3x256", {.in = 8, .out = 255, .hidden = 256, .depth = 3}, 4096},
       {"rfdmc_critic_4x512", {.in = 32, .out = 255, .hidden = 512, .depth = 4}, 1024},
+      // the RF-DMC `cpu` budget's nets: an actor on C_h4_n10's 10 rays x 4 steps, the critic
+      // on cartpole's 5-wide privileged state, a two-mode monitor.
+      {"rfdmc_cpu_actor_3x128", {.in = 40, .out = 2, .hidden = 128, .depth = 3}, 1024},
+      {"rfdmc_cpu_critic_3x128", {.in = 5, .out = 255, .hidden = 128, .depth = 3}, 1024},
+      {"rfdmc_cpu_monitor_3x64", {.in = 5, .out = 2, .hidden = 64, .depth = 3}, 1024},
   };
   const double gemm_1t = GemmFlops(4096, 256, 256, 1), gemm_2t = GemmFlops(4096, 256, 256, 2);
   std::vector<Result> out;

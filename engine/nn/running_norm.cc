@@ -9,11 +9,11 @@
 
 namespace lemca::nn {
 
-RunningNorm::RunningNorm(int dim, double clip)
-    : clip_(clip), mean_(dim, 0.0), m2_(dim, 0.0), shift_(dim), scale_(dim) {
-  if (dim < 0 || !(clip > 0.0)) {
-    throw Error("running norm needs dim >= 0 and clip > 0, got " + std::to_string(dim) + ", " +
-                std::to_string(clip));
+RunningNorm::RunningNorm(int dim, double clip, double winsor)
+    : clip_(clip), winsor_(winsor), mean_(dim, 0.0), m2_(dim, 0.0), shift_(dim), scale_(dim) {
+  if (dim < 0 || !(clip > 0.0) || !(winsor >= 0.0)) {
+    throw Error("running norm needs dim >= 0, clip > 0 and winsor >= 0, got " +
+                std::to_string(dim) + ", " + std::to_string(clip) + ", " + std::to_string(winsor));
   }
   Refresh();
 }
@@ -25,9 +25,42 @@ std::vector<double> RunningNorm::var() const {
   return v;
 }
 
+void RunningNorm::Winsorize(const float* x, int batch, std::vector<float>* out) const {
+  const int d = dim();
+  out->assign(x, x + static_cast<int64_t>(batch) * d);
+  std::vector<float> column(batch);
+  const std::vector<double> v = var();
+  for (int j = 0; j < d; ++j) {
+    double center = mean_[j], spread = std::sqrt(v[j]);
+    if (count_ <= 0.0) {
+      // no statistics yet: the batch's own median and MAD (scaled to a normal's std).
+      for (int r = 0; r < batch; ++r) column[r] = x[static_cast<int64_t>(r) * d + j];
+      const auto mid = column.begin() + batch / 2;
+      std::nth_element(column.begin(), mid, column.end());
+      center = *mid;
+      for (float& c : column) c = std::abs(c - static_cast<float>(center));
+      std::nth_element(column.begin(), mid, column.end());
+      spread = 1.4826 * *mid;
+    }
+    // a feature whose readings mostly agree exactly keeps its plain moments.
+    if (!(spread > 0.0)) continue;
+    const float lo = static_cast<float>(center - winsor_ * spread);
+    const float hi = static_cast<float>(center + winsor_ * spread);
+    for (int r = 0; r < batch; ++r) {
+      float& c = (*out)[static_cast<int64_t>(r) * d + j];
+      c = std::clamp(c, lo, hi);
+    }
+  }
+}
+
 void RunningNorm::Update(const float* x, int batch) {
   if (batch <= 0) return;
   const int d = dim();
+  std::vector<float> clamped;
+  if (winsor_ > 0.0) {
+    Winsorize(x, batch, &clamped);
+    x = clamped.data();
+  }
   RunningNorm b(d, clip_);
   b.count_ = batch;
   for (int r = 0; r < batch; ++r)

@@ -2,6 +2,9 @@
 // parallel formula, in double), and normalisation y = clip((x - mean) / sqrt(var + eps), ±clip).
 // Before any update the statistics are mean 0, var 1 (normalisation is the identity up to the
 // clip). The statistics are exposed for checkpoints and can be restored exactly.
+// With winsor k > 0 every update first clamps each feature to mean ± k·std of the statistics so
+// far (the first update, with none, to median ± k·1.4826·MAD of its own batch), so a sensor's
+// rare spurious readings cannot inflate the scale its ordinary readings are divided by.
 #pragma once
 
 #include <cstdint>
@@ -16,7 +19,7 @@ class RunningNorm {
   static constexpr double kClip = 10.0;
 
   RunningNorm() = default;
-  explicit RunningNorm(int dim, double clip = kClip);
+  explicit RunningNorm(int dim, double clip = kClip, double winsor = 0.0);
 
   int dim() const { return static_cast<int>(mean_.size()); }
   double count() const { return count_; }
@@ -36,8 +39,11 @@ class RunningNorm {
 
  private:
   void Refresh();  // recomputes the float shift/scale used by Normalize
+  // x (batch, dim) clamped per feature to the winsor bounds, into out (batch, dim).
+  void Winsorize(const float* x, int batch, std::vector<float>* out) const;
 
   double clip_ = kClip;
+  double winsor_ = 0.0;  // 0 = plain moments
   double count_ = 0.0;
   std::vector<double> mean_;  // (dim)
   std::vector<double> m2_;    // (dim) Σ (x - mean)²

@@ -59,7 +59,7 @@ Budget ParseBudget(std::string_view text, const std::string& path, const std::st
   const Section top(path, root, "",
                     {"rollout", "epochs", "batches", "networks", "ppo", "optimizer", "schedule",
                      "evaluation", "seeds", "shaping_k"},
-                    {"plateau"});
+                    {"plateau", "obs_norm"});
   Budget b;
   b.name = name;
   b.path = path;
@@ -130,6 +130,11 @@ Budget ParseBudget(std::string_view text, const std::string& path, const std::st
     }
   }
 
+  // optional: the observation statistics ignore readings beyond winsor standard deviations.
+  if (top.Has("obs_norm")) {
+    b.obs_winsor = top.Child("obs_norm", {"winsor"}).Real("winsor", 0.5, 100.0);
+  }
+
   b.seeds = top.Int("seeds", 1, 100);
   b.shaping_k = top.Real("shaping_k", 0.0, 1000.0);
 
@@ -191,6 +196,8 @@ std::string Budget::ToYaml() const {
                   ", min_gain: " + FormatNumber(plateau_min_gain) +
                   ", max_stage1: " + std::to_string(plateau_max_stage1) + "}\n"
             : std::string())
+    << (obs_winsor > 0.0 ? "obs_norm: {winsor: " + FormatNumber(obs_winsor) + "}\n"
+                         : std::string())
     << "seeds: " << seeds << "\n"
     << "shaping_k: " << FormatNumber(shaping_k) << "\n";
   return y.str();

@@ -48,6 +48,7 @@ struct Budget {
   double clip = 0.2;      // ratio clip epsilon
   double entropy = 1e-3;  // entropy bonus coefficient
   double target_kl = 0.0;  // actor epochs stop past this minibatch KL; 0 = all epochs run
+  double obs_winsor = 0.0;  // observation statistics clamp at ± this many std; 0 = plain
 
   // optimizer (AdamW/Nesterov on weight matrices, Adam elsewhere) and schedules, counted in
   // optimizer steps of the net they belong to and restarted every stage.

@@ -61,7 +61,7 @@ MscPolicy::MscPolicy(const PolicyShape& shape, const Budget& budget, uint64_t se
       actor.params()[bias.offset + shape.act_dim + j] =
           static_cast<float>(head_.RawForLogStd(kInitialLogStd));
     }
-    obs_norms_.emplace_back(std::max(shape.obs_dim, 1));
+    obs_norms_.emplace_back(std::max(shape.obs_dim, 1), nn::RunningNorm::kClip, budget.obs_winsor);
   }
   if (n > 1) {
     for (int m = 0; m < n; ++m) {

@@ -80,3 +80,29 @@ TEST_CASE("running norm: normalise, clip, identity before data, restore", "[nn][
 
 }  // namespace
 }  // namespace lemca::nn
+
+TEST_CASE("running norm: winsorized statistics keep the scale of the ordinary readings",
+          "[nn][norm]") {
+  // a range sensor's feature: N(0.3, 0.01²) readings, 3 % of them spurious at 1.0.
+  lemca::Rng rng(11, 0);
+  const int n = 20000;
+  std::vector<float> x(n);
+  for (float& v : x) v = rng.Uniform() < 0.03 ? 1.0f : static_cast<float>(0.3 + 0.01 * rng.Normal());
+  lemca::nn::RunningNorm plain(1), robust(1, lemca::nn::RunningNorm::kClip, 3.0);
+  for (int b = 0; b < 4; ++b) {
+    plain.Update(x.data() + b * (n / 4), n / 4);
+    robust.Update(x.data() + b * (n / 4), n / 4);
+  }
+  // the plain std is the outliers' (~0.12); the winsorized one stays within 20 % of 0.01.
+  CHECK(std::sqrt(plain.var()[0]) > 0.1);
+  CHECK(std::sqrt(robust.var()[0]) > 0.009);
+  CHECK(std::sqrt(robust.var()[0]) < 0.012);
+  CHECK(std::abs(robust.mean()[0] - 0.3) < 0.002);
+  // the outliers still come through, clipped, and the readings are spread over unit scale.
+  float y[2];
+  const float in[2] = {1.0f, 0.31f};
+  robust.Normalize(in, 2, y);
+  CHECK(y[0] == static_cast<float>(lemca::nn::RunningNorm::kClip));
+  CHECK(std::abs(y[1] - 1.0f) < 0.25f);
+  CHECK_THROWS_WITH(lemca::nn::RunningNorm(1, 10.0, -1.0), Catch::Contains("winsor >= 0"));
+}

@@ -143,3 +143,17 @@ TEST_CASE("an optional KL target loads, round-trips and is checked", "[rl][budge
   CHECK_THAT(ErrorOf(SmokeWith("entropy: 0.001}", "entropy: 0.001, target_kl: 0}")),
              Catch::Contains("b.yaml:") && Catch::Contains("ppo.target_kl"));
 }
+
+TEST_CASE("an optional winsorized observation normaliser loads, round-trips and is checked",
+          "[rl][budget]") {
+  const Budget b = ParseBudget(SmokeWith("seeds: ", "obs_norm: {winsor: 3}\nseeds: "), "b.yaml", "b");
+  CHECK(b.obs_winsor == 3.0);
+  CHECK(ParseBudget(b.ToYaml(), "again.yaml", "b").ToYaml() == b.ToYaml());
+  const Budget smoke = LoadBudget(lemca::TaskDir("point-to-disk"), "smoke");
+  CHECK(smoke.obs_winsor == 0.0);
+  CHECK(smoke.ToYaml().find("obs_norm") == std::string::npos);
+  CHECK_THAT(ErrorOf(SmokeWith("seeds: ", "obs_norm: {winsor: 0.1}\nseeds: ")),
+             Catch::Contains("b.yaml:") && Catch::Contains("obs_norm.winsor"));
+  CHECK_THAT(ErrorOf(SmokeWith("seeds: ", "obs_norm: {clip: 3}\nseeds: ")),
+             Catch::Contains("unknown key 'clip'"));
+}

@@ -90,7 +90,7 @@ TEST_CASE("every shipped budget loads and round-trips through its yaml", "[rl][b
 TEST_CASE("budget loading is strict and names file:line:col", "[rl][budget]") {
   CHECK(ErrorOf(SmokeWith("seeds: 1", "seedz: 1")) ==
         "b.yaml:14:1: unknown key 'seedz' (did you mean 'seeds'?); known: rollout, epochs, "
-        "batches, networks, ppo, optimizer, schedule, evaluation, seeds, shaping_k, plateau");
+        "batches, networks, ppo, optimizer, schedule, evaluation, seeds, shaping_k, plateau, obs_norm");
   CHECK(ErrorOf(SmokeWith("gamma: 0.99", "gamma: 1.5")) ==
         "b.yaml:10:14: ppo.gamma: 1.5 is outside [0, 1]");
   CHECK(ErrorOf(SmokeWith("envs: 256", "envs: 6.5")) ==

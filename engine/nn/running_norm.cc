@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "engine/core/check.h"
@@ -25,10 +26,13 @@ std::vector<double> RunningNorm::var() const {
   return v;
 }
 
-void RunningNorm::Winsorize(const float* x, int batch, std::vector<float>* out) const {
+void RunningNorm::WinsorBounds(const float* x, int batch, std::vector<float>* lo,
+                               std::vector<float>* hi) const {
   const int d = dim();
-  out->assign(x, x + static_cast<int64_t>(batch) * d);
-  std::vector<float> column(batch);
+  lo->assign(d, -std::numeric_limits<float>::infinity());
+  hi->assign(d, std::numeric_limits<float>::infinity());
+  if (winsor_ <= 0.0) return;
+  std::vector<float> column(count_ > 0.0 ? 0 : batch);
   const std::vector<double> v = var();
   for (int j = 0; j < d; ++j) {
     double center = mean_[j], spread = std::sqrt(v[j]);
@@ -44,31 +48,27 @@ void RunningNorm::Winsorize(const float* x, int batch, std::vector<float>* out) 
     }
     // a feature whose readings mostly agree exactly keeps its plain moments.
     if (!(spread > 0.0)) continue;
-    const float lo = static_cast<float>(center - winsor_ * spread);
-    const float hi = static_cast<float>(center + winsor_ * spread);
-    for (int r = 0; r < batch; ++r) {
-      float& c = (*out)[static_cast<int64_t>(r) * d + j];
-      c = std::clamp(c, lo, hi);
-    }
+    (*lo)[j] = static_cast<float>(center - winsor_ * spread);
+    (*hi)[j] = static_cast<float>(center + winsor_ * spread);
   }
 }
 
 void RunningNorm::Update(const float* x, int batch) {
   if (batch <= 0) return;
   const int d = dim();
-  std::vector<float> clamped;
-  if (winsor_ > 0.0) {
-    Winsorize(x, batch, &clamped);
-    x = clamped.data();
-  }
+  std::vector<float> lo, hi;  // (dim) each; unbounded without winsor
+  WinsorBounds(x, batch, &lo, &hi);
+  auto at = [&](int r, int j) {
+    return std::clamp(x[static_cast<int64_t>(r) * d + j], lo[j], hi[j]);
+  };
   RunningNorm b(d, clip_);
   b.count_ = batch;
   for (int r = 0; r < batch; ++r)
-    for (int j = 0; j < d; ++j) b.mean_[j] += x[static_cast<int64_t>(r) * d + j];
+    for (int j = 0; j < d; ++j) b.mean_[j] += at(r, j);
   for (int j = 0; j < d; ++j) b.mean_[j] /= batch;
   for (int r = 0; r < batch; ++r) {
     for (int j = 0; j < d; ++j) {
-      const double e = x[static_cast<int64_t>(r) * d + j] - b.mean_[j];
+      const double e = at(r, j) - b.mean_[j];
       b.m2_[j] += e * e;
     }
   }

@@ -39,8 +39,9 @@ class RunningNorm {
 
  private:
   void Refresh();  // recomputes the float shift/scale used by Normalize
-  // x (batch, dim) clamped per feature to the winsor bounds, into out (batch, dim).
-  void Winsorize(const float* x, int batch, std::vector<float>* out) const;
+  // per-feature clamp bounds (dim each) for a batch x (batch, dim); ±inf without winsor.
+  void WinsorBounds(const float* x, int batch, std::vector<float>* lo,
+                    std::vector<float>* hi) const;
 
   double clip_ = kClip;
   double winsor_ = 0.0;  // 0 = plain moments

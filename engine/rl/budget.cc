@@ -59,7 +59,7 @@ Budget ParseBudget(std::string_view text, const std::string& path, const std::st
   const Section top(path, root, "",
                     {"rollout", "epochs", "batches", "networks", "ppo", "optimizer", "schedule",
                      "evaluation", "seeds", "shaping_k"},
-                    {"plateau", "obs_norm"});
+                    {"plateau", "obs_norm", "aux"});
   Budget b;
   b.name = name;
   b.path = path;
@@ -135,6 +135,9 @@ Budget ParseBudget(std::string_view text, const std::string& path, const std::st
     b.obs_winsor = top.Child("obs_norm", {"winsor"}).Real("winsor", 0.5, 100.0);
   }
 
+  // optional: each actor also regresses the normalised privileged state from its observation.
+  if (top.Has("aux")) b.aux_state = top.Child("aux", {"state"}).Real("state", 1e-6, 100.0);
+
   b.seeds = top.Int("seeds", 1, 100);
   b.shaping_k = top.Real("shaping_k", 0.0, 1000.0);
 
@@ -198,6 +201,7 @@ std::string Budget::ToYaml() const {
             : std::string())
     << (obs_winsor > 0.0 ? "obs_norm: {winsor: " + FormatNumber(obs_winsor) + "}\n"
                          : std::string())
+    << (aux_state > 0.0 ? "aux: {state: " + FormatNumber(aux_state) + "}\n" : std::string())
     << "seeds: " << seeds << "\n"
     << "shaping_k: " << FormatNumber(shaping_k) << "\n";
   return y.str();

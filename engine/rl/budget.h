@@ -49,6 +49,7 @@ struct Budget {
   double entropy = 1e-3;  // entropy bonus coefficient
   double target_kl = 0.0;  // actor epochs stop past this minibatch KL; 0 = all epochs run
   double obs_winsor = 0.0;  // observation statistics clamp at ± this many std; 0 = plain
+  double aux_state = 0.0;   // weight of the actors' auxiliary privileged-state loss; 0 = none
 
   // optimizer (AdamW/Nesterov on weight matrices, Adam elsewhere) and schedules, counted in
   // optimizer steps of the net they belong to and restarted every stage.

@@ -100,6 +100,34 @@ double ChunkedGrad(nn::Mlp& net, const float* x, int n,
   return total;
 }
 
+// the PPO loss on the head's columns of out (k, nh + naux), plus aux_weight times the mean
+// squared error of the last naux columns against target (k, naux); dout (k, nh + naux).
+// Returns the summed loss; *ppo gets the PPO part's statistics alone.
+double ActorLossWithAux(const nn::TanhGaussian& head, const nn::PpoLossConfig& cfg,
+                        const float* out, const float* u, const float* old_logp, const float* adv,
+                        const float* target, int k, int nh, int naux, float norm,
+                        float aux_weight, float* dout, nn::PpoLossStats* ppo) {
+  const int nout = nh + naux;
+  std::vector<float> head_out(static_cast<size_t>(k) * nh), head_dout(head_out.size());
+  for (int i = 0; i < k; ++i) {
+    std::copy_n(out + static_cast<size_t>(i) * nout, nh, head_out.data() + static_cast<size_t>(i) * nh);
+  }
+  *ppo = nn::PpoActorLoss(head, cfg, head_out.data(), u, old_logp, adv, k, norm, head_dout.data());
+  double aux = 0.0;
+  const float scale = aux_weight * norm / static_cast<float>(naux);
+  for (int i = 0; i < k; ++i) {
+    const float* row = out + static_cast<size_t>(i) * nout;
+    float* drow = dout + static_cast<size_t>(i) * nout;
+    std::copy_n(head_dout.data() + static_cast<size_t>(i) * nh, nh, drow);
+    for (int j = 0; j < naux; ++j) {
+      const float e = row[nh + j] - target[static_cast<size_t>(i) * naux + j];
+      aux += static_cast<double>(scale) * e * e;
+      drow[nh + j] = 2.0f * scale * e;
+    }
+  }
+  return ppo->loss + aux;
+}
+
 }  // namespace
 
 void Learner::UpdateCritic(const Rollout& b, Rng* rng, UpdateStats* stats) {
@@ -154,7 +182,10 @@ void Learner::UpdateActors(const Rollout& b, Rng* rng, UpdateStats* stats) {
   const nn::PpoLossConfig cfg{budget_.clip, budget_.entropy};
   std::vector<int32_t> perm, mb_modes(m);
   std::vector<std::vector<int32_t>> groups;
-  std::vector<float> adv(m), x, u, old_logp, gadv;
+  std::vector<float> adv(m), x, u, old_logp, gadv, aux_target;
+  const int nh = policy_->head().out_dim(), naux = policy_->aux_dim();
+  const int p = b.priv_dim;
+  const float aux_weight = static_cast<float>(budget_.aux_state);
   nn::PpoLossStats total;
   int count = 0;
   bool stop = false;
@@ -197,14 +228,28 @@ void Learner::UpdateActors(const Rollout& b, Rng* rng, UpdateStats* stats) {
           old_logp[j] = b.logp[r];
           gadv[j] = adv[g[j]];
         }
+        if (naux > 0) {
+          aux_target.resize(static_cast<size_t>(n) * p);
+          for (int j = 0; j < n; ++j) {
+            std::copy_n(b.priv.data() + static_cast<size_t>(idx[g[j]]) * p, p,
+                        aux_target.data() + static_cast<size_t>(j) * p);
+          }
+        }
         std::vector<nn::PpoLossStats> parts(nn::NumChunks(n, nn::kChunkRows));
         ChunkedGrad(
             policy_->actors()[mode], x.data(), n,
             [&](int c, int begin, int end, const float* out, float* dout) {
-              parts[c] = nn::PpoActorLoss(
-                  policy_->head(), cfg, out, u.data() + static_cast<size_t>(begin) * na,
-                  old_logp.data() + begin, gadv.data() + begin, end - begin, norm, dout);
-              return parts[c].loss;
+              const float* uc = u.data() + static_cast<size_t>(begin) * na;
+              if (naux == 0) {
+                parts[c] = nn::PpoActorLoss(policy_->head(), cfg, out, uc,
+                                            old_logp.data() + begin, gadv.data() + begin,
+                                            end - begin, norm, dout);
+                return parts[c].loss;
+              }
+              return ActorLossWithAux(policy_->head(), cfg, out, uc, old_logp.data() + begin,
+                                      gadv.data() + begin,
+                                      aux_target.data() + static_cast<size_t>(begin) * p,
+                                      end - begin, nh, naux, norm, aux_weight, dout, &parts[c]);
             },
             &caches_, &out_, &dout_);
         for (const auto& part : parts) mb_total += part;

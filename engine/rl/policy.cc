@@ -46,14 +46,15 @@ void GroupByMode(const int32_t* modes, int rows, int num_modes,
 MscPolicy::MscPolicy(const PolicyShape& shape, const Budget& budget, uint64_t seed)
     : shape_(shape),
       net_obs_dim_(std::max(shape.obs_dim, 1)),
-      two_hot_(budget.value_bins, budget.value_support) {
+      two_hot_(budget.value_bins, budget.value_support),
+      aux_dim_(budget.aux_state > 0.0 ? shape.priv_dim : 0) {
   LEMCA_CHECK(shape.num_modes >= 1 && shape.act_dim >= 1 && shape.priv_dim >= 1,
               "bad policy shape");
   head_.action_dim = shape.act_dim;
   const int n = shape.num_modes;
   for (int m = 0; m < n; ++m) {
     Rng rng(seed, kInitStream, kActorNet, m);
-    actors_.emplace_back(NetConfig(net_obs_dim_, head_.out_dim(), budget.actor), &rng);
+    actors_.emplace_back(NetConfig(net_obs_dim_, actor_out_dim(), budget.actor), &rng);
     // the log-std half of the output bias starts at kInitialLogStd.
     nn::Mlp& actor = actors_.back();
     const auto& bias = actor.output_bias();
@@ -141,7 +142,7 @@ void MscPolicy::UpdatePrivStats(const float* priv, int rows) { priv_norm_.Update
 
 void MscPolicy::Act(const float* obs, const int32_t* modes, int rows, Rng* rngs, float* u, float* a,
                     float* logp, float* mean_a) const {
-  const int d = net_obs_dim_, na = shape_.act_dim, nout = head_.out_dim();
+  const int d = net_obs_dim_, na = shape_.act_dim, nout = actor_out_dim();
   std::vector<std::vector<int32_t>> groups;
   GroupByMode(modes, rows, shape_.num_modes, &groups);
   for (int m = 0; m < shape_.num_modes; ++m) {

@@ -104,6 +104,10 @@ class MscPolicy {
   const nn::RunningNorm& monitor_norm() const { return monitor_norm_; }
   const nn::TanhGaussian& head() const { return head_; }
   const nn::TwoHot& two_hot() const { return two_hot_; }
+  // width of an actor's output row: the head's 2A, then aux_dim() predicted privileged values.
+  int actor_out_dim() const { return head_.out_dim() + aux_dim_; }
+  // privileged values each actor also predicts (budget aux.state > 0: P; else 0).
+  int aux_dim() const { return aux_dim_; }
 
   // True when every parameter and statistic is finite.
   bool AllFinite() const;
@@ -117,7 +121,8 @@ class MscPolicy {
   int net_obs_dim_ = 1;
   nn::TanhGaussian head_;
   nn::TwoHot two_hot_;
-  std::vector<nn::Mlp> actors_;             // (num_modes) net_obs_dim -> 2A
+  int aux_dim_ = 0;
+  std::vector<nn::Mlp> actors_;             // (num_modes) net_obs_dim -> 2A (+ P auxiliary)
   std::vector<nn::Mlp> monitors_;           // (num_modes) net_obs_dim + A -> N; empty when N = 1
   nn::Mlp critic_;                          // P -> bins
   std::vector<nn::RunningNorm> obs_norms_;  // (num_modes) over W features

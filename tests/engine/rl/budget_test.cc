@@ -90,7 +90,7 @@ TEST_CASE("every shipped budget loads and round-trips through its yaml", "[rl][b
 TEST_CASE("budget loading is strict and names file:line:col", "[rl][budget]") {
   CHECK(ErrorOf(SmokeWith("seeds: 1", "seedz: 1")) ==
         "b.yaml:14:1: unknown key 'seedz' (did you mean 'seeds'?); known: rollout, epochs, "
-        "batches, networks, ppo, optimizer, schedule, evaluation, seeds, shaping_k, plateau, obs_norm");
+        "batches, networks, ppo, optimizer, schedule, evaluation, seeds, shaping_k, plateau, obs_norm, aux");
   CHECK(ErrorOf(SmokeWith("gamma: 0.99", "gamma: 1.5")) ==
         "b.yaml:10:14: ppo.gamma: 1.5 is outside [0, 1]");
   CHECK(ErrorOf(SmokeWith("envs: 256", "envs: 6.5")) ==
@@ -156,4 +156,14 @@ TEST_CASE("an optional winsorized observation normaliser loads, round-trips and 
              Catch::Contains("b.yaml:") && Catch::Contains("obs_norm.winsor"));
   CHECK_THAT(ErrorOf(SmokeWith("seeds: ", "obs_norm: {clip: 3}\nseeds: ")),
              Catch::Contains("unknown key 'clip'"));
+}
+
+TEST_CASE("an optional auxiliary state loss loads, round-trips and is checked", "[rl][budget]") {
+  const Budget b = ParseBudget(SmokeWith("seeds: ", "aux: {state: 0.5}\nseeds: "), "b.yaml", "b");
+  CHECK(b.aux_state == 0.5);
+  CHECK(ParseBudget(b.ToYaml(), "again.yaml", "b").ToYaml() == b.ToYaml());
+  CHECK(LoadBudget(lemca::TaskDir("point-to-disk"), "smoke").ToYaml().find("aux") ==
+        std::string::npos);
+  CHECK_THAT(ErrorOf(SmokeWith("seeds: ", "aux: {state: -1}\nseeds: ")),
+             Catch::Contains("b.yaml:") && Catch::Contains("aux.state"));
 }

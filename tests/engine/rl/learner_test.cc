@@ -200,3 +200,46 @@ TEST_CASE("a KL target ends the actor's epochs once the policy has moved past it
   CHECK(std::equal(tight.critic().params().begin(), tight.critic().params().end(),
                    off.critic().params().begin()));
 }
+
+TEST_CASE("an auxiliary state loss teaches each actor to predict the privileged state",
+          "[rl][learner]") {
+  lemca::rl::Budget b = SmallBudget();
+  b.aux_state = 1.0;
+  lemca::rl::MscPolicy policy({1, 6, 2, 3}, b, 1);
+  REQUIRE(policy.aux_dim() == 3);
+  REQUIRE(policy.actor_out_dim() == 2 * 2 + 3);
+  REQUIRE(policy.actors()[0].config().out == 7);
+  // a batch whose privileged state is a function of the observation.
+  lemca::rl::Rollout batch = Batch(policy, 0);
+  for (size_t i = 0; i < batch.rows(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      batch.priv[i * 3 + k] = batch.obs[i * batch.obs_dim + k] - 0.5f * batch.obs[i * batch.obs_dim + k + 3];
+    }
+  }
+  auto aux_mse = [&] {
+    const int n = static_cast<int>(batch.rows()), w = policy.actor_out_dim();
+    std::vector<float> out(static_cast<size_t>(n) * w);
+    policy.actors()[0].Forward(batch.obs.data(), n, out.data(), nullptr);
+    double e = 0.0;
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < 3; ++k) {
+        const double d = out[static_cast<size_t>(i) * w + 4 + k] - batch.priv[i * 3 + k];
+        e += d * d;
+      }
+    return e / (3.0 * n);
+  };
+  const double before = aux_mse();
+  lemca::rl::Learner learner(&policy, b);
+  learner.BeginStage(512, 512, 20);
+  lemca::Rng rng(1);
+  for (int it = 0; it < 20; ++it) REQUIRE(learner.UpdatePpo(batch, &rng).finite);
+  CHECK(aux_mse() < 0.25 * before);
+  // acting still reads the head's 2A columns of the wider row.
+  std::vector<float> u(batch.rows() * 2), a(batch.rows() * 2), logp(batch.rows());
+  std::vector<lemca::Rng> rngs;
+  for (size_t i = 0; i < batch.rows(); ++i) rngs.emplace_back(9, i);
+  policy.Act(batch.obs.data(), batch.modes.data(), static_cast<int>(batch.rows()), rngs.data(),
+             u.data(), a.data(), logp.data());
+  for (float v : a) CHECK(std::abs(v) < 1.0f);
+  for (float v : logp) CHECK(std::isfinite(v));
+}

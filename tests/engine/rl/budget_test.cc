@@ -72,11 +72,15 @@ TEST_CASE("the paper budget is the paper's hyperparameter table", "[rl][budget]"
 TEST_CASE("every shipped budget loads and round-trips through its yaml", "[rl][budget]") {
   CHECK(lemca::rl::BudgetNames(lemca::TaskDir("point-to-disk")) ==
         std::vector<std::string>{"cpu", "paper", "smoke"});
-  // the rf-dmc tasks keep the first 2-core scaling as cpu-v1, so its numbers stay reproducible.
+  // the rf-dmc tasks keep each earlier 2-core scaling (cpu-v1, cpu-v2), so their numbers stay
+  // reproducible; only their `cpu` has the auxiliary state loss.
   for (const char* task : {"cartpole-swingup", "cup-catch", "finger-spin"}) {
     CHECK(lemca::rl::BudgetNames(lemca::TaskDir(task)) ==
-          std::vector<std::string>{"cpu", "cpu-v1", "paper", "smoke"});
+          std::vector<std::string>{"cpu", "cpu-v1", "cpu-v2", "paper", "smoke"});
+    CHECK(LoadBudget(lemca::TaskDir(task), "cpu").aux_state == 2.0);
+    CHECK(LoadBudget(lemca::TaskDir(task), "cpu-v2").aux_state == 0.0);
   }
+  CHECK(LoadBudget(lemca::TaskDir("point-to-disk"), "cpu").aux_state == 0.0);
   for (const char* task : {"point-to-disk", "cartpole-swingup", "cup-catch", "finger-spin"}) {
     for (const auto& name : lemca::rl::BudgetNames(lemca::TaskDir(task))) {
       INFO(task << " " << name);

@@ -9,7 +9,7 @@ packages=(
   libmuparser-dev nlohmann-json3-dev libcli11-dev libfmt-dev libcpp-httplib-dev
   python3-h5py python3-matplotlib python3-numpy python3-pandas
   slurm-wlm munge
-  strace
+  strace clang-format
   chromium
 )
 

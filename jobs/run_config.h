@@ -42,12 +42,12 @@ struct RunConfig {
   double target = 0.0;             // epsilon: J_target
   std::string designer = "auto";   // auto | offline | llm
   std::string variant =
-      "ga+log";                // ga+log | ga | refine-best+log | refine-latest+log | single-chat
+      "ga+log";  // ga+log | ga | refine-best+log | refine-latest+log | single-chat
   // the settings of the task's synthesizer: its block `<kind>: {...}` (msc-ppo: budget,
   // seeds, monitor_input; mppi: none), parsed by the kind; null: the kind's defaults.
   std::shared_ptr<const SynthesizerOptions> synthesizer;
-  int generations = 3;         // default --gen
-  uint64_t seed = 1;           // selection, proposals and synthesis derive from it
+  int generations = 3;  // default --gen
+  uint64_t seed = 1;    // selection, proposals and synthesis derive from it
   GaParams ga;
   int eval_episodes = 1000;
   uint64_t eval_seed = 12345;

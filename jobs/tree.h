@@ -55,7 +55,7 @@ struct DesignResult {
   std::string name;                // from the design file
   std::string rationale;
   std::optional<io::MetricsSummary> metrics;  // metrics.h5, when status is ok
-  double wall_s = 0.0;                   // synthesize + evaluate time, second
+  double wall_s = 0.0;                        // synthesize + evaluate time, second
 };
 
 }  // namespace lemca::jobs

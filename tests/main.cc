@@ -2,10 +2,9 @@
 // the process its own temp folder (ctest runs test cases in parallel processes, and tests
 // name fixed sub-folders of temp_directory_path()).
 #define CATCH_CONFIG_RUNNER
-#include <catch2/catch.hpp>
-
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <string>

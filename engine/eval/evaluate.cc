@@ -91,7 +91,8 @@ io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* loaded, co
     const double alpha = (1 - options.stop->confidence) / (looks * double(tests.size()));
     const LookDecision d = DecideLook(tests, alpha);
     sequential = io::SequentialRecord{options.stop->confidence, options.stop->look,
-                                      options.episodes, alpha, VerdictName(d.verdict), {}};
+                                      options.episodes,         alpha,
+                                      VerdictName(d.verdict),   {}};
     for (size_t t = 0; t < tests.size(); ++t) {
       sequential->tests.push_back({tests[t].name, tests[t].hits, tests[t].n, tests[t].bar,
                                    d.intervals[t].lo, d.intervals[t].hi});

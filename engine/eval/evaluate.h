@@ -45,9 +45,9 @@ std::optional<OracleReference> LoadOracleReference(const std::filesystem::path& 
 
 // Runs `controller` (loaded from `dir`) on options.episodes fresh episodes in batches of 1024
 // (of options.stop->look when stopping early, up to options.episodes; metrics.h5 /sequential
-// records the decision); batch b's environments draw from StreamKey(seed, b). Writes dir/rollouts.h5 and
-// dir/metrics.h5 and returns what metrics.h5 holds. Throws lemca::Error for an unknown cost
-// structure, a bad episode count or a NaN in an episode.
+// records the decision); batch b's environments draw from StreamKey(seed, b). Writes
+// dir/rollouts.h5 and dir/metrics.h5 and returns what metrics.h5 holds. Throws lemca::Error for an
+// unknown cost structure, a bad episode count or a NaN in an episode.
 io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* controller,
                             const std::filesystem::path& dir, const EvaluationOptions& options,
                             const std::optional<OracleReference>& oracle);

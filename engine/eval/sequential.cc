@@ -18,8 +18,8 @@ double BinomialCdf(int64_t k, int64_t n, double p) {
   const double ln_n = std::lgamma(double(n) + 1);
   double total = 0.0;
   for (int64_t i = 0; i <= k; ++i) {
-    total += std::exp(ln_n - std::lgamma(double(i) + 1) - std::lgamma(double(n - i) + 1) +
-                      i * lp + (n - i) * lq);
+    total += std::exp(ln_n - std::lgamma(double(i) + 1) - std::lgamma(double(n - i) + 1) + i * lp +
+                      (n - i) * lq);
   }
   return std::min(total, 1.0);
 }
@@ -81,8 +81,8 @@ LookDecision DecideLook(const std::vector<ProportionTest>& tests, double alpha) 
     all_above = all_above && i.lo > t.bar;
     any_below = any_below || i.hi < t.bar;
   }
-  d.verdict = any_below ? Verdict::kInfeasible
-                        : (all_above ? Verdict::kFeasible : Verdict::kUndecided);
+  d.verdict =
+      any_below ? Verdict::kInfeasible : (all_above ? Verdict::kFeasible : Verdict::kUndecided);
   return d;
 }
 

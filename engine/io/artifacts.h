@@ -95,7 +95,7 @@ struct TrainRow {
   int64_t stage = 1;  // MSC-PPO stage 1, 2 or 3
   int64_t iter = 0;
   int64_t env_steps = 0;
-  double wall_s = 0;     // second since training began
+  double wall_s = 0;  // second since training began
   // cpu seconds of the training process since training began (user + system, every thread)
   double cpu_s = kNaN;
   double J_eval = kNaN;  // NaN when this iteration was not evaluated
@@ -134,7 +134,7 @@ TrainLog ReadTrainLog(const std::filesystem::path& path);
 struct ArchiveRow {
   int64_t generation = 0;
   std::string design_id;
-  std::string parent_id;  // empty for seeds
+  std::string parent_id;           // empty for seeds
   int64_t parent_generation = -1;  // generation of the parent; -1 for seeds
   double J_mean = kNaN;
   double J_std = kNaN;

@@ -36,7 +36,6 @@ struct Checkpoint {
   double Number(std::string_view key) const;
   int64_t Integer(std::string_view key) const;
   const std::vector<int64_t>& IntList(std::string_view key) const;
-
 };
 
 void WriteCheckpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);

@@ -74,8 +74,7 @@ std::optional<SequentialRecord> ReadSequentialGroup(const h5::File& file) {
   const auto bar = g.GetDoubles("test_bar"), lo = g.GetDoubles("test_lo"),
              hi = g.GetDoubles("test_hi");
   for (size_t i = 0; i < names.size(); ++i) {
-    if (i >= hits.size() || i >= n.size() || i >= bar.size() || i >= lo.size() ||
-        i >= hi.size()) {
+    if (i >= hits.size() || i >= n.size() || i >= bar.size() || i >= lo.size() || i >= hi.size()) {
       throw Error("metrics.h5: /sequential lists " + std::to_string(names.size()) +
                   " tests but fewer values");
     }

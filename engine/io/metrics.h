@@ -38,7 +38,7 @@ struct SeedMetrics {
 struct ProportionBound {
   std::string name;  // the task's test, e.g. "success"
   int64_t hits = 0, n = 0;
-  double bar = kNaN;     // feasibility needs the proportion >= bar
+  double bar = kNaN;            // feasibility needs the proportion >= bar
   double lo = kNaN, hi = kNaN;  // its interval at the last look (per-interval level)
 
   bool operator==(const ProportionBound&) const = default;

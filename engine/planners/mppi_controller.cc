@@ -1,7 +1,6 @@
 #include "engine/planners/mppi_controller.h"
 
 #include <fmt/format.h>
-
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 

@@ -194,13 +194,11 @@ std::string Budget::ToYaml() const {
     << "schedule: {actor_warmup: " << actor_warmup << ", actor_cooldown: " << actor_cooldown
     << ", critic_warmup: " << critic_warmup << ", monitor_warmup: " << monitor_warmup << "}\n"
     << "evaluation: {every: " << eval_every << ", episodes: " << eval_episodes << "}\n"
-    << (plateau_max_stage1 > 0
-            ? "plateau: {segment: " + std::to_string(plateau_segment) +
-                  ", min_gain: " + FormatNumber(plateau_min_gain) +
-                  ", max_stage1: " + std::to_string(plateau_max_stage1) + "}\n"
-            : std::string())
-    << (obs_winsor > 0.0 ? "obs_norm: {winsor: " + FormatNumber(obs_winsor) + "}\n"
-                         : std::string())
+    << (plateau_max_stage1 > 0 ? "plateau: {segment: " + std::to_string(plateau_segment) +
+                                     ", min_gain: " + FormatNumber(plateau_min_gain) +
+                                     ", max_stage1: " + std::to_string(plateau_max_stage1) + "}\n"
+                               : std::string())
+    << (obs_winsor > 0.0 ? "obs_norm: {winsor: " + FormatNumber(obs_winsor) + "}\n" : std::string())
     << (aux_state > 0.0 ? "aux: {state: " + FormatNumber(aux_state) + "}\n" : std::string())
     << "seeds: " << seeds << "\n"
     << "shaping_k: " << FormatNumber(shaping_k) << "\n";

@@ -45,9 +45,9 @@ struct Budget {
   // ppo.
   double gamma = 0.99;
   double gae_lambda = 0.95;
-  double clip = 0.2;      // ratio clip epsilon
-  double entropy = 1e-3;  // entropy bonus coefficient
-  double target_kl = 0.0;  // actor epochs stop past this minibatch KL; 0 = all epochs run
+  double clip = 0.2;        // ratio clip epsilon
+  double entropy = 1e-3;    // entropy bonus coefficient
+  double target_kl = 0.0;   // actor epochs stop past this minibatch KL; 0 = all epochs run
   double obs_winsor = 0.0;  // observation statistics clamp at ± this many std; 0 = plain
   double aux_state = 0.0;   // weight of the actors' auxiliary privileged-state loss; 0 = none
 

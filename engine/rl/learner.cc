@@ -105,12 +105,13 @@ double ChunkedGrad(nn::Mlp& net, const float* x, int n,
 // Returns the summed loss; *ppo gets the PPO part's statistics alone.
 double ActorLossWithAux(const nn::TanhGaussian& head, const nn::PpoLossConfig& cfg,
                         const float* out, const float* u, const float* old_logp, const float* adv,
-                        const float* target, int k, int nh, int naux, float norm,
-                        float aux_weight, float* dout, nn::PpoLossStats* ppo) {
+                        const float* target, int k, int nh, int naux, float norm, float aux_weight,
+                        float* dout, nn::PpoLossStats* ppo) {
   const int nout = nh + naux;
   std::vector<float> head_out(static_cast<size_t>(k) * nh), head_dout(head_out.size());
   for (int i = 0; i < k; ++i) {
-    std::copy_n(out + static_cast<size_t>(i) * nout, nh, head_out.data() + static_cast<size_t>(i) * nh);
+    std::copy_n(out + static_cast<size_t>(i) * nout, nh,
+                head_out.data() + static_cast<size_t>(i) * nh);
   }
   *ppo = nn::PpoActorLoss(head, cfg, head_out.data(), u, old_logp, adv, k, norm, head_dout.data());
   double aux = 0.0;
@@ -241,9 +242,8 @@ void Learner::UpdateActors(const Rollout& b, Rng* rng, UpdateStats* stats) {
             [&](int c, int begin, int end, const float* out, float* dout) {
               const float* uc = u.data() + static_cast<size_t>(begin) * na;
               if (naux == 0) {
-                parts[c] = nn::PpoActorLoss(policy_->head(), cfg, out, uc,
-                                            old_logp.data() + begin, gadv.data() + begin,
-                                            end - begin, norm, dout);
+                parts[c] = nn::PpoActorLoss(policy_->head(), cfg, out, uc, old_logp.data() + begin,
+                                            gadv.data() + begin, end - begin, norm, dout);
                 return parts[c].loss;
               }
               return ActorLossWithAux(policy_->head(), cfg, out, uc, old_logp.data() + begin,

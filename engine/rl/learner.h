@@ -48,8 +48,7 @@ class Learner {
   UpdateStats UpdatePpo(const Rollout& batch, Rng* rng);
   // Stage II: monitors on the `sample` rows of `data` (indices, repeats allowed) -> their
   // smoothed targets, N_λ epochs over the sample.
-  UpdateStats UpdateMonitors(const MonitorData& data, const std::vector<int32_t>& sample,
-                             Rng* rng);
+  UpdateStats UpdateMonitors(const MonitorData& data, const std::vector<int32_t>& sample, Rng* rng);
 
  private:
   void UpdateCritic(const Rollout& b, Rng* rng, UpdateStats* stats);

@@ -19,12 +19,12 @@
 namespace lemca::rl {
 
 struct MonitorData {
-  int in_dim = 0;     // the monitors' input width (MscPolicy::monitor_in_dim)
-  int num_modes = 0;  // N
-  std::vector<float> x;        // (rows, in_dim) monitor input rows
-  std::vector<float> targets;  // (rows, N) smoothed δ labels
-  std::vector<int32_t> modes;  // (rows) σ_t
-  std::vector<int32_t> labels; // (rows) δ(σ_t, s_{t+1})
+  int in_dim = 0;               // the monitors' input width (MscPolicy::monitor_in_dim)
+  int num_modes = 0;            // N
+  std::vector<float> x;         // (rows, in_dim) monitor input rows
+  std::vector<float> targets;   // (rows, N) smoothed δ labels
+  std::vector<int32_t> modes;   // (rows) σ_t
+  std::vector<int32_t> labels;  // (rows) δ(σ_t, s_{t+1})
 
   int64_t rows() const { return static_cast<int64_t>(modes.size()); }
 
@@ -41,9 +41,9 @@ std::vector<int32_t> DrawMonitorRows(const MonitorData& data, int64_t n, Rng* rn
 // How the learned switching of one batch compares with δ, per transition σ -> τ (σ != τ).
 struct TransitionQuality {
   int from = 0, to = 0;
-  int64_t support = 0;    // rows in σ whose δ label is τ
-  int64_t predicted = 0;  // rows in σ whose monitor picks τ
-  int64_t hits = 0;       // both
+  int64_t support = 0;       // rows in σ whose δ label is τ
+  int64_t predicted = 0;     // rows in σ whose monitor picks τ
+  int64_t hits = 0;          // both
   double recall() const;     // hits / support (NaN without support)
   double precision() const;  // hits / predicted (NaN when never predicted)
 };
@@ -51,8 +51,8 @@ struct TransitionQuality {
 struct SwitchQuality {
   double accuracy = 0.0;  // fraction of labelled rows whose monitor picks the δ label
   std::vector<TransitionQuality> transitions;  // those with support or predictions
-  double min_recall() const;     // over transitions with support (NaN: none)
-  double min_precision() const;  // over transitions predicted (NaN: none)
+  double min_recall() const;                   // over transitions with support (NaN: none)
+  double min_precision() const;                // over transitions predicted (NaN: none)
 };
 
 // Compares argmax λ on `batch` (its monitor inputs) with its δ labels.

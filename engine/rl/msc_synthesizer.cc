@@ -116,10 +116,9 @@ SynthesisResult MscSynthesizer::Synthesize(const TaskHandle& task, const Design&
   // seeds side by side: with T threads, min(seeds, T) seeds train at once, each in a task
   // arena of its share of the threads. A seed's result does not depend on its thread count
   // (fixed chunks), so it is the same alone or beside others; results combine in seed order.
-  const int threads = std::max(
-      1, std::min(tbb::this_task_arena::max_concurrency(),
-                  static_cast<int>(tbb::global_control::active_value(
-                      tbb::global_control::max_allowed_parallelism))));
+  const int threads = std::max(1, std::min(tbb::this_task_arena::max_concurrency(),
+                                           static_cast<int>(tbb::global_control::active_value(
+                                               tbb::global_control::max_allowed_parallelism))));
   const int side_by_side = std::clamp(threads, 1, seeds);
   std::mutex shared;
   std::atomic<bool> cancel{false};

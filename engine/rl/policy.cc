@@ -83,8 +83,7 @@ const char* MonitorInputName(MonitorInput input) {
 MonitorInput ParseMonitorInput(std::string_view name) {
   if (name == "observation") return MonitorInput::kObservation;
   if (name == "privileged") return MonitorInput::kPrivileged;
-  throw Error("unknown monitor input '" + std::string(name) +
-              "'; known: observation, privileged");
+  throw Error("unknown monitor input '" + std::string(name) + "'; known: observation, privileged");
 }
 
 int MscPolicy::monitor_in_dim() const {

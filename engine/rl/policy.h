@@ -5,9 +5,9 @@
 //   critic     normalised privileged (P)   -> two-hot logits, symlog support (shared)
 // Observations are zero-padded to the design's widest mode W; each mode has its own running
 // normaliser, the critic one for the privileged state; privileged monitors read it through
-// their own copy of the critic's statistics, frozen when stage II starts. Batched inference groups rows by mode
-// and runs each mode's net on fixed row chunks in parallel, so results never depend on the
-// thread count.
+// their own copy of the critic's statistics, frozen when stage II starts. Batched inference groups
+// rows by mode and runs each mode's net on fixed row chunks in parallel, so results never depend on
+// the thread count.
 #pragma once
 
 #include <cstdint>
@@ -57,9 +57,7 @@ class MscPolicy {
   const PolicyShape& shape() const { return shape_; }
   int net_obs_dim() const { return net_obs_dim_; }  // max(W, 1): the actors' input width
   bool has_monitors() const { return !monitors_.empty(); }
-  bool privileged_monitors() const {
-    return shape_.monitor_input == MonitorInput::kPrivileged;
-  }
+  bool privileged_monitors() const { return shape_.monitor_input == MonitorInput::kPrivileged; }
   int monitor_in_dim() const;  // W' + A (observation) or P (privileged)
 
   // normalised copies: obs (rows, W) of rows in `modes` -> out (rows, net_obs_dim) with each
@@ -84,8 +82,8 @@ class MscPolicy {
   void Values(const float* priv, int rows, float* values) const;
   // Monitor decisions: next (rows) = argmax λ_σ(x) for rows in mode σ, x = obs ⊕ a
   // (observation monitors) or mpriv (privileged: rows of NormalizeMonitorPriv).
-  void NextModes(const float* obs, const float* actions, const float* mpriv,
-                 const int32_t* modes, int rows, int32_t* next) const;
+  void NextModes(const float* obs, const float* actions, const float* mpriv, const int32_t* modes,
+                 int rows, int32_t* next) const;
   // the input row (monitor_in_dim) of one row's monitor.
   void MonitorRow(const float* obs, const float* action, const float* mpriv, float* row) const;
 

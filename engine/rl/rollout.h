@@ -2,8 +2,8 @@
 // the current policy. At each t: o_t from the mode σ_t, a_t ~ π_σt(o_t), V on the privileged
 // state, env step; σ_{t+1} from the design's privileged δ (stages I, II) or from the
 // monitors argmax λ_σt(o_t, ā_t) (stage III, and stage II's aggregation rounds), ā_t the
-// deterministic action (observation monitors) or nothing (privileged monitors). Episodes run on across batches; the
-// environments auto-reset at the horizon.
+// deterministic action (observation monitors) or nothing (privileged monitors). Episodes run on
+// across batches; the environments auto-reset at the horizon.
 #pragma once
 
 #include <cstdint>

@@ -40,15 +40,15 @@ struct TrainContext {
   const TaskInfo* info = nullptr;
   const TaskEnv* task_env = nullptr;
   Budget budget;
-  std::string cost_structure;  // resolved name
-  bool oracle = false;         // full-state observations
+  std::string cost_structure;                               // resolved name
+  bool oracle = false;                                      // full-state observations
   MonitorInput monitor_input = MonitorInput::kObservation;  // what the monitors read
   std::optional<double> J_target;  // the run's target: stage III selects by the objective
   int seed_index = 0, num_seeds = 1;
   Progress* progress = nullptr;
   int64_t* done_batches = nullptr;  // across seeds, for the ETA
   std::chrono::steady_clock::time_point start;
-  double cpu_start_s = 0.0;  // ProcessCpuSeconds() when training began
+  double cpu_start_s = 0.0;                  // ProcessCpuSeconds() when training began
   std::vector<io::TrainRow>* log = nullptr;  // rows are appended
   // seeds trained side by side: `shared` guards progress, done_batches, log and the callbacks
   // (nullptr when alone); a set `cancel` stops this seed at its next batch (another failed).

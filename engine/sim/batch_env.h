@@ -87,8 +87,8 @@ class BatchEnv {
   const std::vector<std::string>& episode_metric_names() const { return metric_names_; }
 
   // buffers after the last Reset/Step (state after any auto-reset unless noted).
-  std::span<const float> obs() const { return obs_; }                  // (E, W)
-  std::span<const int32_t> modes() const { return modes_; }            // (E) σ_{t+1}
+  std::span<const float> obs() const { return obs_; }        // (E, W)
+  std::span<const int32_t> modes() const { return modes_; }  // (E) σ_{t+1}
   // (E) δ(σ_t, s_{t+1}): the design's rule, also when next_modes chose σ_{t+1}; -1 where the
   // episode ended (and after Reset).
   std::span<const int32_t> delta_modes() const { return delta_modes_; }
@@ -137,10 +137,11 @@ class BatchEnv {
   std::vector<std::unique_ptr<ModeObservation>> mode_obs_;  // (num_modes); empty if full state
   std::vector<std::unique_ptr<ModeMachine>> machines_;      // (num_chunks); empty if full state
 
-  std::vector<std::unique_ptr<EnvInstance>> envs_;     // (E)
+  std::vector<std::unique_ptr<EnvInstance>> envs_;                   // (E)
   std::vector<Rng> dyn_rng_, sensor_rng_, reset_rng_, history_rng_;  // (E) each
   // (num_modes) of (E, W_mode): the FIFOs of modes with history > 1 in a multi-mode design;
-  // empty for every other mode (and for the oracle's one mode). The active mode's FIFO is its observation row.
+  // empty for every other mode (and for the oracle's one mode). The active mode's FIFO is its
+  // observation row.
   std::vector<std::vector<float>> hist_;
 
   std::vector<float> action_scratch_;  // (num_chunks, A) clamped actions

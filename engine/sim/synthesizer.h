@@ -84,9 +84,9 @@ struct SynthesisResult {
 // A controller read back from its design folder, with what evaluation needs to know of it.
 struct LoadedController {
   std::unique_ptr<Controller> controller;
-  Design design;                // the design it controls (defaults applied)
-  std::string cost_structure;   // the one it was synthesized with
-  bool full_state_obs = false;  // the oracle: BatchConfig::full_state_obs
+  Design design;                          // the design it controls (defaults applied)
+  std::string cost_structure;             // the one it was synthesized with
+  bool full_state_obs = false;            // the oracle: BatchConfig::full_state_obs
   std::vector<io::SeedMetrics> per_seed;  // its training seeds (metrics.h5 /per_seed)
 };
 

@@ -78,8 +78,8 @@ struct ReportModel {
   std::vector<const DesignResult*> best_per_generation;
   // the best design after each evaluated design (evaluation order), for the best-so-far curve
   std::vector<const DesignResult*> best_so_far;
-  std::optional<BoVerdict> bo;           // a BO-MSC run
-  FrontierVerdict frontier;              // GA runs
+  std::optional<BoVerdict> bo;                // a BO-MSC run
+  FrontierVerdict frontier;                   // GA runs
   std::optional<llm::UsageTotals> llm_usage;  // the run's usage.json, when the designer is an LLM
 
   // the design the run returns: the archive argmin after the last generation.

@@ -67,7 +67,7 @@ llm::TaskBrief BriefOf(const TaskInfo& task, const RunConfig& config) {
   // the card without the other cost structures' text (the prompt gives the run's own).
   b.task_card =
       llm::TaskCardForRun(ReadFile(std::filesystem::path(TaskDir(config.task)) / "task_card.md"),
-                     config.cost_structure);
+                          config.cost_structure);
   b.cost_structure = config.cost_structure;
   b.cost_model = task.CostModelText(config.cost_structure);
   b.target = TargetText(config);
@@ -447,7 +447,8 @@ std::string LlmDesigner::Summarize(const SummaryContext& c) {
     call.error = e.what();
     SaveCall(c.save_dir, 1, call, config_.api_key);
     const std::string why = " while compacting the design log of generation " +
-                            std::to_string(c.generation) + ": " + llm::Scrub(e.what(), config_.api_key);
+                            std::to_string(c.generation) + ": " +
+                            llm::Scrub(e.what(), config_.api_key);
     if (dynamic_cast<const llm::LlmBudgetExceeded*>(&e)) {
       throw LimitReached("llm usage budget reached" + why);
     }

@@ -217,9 +217,9 @@ std::vector<std::pair<std::string, double>> ClutterNavEnv::SummarizeEpisodes(
   return {{"success_rate", m.success_rate}, {"inv_cpt90", m.inv_cpt90}, {"cpt90", m.cpt90}};
 }
 
-std::vector<ProportionTest> ClutterNavEnv::FeasibilityTests(
-    const std::vector<double>& per_episode, const std::vector<double>& lengths,
-    double target) const {
+std::vector<ProportionTest> ClutterNavEnv::FeasibilityTests(const std::vector<double>& per_episode,
+                                                            const std::vector<double>& lengths,
+                                                            double target) const {
   // success >= 0.8; cpt90 <= 1 / target, i.e. at least 90 % of the episodes collide in at
   // most steps / target of their steps (every episode when the target is not positive).
   ProportionTest success{"success", 0, int64_t(lengths.size()), kSuccessBar};

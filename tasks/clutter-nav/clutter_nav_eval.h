@@ -22,8 +22,8 @@ struct NavEpisode {
   bool success = false;
   int steps = 0;
   int collision_steps = 0;
-  double cost = 0;             // summed per-step resource cost
-  double final_goal_dist = 0;  // m, at the last state
+  double cost = 0;               // summed per-step resource cost
+  double final_goal_dist = 0;    // m, at the last state
   double closest_goal_dist = 0;  // m, the least over the episode's states
   double collision_rate() const { return steps > 0 ? double(collision_steps) / steps : 0.0; }
 };

@@ -13,7 +13,7 @@ namespace lemca::bench {
 
 // One result line: {"bench": name, <metrics...>, <notes...>}.
 struct Result {
-  std::map<std::string, double> metrics;   // e.g. env_steps_per_s, ratio_vs_mj_step
+  std::map<std::string, double> metrics;  // e.g. env_steps_per_s, ratio_vs_mj_step
   std::map<std::string, std::string> notes;
 };
 
@@ -27,7 +27,9 @@ struct BenchEntry {
 std::vector<BenchEntry>& Benches();
 
 struct BenchRegistrar {
-  BenchRegistrar(std::string name, BenchFn fn) { Benches().push_back({std::move(name), std::move(fn)}); }
+  BenchRegistrar(std::string name, BenchFn fn) {
+    Benches().push_back({std::move(name), std::move(fn)});
+  }
 };
 
 // Wall-clock seconds of the best of `reps` runs of fn (the machine is shared and noisy).

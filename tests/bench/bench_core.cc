@@ -24,9 +24,7 @@ std::vector<Result> SpinBaseline() {
   double t2 = 0.0;
   {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-    t2 = BestSeconds(3, [&] {
-      tbb::parallel_for(0, 2, [&](int) { sink = sink + Spin(work); });
-    });
+    t2 = BestSeconds(3, [&] { tbb::parallel_for(0, 2, [&](int) { sink = sink + Spin(work); }); });
   }
   Result r;
   r.metrics["one_thread_s"] = t1;

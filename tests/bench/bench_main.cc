@@ -1,7 +1,6 @@
 // lemca_bench: runs every registered benchmark and prints json lines.
-#include <nlohmann/json.hpp>
-
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "engine/core/mujoco_errors.h"

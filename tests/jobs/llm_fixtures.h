@@ -14,8 +14,8 @@
 #include "engine/core/atomic_file.h"
 #include "engine/design/validate.h"
 #include "engine/io/artifacts.h"
-#include "jobs/search/designer.h"
 #include "jobs/scheduler/job.h"
+#include "jobs/search/designer.h"
 #include "jobs/search/plan_io.h"
 #include "tasks/task_registry.h"
 

@@ -10,10 +10,10 @@
 #include <string>
 
 #include "engine/io/artifacts.h"
-#include "tests/support/local_chat_server.h"
 #include "jobs/tree.h"
 #include "tests/jobs/llm_fixtures.h"
 #include "tests/jobs/run_util.h"
+#include "tests/support/local_chat_server.h"
 
 namespace lemca::jobs {
 namespace {
@@ -64,7 +64,8 @@ json Json(const fs::path& p) { return json::parse(Slurp(p)); }
 
 }  // namespace
 
-TEST_CASE("llm generation: a smoke generation with the llm designer saves every call", "[e2e][slow]") {
+TEST_CASE("llm generation: a smoke generation with the llm designer saves every call",
+          "[e2e][slow]") {
   REQUIRE(fs::exists(LemcaBinary()));
   const fs::path dir = ScratchDir("llm_generation");
   const fs::path run = dir / "run";

@@ -18,9 +18,9 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Rule {
-  std::string prefix;     // a folder of the source tree
-  std::string space;      // the namespace its code is in (nested ones allowed)
-  bool vocabulary_only;   // bare lemca: nothing nested but its own (no other library's)
+  std::string prefix;    // a folder of the source tree
+  std::string space;     // the namespace its code is in (nested ones allowed)
+  bool vocabulary_only;  // bare lemca: nothing nested but its own (no other library's)
 };
 
 // the namespace of each folder, the longest prefix wins. tests/<module> is the module's.
@@ -113,8 +113,8 @@ std::string Violation(const std::string& path, const std::string& space) {
   const Rule* rule = RuleOf(path);
   if (rule == nullptr) return "no namespace rule for this folder";
   // a task's folder also holds the classes the registry registers, in lemca.
-  const bool task = rule->space != "lemca" && (path.rfind("tasks/", 0) == 0 ||
-                                               path.rfind("tests/tasks/", 0) == 0);
+  const bool task = rule->space != "lemca" &&
+                    (path.rfind("tasks/", 0) == 0 || path.rfind("tests/tasks/", 0) == 0);
   if (task && space == "lemca") return "";
   if (!Within(space, rule->space)) return "is " + space + ", not " + rule->space;
   if (rule->vocabulary_only) {

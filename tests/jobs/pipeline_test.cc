@@ -246,7 +246,8 @@ TEST_CASE("a smoke run writes the SPEC tree and reruns and single stages and the
   fs::remove_all(dir);
 }
 
-TEST_CASE("kill -9 at any moment then rerun resumes with finished designs untouched", "[e2e][slow]") {
+TEST_CASE("kill -9 at any moment then rerun resumes with finished designs untouched",
+          "[e2e][slow]") {
   REQUIRE(fs::exists(LemcaBinary()));
   const fs::path dir = ScratchDir("kill");
   const fs::path run = dir / "run";

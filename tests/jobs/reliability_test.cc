@@ -341,7 +341,8 @@ TEST_CASE("LEMCA_THREADS is read strictly and capped", "[reliability]") {
   }
 }
 
-TEST_CASE("lemca commands refuse a LEMCA_THREADS that is not a positive integer", "[e2e][faults][slow]") {
+TEST_CASE("lemca commands refuse a LEMCA_THREADS that is not a positive integer",
+          "[e2e][faults][slow]") {
   const fs::path dir = ScratchDir("bad_threads");
   const std::string sweep =
       (SourceDir() / "tasks" / "clutter-nav" / "sweeps" / "monolith768.csv").string();

@@ -182,9 +182,9 @@ TEST_CASE("evaluation.stop_early parses, round-trips and names bad values", "[co
                     Catch::StartsWith("r.yaml:6:28: evaluation.stop_early.confidence:"));
   CHECK_THROWS_WITH(bad("{confidence: 0.95, look: 0}"),
                     Catch::StartsWith("r.yaml:6:40: evaluation.stop_early.look:"));
-  CHECK_THROWS_WITH(bad("{confidence: 0.95, look: 500}"),
-                    Catch::StartsWith("r.yaml:6:40: evaluation.stop_early.look:") &&
-                        Catch::Contains("200"));
+  CHECK_THROWS_WITH(
+      bad("{confidence: 0.95, look: 500}"),
+      Catch::StartsWith("r.yaml:6:40: evaluation.stop_early.look:") && Catch::Contains("200"));
   CHECK_THROWS_WITH(bad("{look: 100}"), Catch::Contains("missing required key 'confidence'"));
 }
 

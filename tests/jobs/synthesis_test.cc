@@ -147,7 +147,8 @@ TEST_CASE("smoke evaluation writes rollouts and metrics with sane values", "[rl]
   CHECK(r.cost_structure == "CostlyGPS");
 
   // J_oracle from tasks/point-to-disk/oracle.yaml.
-  const auto oracle = lemca::eval::LoadOracleReference(lemca::GetTask("point-to-disk").oracle_file());
+  const auto oracle =
+      lemca::eval::LoadOracleReference(lemca::GetTask("point-to-disk").oracle_file());
   REQUIRE(oracle);
   CHECK(oracle->budget == "cpu");
   REQUIRE(r.J_oracle_ratio);

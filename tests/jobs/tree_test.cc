@@ -158,10 +158,14 @@ TEST_CASE("an early-stopping decision round-trips through metrics.h5 and is dige
   const fs::path dir = ScratchDir("metrics_sequential");
   io::MetricsSummary m = FullRecord();
   m.episodes = 300;
-  m.sequential = io::SequentialRecord{
-      0.95, 100, 1000, 0.0025, "infeasible",
-      {{"success", 200, 300, 0.8, 0.58, 0.74}, {"collision_rate_within_target", 280, 300, 0.9,
-                                                0.88, 0.96}}};
+  m.sequential =
+      io::SequentialRecord{0.95,
+                           100,
+                           1000,
+                           0.0025,
+                           "infeasible",
+                           {{"success", 200, 300, 0.8, 0.58, 0.74},
+                            {"collision_rate_within_target", 280, 300, 0.9, 0.88, 0.96}}};
   io::WriteMetrics(dir / "metrics.h5", m);
   const io::MetricsSummary r = io::ReadMetrics(dir / "metrics.h5");
   REQUIRE(r.sequential.has_value());

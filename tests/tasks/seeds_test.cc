@@ -129,7 +129,8 @@ TEST_CASE("clutter-nav seeds validate and cost what their headers say", "[tasks]
   CHECK(costs.rbegin()->second == Approx(681.75));  // q24: the dearest
 }
 
-TEST_CASE("seeds: every seed and example design is valid, priced and round-trips", "[tasks][seeds]") {
+TEST_CASE("seeds: every seed and example design is valid, priced and round-trips",
+          "[tasks][seeds]") {
   std::vector<fs::path> files;
   size_t examples = 0;
   for (const std::string& task : lemca::TaskNames()) {

@@ -63,6 +63,5 @@ TEST_CASE("a stop rule out of range is named", "[eval][sequential]") {
                     Catch::StartsWith("evaluate: confidence must be in [0.5, 0.9999], got 1"));
   CHECK_THROWS_WITH(CheckStopRule({0.95, 0}, 1000, "evaluate"),
                     Catch::StartsWith("evaluate: look must be in [1, 1000]"));
-  CHECK_THROWS_WITH(CheckStopRule({0.95, 2000}, 1000, "evaluate"),
-                    Catch::Contains("got 2000"));
+  CHECK_THROWS_WITH(CheckStopRule({0.95, 2000}, 1000, "evaluate"), Catch::Contains("got 2000"));
 }

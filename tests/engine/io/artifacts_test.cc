@@ -262,9 +262,9 @@ TEST_CASE("train.h5 has one /evaluations row per evaluation, and CSV copies besi
   // the text copies: every row of /iterations, the evaluations alone; NaN is an empty cell.
   const std::string csv = lemca::ReadFile(dir / "train.csv");
   CHECK(csv.substr(0, csv.find('\n')) ==
-        "seed,stage,iter,env_steps,wall_s,cpu_s,J_eval,R_per_step,policy_loss,value_loss,monitor_loss,"
-        "entropy,approx_kl,clip_frac,monitor_acc,monitor_recall,monitor_precision,R_eval,"
-        "occ_drift,occ_approach,occ_inside");
+        "seed,stage,iter,env_steps,wall_s,cpu_s,J_eval,R_per_step,policy_loss,value_loss,"
+        "monitor_loss,entropy,approx_kl,clip_frac,monitor_acc,monitor_recall,monitor_precision,"
+        "R_eval,occ_drift,occ_approach,occ_inside");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 7);
   CHECK_THAT(csv, Catch::Contains("\n7,1,1,1000,0.25,,,,0.1,,,,,,,,,,,0.25,0.75\n"));
   CHECK_THAT(csv, Catch::Contains("\n8,1,1,1000,1,,,,,,,,,,,,,,,0.25,0.75\n"));

@@ -283,8 +283,8 @@ TEST_CASE("h5dump -H and h5inspect.py show every file's layout", "[io][external]
   // table cells in full: ids longer than a column's header are not cut
   const Run archive = Shell(inspect + (dir / "archive.h5").string());
   CHECK(archive.status == 0);
-  CHECK_THAT(archive.output, Catch::Contains(" g0-seed-monolith ") &&
-                                 Catch::Contains("failed: training diverged"));
+  CHECK_THAT(archive.output,
+             Catch::Contains(" g0-seed-monolith ") && Catch::Contains("failed: training diverged"));
   const Run bad = Shell(inspect + (dir / "missing.h5").string());
   CHECK(bad.status != 0);
   CHECK_THAT(bad.output, Catch::Contains("missing.h5: cannot open"));

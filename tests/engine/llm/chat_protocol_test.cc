@@ -5,8 +5,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "tests/support/scripted_client.h"
 #include "engine/llm/usage_meter.h"
+#include "tests/support/scripted_client.h"
 
 namespace lemca::llm {
 namespace {

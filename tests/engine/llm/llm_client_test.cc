@@ -8,9 +8,9 @@
 
 #include "engine/llm/chat_protocol.h"
 #include "engine/llm/designer_prompts.h"
-#include "tests/support/local_chat_server.h"
 #include "engine/llm/reply.h"
 #include "engine/llm/usage_meter.h"
+#include "tests/support/local_chat_server.h"
 
 namespace lemca::llm {
 namespace {

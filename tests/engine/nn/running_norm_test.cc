@@ -87,7 +87,8 @@ TEST_CASE("running norm: winsorized statistics keep the scale of the ordinary re
   lemca::Rng rng(11, 0);
   const int n = 20000;
   std::vector<float> x(n);
-  for (float& v : x) v = rng.Uniform() < 0.03 ? 1.0f : static_cast<float>(0.3 + 0.01 * rng.Normal());
+  for (float& v : x)
+    v = rng.Uniform() < 0.03 ? 1.0f : static_cast<float>(0.3 + 0.01 * rng.Normal());
   lemca::nn::RunningNorm plain(1), robust(1, lemca::nn::RunningNorm::kClip, 3.0);
   for (int b = 0; b < 4; ++b) {
     plain.Update(x.data() + b * (n / 4), n / 4);

@@ -243,8 +243,8 @@ TEST_CASE("mppi reaches a goal just behind the stopped robot", "[planners][mppi]
        {MppiSettings{256, 1, 5.0, 1}, MppiSettings{256, 3, 5.0, 1}, MppiSettings{256, 1, 2.0, 1}}) {
     for (uint64_t seed : {1, 2, 3}) {
       for (const auto& [gx, gy] : {std::pair{-0.43f, 0.0f}, std::pair{-0.3f, -0.32f}}) {
-        INFO("n_iters " << settings.n_iters << " horizon " << settings.horizon << " seed "
-                        << seed << " goal " << gx << " " << gy);
+        INFO("n_iters " << settings.n_iters << " horizon " << settings.horizon << " seed " << seed
+                        << " goal " << gx << " " << gy);
         CHECK(ClosedLoopClosest(model, settings, gx, gy, stopped, seed, 100) <=
               model.goal_tolerance);
       }

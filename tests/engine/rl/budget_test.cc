@@ -94,7 +94,8 @@ TEST_CASE("every shipped budget loads and round-trips through its yaml", "[rl][b
 TEST_CASE("budget loading is strict and names file:line:col", "[rl][budget]") {
   CHECK(ErrorOf(SmokeWith("seeds: 1", "seedz: 1")) ==
         "b.yaml:14:1: unknown key 'seedz' (did you mean 'seeds'?); known: rollout, epochs, "
-        "batches, networks, ppo, optimizer, schedule, evaluation, seeds, shaping_k, plateau, obs_norm, aux");
+        "batches, networks, ppo, optimizer, schedule, evaluation, seeds, shaping_k, plateau, "
+        "obs_norm, aux");
   CHECK(ErrorOf(SmokeWith("gamma: 0.99", "gamma: 1.5")) ==
         "b.yaml:10:14: ppo.gamma: 1.5 is outside [0, 1]");
   CHECK(ErrorOf(SmokeWith("envs: 256", "envs: 6.5")) ==
@@ -128,8 +129,9 @@ TEST_CASE("an optional plateau rule loads, round-trips and is checked", "[rl][bu
   CHECK(ParseBudget(b.ToYaml(), "again.yaml", "b").ToYaml() == b.ToYaml());
   // without it stage I is fixed.
   CHECK(LoadBudget(lemca::TaskDir("point-to-disk"), "smoke").plateau_max_stage1 == 0);
-  CHECK_THAT(ErrorOf(SmokeWith("seeds: ", "plateau: {segment: 10, min_gain: 1, max_stage1: 5}\n"
-                                          "seeds: ")),
+  CHECK_THAT(ErrorOf(SmokeWith("seeds: ",
+                               "plateau: {segment: 10, min_gain: 1, max_stage1: 5}\n"
+                               "seeds: ")),
              Catch::Contains("plateau.max_stage1: 5 is below batches.stage1 (30)"));
   CHECK_THAT(ErrorOf(SmokeWith("seeds: ", "plateau: {segment: 10, min_gain: 1}\nseeds: ")),
              Catch::Contains("max_stage1"));
@@ -150,7 +152,8 @@ TEST_CASE("an optional KL target loads, round-trips and is checked", "[rl][budge
 
 TEST_CASE("an optional winsorized observation normaliser loads, round-trips and is checked",
           "[rl][budget]") {
-  const Budget b = ParseBudget(SmokeWith("seeds: ", "obs_norm: {winsor: 3}\nseeds: "), "b.yaml", "b");
+  const Budget b =
+      ParseBudget(SmokeWith("seeds: ", "obs_norm: {winsor: 3}\nseeds: "), "b.yaml", "b");
   CHECK(b.obs_winsor == 3.0);
   CHECK(ParseBudget(b.ToYaml(), "again.yaml", "b").ToYaml() == b.ToYaml());
   const Budget smoke = LoadBudget(lemca::TaskDir("point-to-disk"), "smoke");

@@ -142,7 +142,8 @@ TEST_CASE("msc-ppo synthesizes, loads and evaluates a design of any task", "[rl]
       ++stage2;
       CHECK(row.monitor_acc >= 0.0);
       CHECK(row.monitor_acc <= 1.0);
-      CHECK((std::isnan(row.monitor_recall) || (row.monitor_recall >= 0 && row.monitor_recall <= 1)));
+      CHECK(
+          (std::isnan(row.monitor_recall) || (row.monitor_recall >= 0 && row.monitor_recall <= 1)));
     }
     if (row.stage == 3 && !std::isnan(row.J_eval)) {
       ++drift;
@@ -218,7 +219,8 @@ TEST_CASE("with the run's target the synthesis records selection by the objectiv
   CHECK_THAT(log.config_yaml, Catch::Contains("select: objective (J_target 5)"));
 }
 
-TEST_CASE("a checkpoint whose network does not fit says which layer differs", "[rl][generic][slow]") {
+TEST_CASE("a checkpoint whose network does not fit says which layer differs",
+          "[rl][generic][slow]") {
   const test::FakeInfo info;
   const test::FakeEnv env({.potential = true});
   const fs::path dir = TaskFolder("shapes", "1.0");
@@ -313,8 +315,7 @@ TEST_CASE(
                                       "'lidar'"));
 }
 
-TEST_CASE("MSC-PPO names its checkpoint keys and checks the design a checkpoint is for",
-          "[rl]") {
+TEST_CASE("MSC-PPO names its checkpoint keys and checks the design a checkpoint is for", "[rl]") {
   CHECK(rl::ckpt::ActorParams("approach") == "/modes/approach/actor/params");
   CHECK(rl::ckpt::LayerSizes(rl::ckpt::ActorParams("approach")) ==
         "/modes/approach/actor/layer_sizes");

@@ -213,7 +213,8 @@ TEST_CASE("an auxiliary state loss teaches each actor to predict the privileged 
   lemca::rl::Rollout batch = Batch(policy, 0);
   for (size_t i = 0; i < batch.rows(); ++i) {
     for (int k = 0; k < 3; ++k) {
-      batch.priv[i * 3 + k] = batch.obs[i * batch.obs_dim + k] - 0.5f * batch.obs[i * batch.obs_dim + k + 3];
+      batch.priv[i * 3 + k] =
+          batch.obs[i * batch.obs_dim + k] - 0.5f * batch.obs[i * batch.obs_dim + k + 3];
     }
   }
   auto aux_mse = [&] {

@@ -109,8 +109,8 @@ TEST_CASE("with a target the feasible and cheaper checkpoint wins, else the high
   CHECK(Better(cheap_feasible, dear_feasible, 300.0));
   CHECK_FALSE(Better(dear_feasible, cheap_feasible, 300.0));
   CHECK(Better(dear_feasible, cheap_feasible, std::nullopt));
-  CHECK(Better(cheap_feasible, cheap_short, 300.0));  // feasibility first
-  CHECK(Better(Score{295, 0.5}, cheap_short, 300.0));  // both short: higher J
+  CHECK(Better(cheap_feasible, cheap_short, 300.0));       // feasibility first
+  CHECK(Better(Score{295, 0.5}, cheap_short, 300.0));      // both short: higher J
   CHECK(Better(Score{320, 0.02}, cheap_feasible, 300.0));  // same cost: higher J
 }
 

@@ -134,8 +134,8 @@ TEST_CASE("a mode entered mid-episode resumes its fifo, also when predicates rea
   CHECK(env.obs()[1] == Approx(0.4f));
   env.Step(up.data());  // p = 0.6: a reads 0.6 > 0.5, b is entered
   REQUIRE(env.modes()[0] == 1);
-  CHECK(env.obs()[0] == Approx(6.0f));  // b's reading of this state
-  CHECK(env.obs()[1] == Approx(5.0f));  // and of the last, taken while a was active
+  CHECK(env.obs()[0] == Approx(6.0f));                // b's reading of this state
+  CHECK(env.obs()[1] == Approx(5.0f));                // and of the last, taken while a was active
   for (int t = 0; t < 6; ++t) env.Step(down.data());  // p = 0.0: b reads 0 < 0.5
   REQUIRE(env.modes()[0] == 0);
   CHECK(env.obs()[0] == Approx(0.0f).margin(1e-6));

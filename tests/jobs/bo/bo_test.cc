@@ -292,7 +292,8 @@ TEST_CASE("lemca bo runs rounds of smoke trainings, resumes, and refuses another
   fs::remove_all(dir);
 }
 
-TEST_CASE("lemca bo on a space of two points evaluates both and stops, saying so", "[bo][e2e][slow]") {
+TEST_CASE("lemca bo on a space of two points evaluates both and stops, saying so",
+          "[bo][e2e][slow]") {
   const fs::path dir = ScratchDir("bo_small");
   { std::ofstream(dir / "T_small.yaml") << SmallT1(0); }
   const std::vector<std::string> args = {"bo",

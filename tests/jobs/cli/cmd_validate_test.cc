@@ -56,7 +56,8 @@ Run Lemca(const std::string& args) {
 
 }  // namespace
 
-TEST_CASE("cli: lemca validate accepts every seed and rejects a broken design", "[seeds][cli][slow]") {
+TEST_CASE("cli: lemca validate accepts every seed and rejects a broken design",
+          "[seeds][cli][slow]") {
   std::string args = "validate";
   std::string expected;
   for (const fs::path& file : SeedFiles()) {

@@ -25,7 +25,8 @@ testing::RunResult MakeDryRun(const std::vector<std::string>& args, const fs::pa
   return r;
 }
 
-TEST_CASE("a new run without a config, named after none, stops and makes no folder", "[cli][e2e][slow]") {
+TEST_CASE("a new run without a config, named after none, stops and makes no folder",
+          "[cli][e2e][slow]") {
   const fs::path dir = ScratchDir("cli_new_run");
   for (const char* name : {"smok", "cartpole"}) {
     const fs::path run = dir / name;
@@ -59,7 +60,8 @@ TEST_CASE("a stage on a folder that is not a run is refused and leaves nothing b
   fs::remove_all(dir);
 }
 
-TEST_CASE("make names its own variables, and G defaults to the config's generations", "[cli][slow]") {
+TEST_CASE("make names its own variables, and G defaults to the config's generations",
+          "[cli][slow]") {
   const fs::path dir = ScratchDir("cli_make");
   const auto stage = MakeDryRun({"stage"}, dir / "stage.log");
   CHECK(stage.rc != 0);

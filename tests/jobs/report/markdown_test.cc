@@ -1,8 +1,8 @@
 // The report's markdown renderer: the design log's and the feedback's tables become HTML
 // tables, headings and lists their elements, and no text becomes markup.
-#include <catch2/catch.hpp>
-
 #include "jobs/report/markdown.h"
+
+#include <catch2/catch.hpp>
 
 namespace lemca::jobs {
 namespace {

@@ -24,7 +24,8 @@ std::vector<std::string> Words(const std::string& line) {
 
 }  // namespace
 
-TEST_CASE("clutter-nav: the table names its metrics and the report draws the sweep", "[e2e][nav][slow]") {
+TEST_CASE("clutter-nav: the table names its metrics and the report draws the sweep",
+          "[e2e][nav][slow]") {
   REQUIRE(fs::exists(LemcaBinary()));
   const fs::path dir = ScratchDir("nav_report");
   const fs::path run = dir / "run";

@@ -89,7 +89,8 @@ class FakeCommandRunner : public CommandRunner {
 
 }  // namespace
 
-TEST_CASE("a job runs once and is fresh until an input or setting or output changes", "[scheduler]") {
+TEST_CASE("a job runs once and is fresh until an input or setting or output changes",
+          "[scheduler]") {
   MemoryFileSystem fs;
   fs.Write("in.txt", "a");
   const FakeStage s{"in.txt", "out.txt", ".lemca/s.json", "s"};
@@ -121,7 +122,8 @@ TEST_CASE("a job runs once and is fresh until an input or setting or output chan
   CHECK(runs[".lemca/s.json"] == 3);
 }
 
-TEST_CASE("a forced job keeps its previous outputs until the new ones are published", "[scheduler]") {
+TEST_CASE("a forced job keeps its previous outputs until the new ones are published",
+          "[scheduler]") {
   MemoryFileSystem fs;
   fs.Write("in.txt", "a");
   FakeStage s{"in.txt", "out.txt", ".lemca/s.json", "s"};
@@ -185,7 +187,8 @@ TEST_CASE("an output damaged after it was published makes its job stale", "[sche
   CHECK(runs[".lemca/s.json"] == 2);
 }
 
-TEST_CASE("fingerprints name files relative to the run, so a moved run stays fresh", "[scheduler]") {
+TEST_CASE("fingerprints name files relative to the run, so a moved run stays fresh",
+          "[scheduler]") {
   MemoryFileSystem fs;
   const auto spec_in = [](const fs::path& run) {
     JobSpec spec;
@@ -333,7 +336,8 @@ TEST_CASE("a failed job is a result and its dependents are recorded skipped", "[
 }
 
 // two designs, a three-stage chain each: only the chain of a changed design reruns.
-TEST_CASE("the scheduler skips done work and reruns exactly the dependents of a change", "[scheduler]") {
+TEST_CASE("the scheduler skips done work and reruns exactly the dependents of a change",
+          "[scheduler]") {
   MemoryFileSystem fs;
   fs.Write("a/design.yaml", "A");
   fs.Write("b/design.yaml", "B");
@@ -439,7 +443,8 @@ TEST_CASE("children run at most `parallelism` at a time and are judged by their 
   CHECK(runner.started == std::vector<std::string>{"d1", "d3"});
 }
 
-TEST_CASE("the local executor splits the cores it may use under the LEMCA_THREADS cap", "[scheduler]") {
+TEST_CASE("the local executor splits the cores it may use under the LEMCA_THREADS cap",
+          "[scheduler]") {
   MemoryFileSystem fs;
   const int cores = tbb::info::default_concurrency();
   {
@@ -547,7 +552,8 @@ TEST_CASE("Rename moves a file or a folder on both filesystems and names a faile
 namespace lemca::jobs {
 namespace {
 
-TEST_CASE("children finish and start while an in-process job (an LLM call) is running", "[scheduler]") {
+TEST_CASE("children finish and start while an in-process job (an LLM call) is running",
+          "[scheduler]") {
   MemoryFileSystem fs;
   fs.Write("a/in", "a");
   fs.Write("c/in", "c");

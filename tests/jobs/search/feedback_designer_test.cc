@@ -9,11 +9,11 @@
 #include <string>
 
 #include "engine/design/design_yaml.h"
-#include "tests/support/local_chat_server.h"
 #include "jobs/search/feedback_moves.h"
 #include "jobs/search/offline_designer.h"
 #include "tests/jobs/llm_fixtures.h"
 #include "tests/jobs/run_util.h"
+#include "tests/support/local_chat_server.h"
 
 namespace lemca::jobs {
 namespace {

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "tests/support/local_chat_server.h"
 #include "tests/jobs/llm_fixtures.h"
+#include "tests/support/local_chat_server.h"
 
 namespace lemca::jobs {
 namespace {
@@ -233,8 +233,8 @@ TEST_CASE("llm designer: the design log is one compaction call, saved", "[search
   c.new_designs = {r};
   c.archive = {r};
   c.save_dir = run / "gen_000" / "summary";
-  server.Push(
-      llm::Completion("<think>scratch</think>\n# Design log\n\n- five sectors: J 287 at R 0.073\n"));
+  server.Push(llm::Completion(
+      "<think>scratch</think>\n# Design log\n\n- five sectors: J 287 at R 0.073\n"));
   const std::string log = designer->Summarize(c);
   CHECK(log.find("- five sectors: J 287 at R 0.073") != std::string::npos);
   CHECK(log.find("scratch") == std::string::npos);

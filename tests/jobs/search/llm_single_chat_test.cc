@@ -5,10 +5,10 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include "tests/support/local_chat_server.h"
 #include "jobs/search/llm_designer.h"
 #include "jobs/stages/stage.h"
 #include "tests/jobs/llm_fixtures.h"
+#include "tests/support/local_chat_server.h"
 
 namespace lemca::jobs {
 namespace {

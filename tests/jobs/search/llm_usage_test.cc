@@ -7,10 +7,10 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include "tests/support/local_chat_server.h"
 #include "engine/llm/reply.h"
 #include "jobs/stages/stage.h"
 #include "tests/jobs/llm_fixtures.h"
+#include "tests/support/local_chat_server.h"
 
 namespace lemca::jobs {
 namespace {

@@ -115,7 +115,8 @@ TEST_CASE("a small population gives fewer inspirations and no hang", "[search]")
                     "generation was evaluated)");
 }
 
-TEST_CASE("the refine variants pick the best or the latest design without inspirations", "[search]") {
+TEST_CASE("the refine variants pick the best or the latest design without inspirations",
+          "[search]") {
   const auto pop = Population10();
   RunConfig config = Config();
   config.variant = "refine-best+log";

@@ -4,9 +4,9 @@
 #include <catch2/catch.hpp>
 
 #include "engine/core/diff.h"
-#include "tests/support/local_chat_server.h"
 #include "jobs/stages/stage.h"
 #include "tests/jobs/llm_fixtures.h"
+#include "tests/support/local_chat_server.h"
 
 namespace lemca::jobs {
 namespace {

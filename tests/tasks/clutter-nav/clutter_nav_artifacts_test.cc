@@ -20,7 +20,8 @@
 namespace fs = std::filesystem;
 using namespace lemca;
 
-TEST_CASE("nav evaluation writes metrics.h5 and a plottable rollouts.h5", "[tasks][nav][eval][slow]") {
+TEST_CASE("nav evaluation writes metrics.h5 and a plottable rollouts.h5",
+          "[tasks][nav][eval][slow]") {
   const TaskInfo& info = GetTaskInfo("clutter-nav");
   Design design =
       LoadDesignFile(fs::path(LEMCA_SOURCE_DIR) / "tasks/clutter-nav/seeds/q04_cost2.688.yaml");

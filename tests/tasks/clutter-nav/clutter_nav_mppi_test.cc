@@ -217,7 +217,8 @@ TEST_CASE("planner parameters out of domain or missing are named before anything
   fs::remove_all(dir);
 }
 
-TEST_CASE("an mppi controller built with zero samples or horizon is refused", "[tasks][nav][mppi]") {
+TEST_CASE("an mppi controller built with zero samples or horizon is refused",
+          "[tasks][nav][mppi]") {
   const nav::ClutterNavEnv task;
   const Design design = Load(kMonolith);
   for (const planners::MppiSettings& s :

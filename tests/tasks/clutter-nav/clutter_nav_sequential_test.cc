@@ -23,7 +23,8 @@ io::MetricsSummary EvaluateSeed(const nav::ClutterNavEnv& env, const std::string
                                 const eval::EvaluationOptions& options, const std::string& name) {
   const TaskEntry& entry = GetTask("clutter-nav");
   const TaskHandle handle = HandleOf(entry, env);
-  Design design = LoadDesignFile(fs::path(LEMCA_SOURCE_DIR) / "tasks/clutter-nav/seeds" / seed_file);
+  Design design =
+      LoadDesignFile(fs::path(LEMCA_SOURCE_DIR) / "tasks/clutter-nav/seeds" / seed_file);
   ApplyDefaults(&design, *entry.info);
   const fs::path dir =
       fs::temp_directory_path() / ("lemca_nav_seq_" + name + "_" + std::to_string(::getpid()));

@@ -86,8 +86,8 @@ SynthesisResult SynthesizeOracle(std::string_view task, const fs::path& out_dir,
   return synthesizer.Synthesize(HandleOf(entry, *env), *design, o, out_dir);
 }
 
-io::MetricsSummary EvaluateDesign(const fs::path& dir, const eval::EvaluationOptions& options,
-                                  const SynthesizerOptions* expected) {
+LoadedDesign LoadDesign(const fs::path& dir, const eval::EvaluationOptions& options,
+                        const SynthesizerOptions* expected) {
   eval::CheckEpisodes(options.episodes);
   if (!fs::exists(dir / "design.yaml")) {
     throw Error(dir.string() +
@@ -95,13 +95,20 @@ io::MetricsSummary EvaluateDesign(const fs::path& dir, const eval::EvaluationOpt
   }
   const Validation v = ValidateDesignFile(dir / "design.yaml", Lookup);
   if (!v.ok()) throw Error(v.Message());
-  const TaskEntry& entry = GetTask(v.design.task);
+  LoadedDesign loaded;
+  loaded.entry = &GetTask(v.design.task);
+  const TaskEntry& entry = *loaded.entry;
   // the artifact first (a checkpoint of another task is named before any runtime is built).
-  LoadedController controller = SynthesizerOf(entry).Load(entry.Handle(), v.design, dir, expected);
-  const std::unique_ptr<TaskEnv> env = entry.MakeEnv();
-  const TaskHandle handle = HandleOf(entry, *env);
-  return eval::Evaluate(handle, &controller, dir, options,
-                        eval::LoadOracleReference(entry.oracle_file()));
+  loaded.controller = SynthesizerOf(entry).Load(entry.Handle(), v.design, dir, expected);
+  loaded.env = entry.MakeEnv();
+  return loaded;
+}
+
+io::MetricsSummary EvaluateDesign(const fs::path& dir, const eval::EvaluationOptions& options,
+                                  const SynthesizerOptions* expected) {
+  LoadedDesign loaded = LoadDesign(dir, options, expected);
+  return eval::Evaluate(loaded.handle(), &loaded.controller, dir, options,
+                        eval::LoadOracleReference(loaded.entry->oracle_file()));
 }
 
 }  // namespace lemca::jobs

@@ -45,10 +45,22 @@ SynthesisResult SynthesizeDesign(const std::filesystem::path& design_file,
 SynthesisResult SynthesizeOracle(std::string_view task, const std::filesystem::path& out_dir,
                                  const SynthesisOptions& options);
 
-// Validates dir/design.yaml, loads the controller its task's synthesizer wrote into dir and
-// evaluates it (dir/rollouts.h5, dir/metrics.h5; J_oracle_ratio from the task's oracle.yaml).
+// A design folder's controller with the task runtime it runs on.
+struct LoadedDesign {
+  const TaskEntry* entry = nullptr;
+  std::unique_ptr<TaskEnv> env;
+  LoadedController controller;
+  TaskHandle handle() const { return HandleOf(*entry, *env); }
+};
+
+// Validates dir/design.yaml and loads the controller its task's synthesizer wrote into dir.
 // With `expected` (the run's options of that synthesizer), a controller synthesized with
 // settings the run does not accept is refused (Synthesizer::Load).
+LoadedDesign LoadDesign(const std::filesystem::path& dir, const eval::EvaluationOptions& options,
+                        const SynthesizerOptions* expected = nullptr);
+
+// LoadDesign, then evaluates it (dir/rollouts.h5, dir/metrics.h5; J_oracle_ratio from the
+// task's oracle.yaml).
 io::MetricsSummary EvaluateDesign(const std::filesystem::path& dir,
                                   const eval::EvaluationOptions& options,
                                   const SynthesizerOptions* expected = nullptr);

@@ -74,6 +74,7 @@ EpisodeStats RunEpisodes(BatchEnv* env, Controller* controller, const char* wher
       auto& ep = recording->episodes[e];
       ep.index = recording->first_index + e;
       ep.seed = recording->seed;
+      ep.reset_key = env->reset_key(e);
       ep.actions.reserve(static_cast<size_t>(env->horizon()) * A);
       ep.privileged.reserve(static_cast<size_t>(env->horizon()) * P);
       ep.variables.reserve(static_cast<size_t>(env->horizon()) * V);
@@ -122,6 +123,7 @@ EpisodeStats RunEpisodes(BatchEnv* env, Controller* controller, const char* wher
     const auto trunc = env->truncated();
     const auto final_metrics = env->final_metrics();
     const auto delta = env->delta_modes();
+    const bool final_obs = recording != nullptr && env->keeps_final_observation();
     std::fill(ended.begin(), ended.end(), 0);
     for (int e = 0; e < E; ++e) {
       if (!active[e]) continue;
@@ -145,6 +147,17 @@ EpisodeStats RunEpisodes(BatchEnv* env, Controller* controller, const char* wher
           auto& ep = recording->episodes[e];
           ep.terminated = term[e] != 0;
           ep.truncated = trunc[e] != 0 && !term[e];
+        }
+        if (final_obs) {
+          // o_T, σ_T and s_T, built before the auto-reset.
+          auto& ep = recording->episodes[e];
+          const auto fo = env->final_obs();
+          const auto fp = env->final_priv();
+          if (e < recording->keep_observations) {
+            ep.final_observation.assign(fo.begin() + e * W, fo.begin() + (e + 1) * W);
+          }
+          ep.final_mode = env->final_modes()[e];
+          ep.final_privileged.assign(fp.begin() + e * P, fp.begin() + (e + 1) * P);
         }
       }
     }

@@ -32,7 +32,8 @@ struct EpisodeStats {
   void Append(const EpisodeStats& other);
 };
 
-// What to keep of each episode for rollouts.h5; null = statistics only.
+// What to keep of each episode for rollouts.h5; null = statistics only. An env built with
+// BatchConfig::final_observation also fills each episode's final observation, mode and state.
 struct EpisodeRecording {
   int keep_observations = 0;                // episodes (by env index) whose observations are kept
   int64_t first_index = 0;                  // /episode_<first_index + env>

@@ -46,9 +46,8 @@ std::optional<OracleReference> LoadOracleReference(const fs::path& path) {
   return ref;
 }
 
-io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* loaded, const fs::path& dir,
-                            const EvaluationOptions& options,
-                            const std::optional<OracleReference>& oracle) {
+RecordedEvaluation RecordEvaluation(const TaskHandle& task, LoadedController* loaded,
+                                    const EvaluationOptions& options) {
   CheckEpisodes(options.episodes);
   const TaskInfo& info = *task.info;
   CheckEvaluationSize(options.episodes, info.horizon());  // engine/design/limits.h
@@ -59,11 +58,10 @@ io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* loaded, co
   // a batch is one look and the task's feasibility tests are decided after each.
   if (options.stop) CheckStopRule(*options.stop, options.episodes, "evaluate");
   const int batch = options.stop ? options.stop->look : kEvalBatch;
-  std::optional<io::SequentialRecord> sequential;
-  EpisodeStats stats;
-  std::vector<io::EpisodeRecord> episodes;
-  episodes.reserve(options.episodes);
-  io::RolloutsInfo rinfo;
+  RecordedEvaluation out;
+  out.episodes.reserve(options.episodes);
+  io::RolloutsInfo& rinfo = out.info;
+  const EpisodeStats& stats = out.stats;
   for (int first = 0, b = 0; first < options.episodes; first += batch, ++b) {
     BatchConfig cfg;
     cfg.num_envs = std::min(batch, options.episodes - first);
@@ -71,18 +69,21 @@ io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* loaded, co
     cfg.training = false;
     cfg.cost_structure = cost;
     cfg.full_state_obs = loaded->full_state_obs;
+    cfg.final_observation = options.final_observation;
     BatchEnv env(*task.env, info, loaded->design, cfg);
     EpisodeRecording rec;
     rec.keep_observations = std::max(0, options.keep_observations - first);
     rec.first_index = first;
     rec.seed = static_cast<int64_t>(options.seed);
-    stats.Append(RunEpisodes(&env, loaded->controller.get(), "evaluation", &rec));
-    for (auto& ep : rec.episodes) episodes.push_back(std::move(ep));
+    out.stats.Append(RunEpisodes(&env, loaded->controller.get(), "evaluation", &rec));
+    for (auto& ep : rec.episodes) out.episodes.push_back(std::move(ep));
     rinfo.action_dim = env.act_dim();
     rinfo.privileged_dim = env.priv_dim();
     rinfo.obs_width = env.obs_dim();
     rinfo.mode_names = env.mode_names();
     rinfo.learned_switching = rec.learned_switching;
+    out.mode_costs = env.mode_costs();
+    out.mode_obs_widths = env.mode_obs_dims();
     if (!options.stop) continue;
     const std::vector<ProportionTest> tests =
         task.env->FeasibilityTests(stats.metrics, stats.lengths, options.target);
@@ -90,22 +91,34 @@ io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* loaded, co
     const int looks = NumLooks(options.episodes, options.stop->look);
     const double alpha = (1 - options.stop->confidence) / (looks * double(tests.size()));
     const LookDecision d = DecideLook(tests, alpha);
-    sequential = io::SequentialRecord{options.stop->confidence, options.stop->look,
-                                      options.episodes,         alpha,
-                                      VerdictName(d.verdict),   {}};
+    out.sequential = io::SequentialRecord{options.stop->confidence, options.stop->look,
+                                          options.episodes,         alpha,
+                                          VerdictName(d.verdict),   {}};
     for (size_t t = 0; t < tests.size(); ++t) {
-      sequential->tests.push_back({tests[t].name, tests[t].hits, tests[t].n, tests[t].bar,
-                                   d.intervals[t].lo, d.intervals[t].hi});
+      out.sequential->tests.push_back({tests[t].name, tests[t].hits, tests[t].n, tests[t].bar,
+                                       d.intervals[t].lo, d.intervals[t].hi});
     }
     if (d.verdict != Verdict::kUndecided) break;
   }
   for (const VariableSpec& v : info.variables()) rinfo.variable_names.push_back(v.name);
+  rinfo.cost_structure = cost;
+  return out;
+}
+
+io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* loaded, const fs::path& dir,
+                            const EvaluationOptions& options,
+                            const std::optional<OracleReference>& oracle) {
+  RecordedEvaluation recorded = RecordEvaluation(task, loaded, options);
+  const TaskInfo& info = *task.info;
+  const EpisodeStats& stats = recorded.stats;
+  const std::vector<io::EpisodeRecord>& episodes = recorded.episodes;
+  io::RolloutsInfo& rinfo = recorded.info;
+  const std::string cost = rinfo.cost_structure;
 
   // rollouts.h5 and metrics.h5.
   const std::string task_name(info.name());
   rinfo.task = task_name;
   rinfo.design_id = dir.filename().string();
-  rinfo.cost_structure = cost;
   io::WriteRollouts(dir / "rollouts.h5", rinfo, episodes);
 
   io::MetricsSummary m;
@@ -125,7 +138,7 @@ io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* loaded, co
   }
   m.per_seed = loaded->per_seed;
   m.feedback = ComputeFeedback(rinfo, episodes);
-  m.sequential = sequential;
+  m.sequential = recorded.sequential;
   io::WriteMetrics(dir / "metrics.h5", m);
   return m;
 }

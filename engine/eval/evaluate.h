@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/design/limits.h"
+#include "engine/eval/episodes.h"
 #include "engine/eval/sequential.h"
 #include "engine/io/metrics.h"
 #include "engine/sim/synthesizer.h"
@@ -32,6 +33,9 @@ struct EvaluationOptions {
   // in batches of stop->look and `episodes` is the most it runs. nullopt: every episode.
   std::optional<StopRule> stop;
   double target = 0.0;
+  // BatchConfig::final_observation: each episode also records o_T, σ_T and s_T (the Minari
+  // export); no stream and no result changes with it.
+  bool final_observation = false;
 };
 
 // J_oracle of a task, from its oracle.yaml.
@@ -43,11 +47,27 @@ struct OracleReference {
 // Reads `file` (strict), or nullopt when it does not exist.
 std::optional<OracleReference> LoadOracleReference(const std::filesystem::path& file);
 
-// Runs `controller` (loaded from `dir`) on options.episodes fresh episodes in batches of 1024
-// (of options.stop->look when stopping early, up to options.episodes; metrics.h5 /sequential
-// records the decision); batch b's environments draw from StreamKey(seed, b). Writes
-// dir/rollouts.h5 and dir/metrics.h5 and returns what metrics.h5 holds. Throws lemca::Error for an
+// The episodes of an evaluation, as recorded: per-episode totals, the records (observations
+// of the first options.keep_observations episodes) and the widths and names of the batch.
+struct RecordedEvaluation {
+  EpisodeStats stats;
+  std::vector<io::EpisodeRecord> episodes;         // (options.episodes) by episode index
+  io::RolloutsInfo info;                           // task, design_id are left empty
+  std::vector<double> mode_costs;                  // (num_modes) per-step cost of each mode
+  std::vector<int> mode_obs_widths;                // (num_modes) each mode's part of the obs row
+  std::optional<io::SequentialRecord> sequential;  // the early stop's decision, when stopping
+};
+
+// Runs `controller` on options.episodes fresh episodes in batches of 1024 (of
+// options.stop->look when stopping early, up to options.episodes); batch b's environments
+// draw from StreamKey(seed, b). Writes nothing. Throws lemca::Error for an
 // unknown cost structure, a bad episode count or a NaN in an episode.
+RecordedEvaluation RecordEvaluation(const TaskHandle& task, LoadedController* controller,
+                                    const EvaluationOptions& options);
+
+// RecordEvaluation of `controller` (loaded from `dir`), summarized: writes dir/rollouts.h5 and
+// dir/metrics.h5 (/sequential records an early stop's decision) and returns what metrics.h5
+// holds. Throws as RecordEvaluation.
 io::MetricsSummary Evaluate(const TaskHandle& task, LoadedController* controller,
                             const std::filesystem::path& dir, const EvaluationOptions& options,
                             const std::optional<OracleReference>& oracle);

@@ -62,6 +62,15 @@ struct EpisodeRecord {
   bool truncated = false;     // ended by the horizon
   double episode_return = 0;  // sum of rewards
   double total_cost = 0;      // sum of costs
+  // the key of the episode's reset stream (BatchEnv::reset_key): its s_0 is the task's Reset
+  // on Rng(reset_key); 0 when not recorded.
+  uint64_t reset_key = 0;
+  // the state the last step reached, recorded when the evaluation kept final observations
+  // (BatchConfig::final_observation; the Minari export, not rollouts.h5): o_T (O, with the
+  // observations kept, else empty), σ_T (-1 when not recorded) and s_T (P, else empty).
+  std::vector<float> final_observation;
+  int32_t final_mode = -1;
+  std::vector<float> final_privileged;
 
   int64_t steps() const { return static_cast<int64_t>(rewards.size()); }
 };

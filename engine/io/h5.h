@@ -49,6 +49,7 @@ class Object {
 
   void SetDouble(std::string_view name, double value);
   void SetInt(std::string_view name, int64_t value);
+  void SetUint(std::string_view name, uint64_t value);  // unsigned 64-bit (a stream key)
   void SetString(std::string_view name, std::string_view value);
   void SetDoubles(std::string_view name, const std::vector<double>& values);
   void SetInts(std::string_view name, const std::vector<int64_t>& values);

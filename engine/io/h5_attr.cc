@@ -111,6 +111,10 @@ void Object::SetInt(std::string_view name, int64_t value) {
   WriteAttr(*this, name, H5T_STD_I64LE, H5T_NATIVE_INT64, nullptr, &value);
 }
 
+void Object::SetUint(std::string_view name, uint64_t value) {
+  WriteAttr(*this, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, nullptr, &value);
+}
+
 void Object::SetString(std::string_view name, std::string_view value) {
   if (value.find('\0') != std::string_view::npos) {
     throw Error(Where() + ": attribute '" + std::string(name) + "' contains a NUL byte");

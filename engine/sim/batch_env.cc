@@ -30,8 +30,10 @@ BatchEnv::BatchEnv(const TaskEnv& task, const TaskInfo& info, const Design& desi
       priv_dim_(task.priv_dim()),
       num_vars_(static_cast<int>(info.variables().size())),
       horizon_(info.horizon()),
+      seed_(config.seed),
       training_(config.training),
       full_state_(config.full_state_obs),
+      final_observation_(config.final_observation),
       reading_vars_(task.variable_source() == VariableSource::kReadings && !full_state_),
       metric_names_(task.episode_metric_names()) {
   num_metrics_ = static_cast<int>(metric_names_.size());
@@ -107,9 +109,15 @@ BatchEnv::BatchEnv(const TaskEnv& task, const TaskInfo& info, const Design& desi
   final_return_.assign(e, 0.0);
   final_cost_.assign(e, 0.0);
   final_metrics_.assign(e * num_metrics_, 0.0);
+  if (final_observation_) {
+    final_obs_.assign(e * obs_dim_, 0.0f);
+    final_modes_.assign(e, 0);
+  }
 }
 
 BatchEnv::~BatchEnv() = default;
+
+uint64_t BatchEnv::reset_key(int i) const { return StreamKey(seed_, i, kResetStream); }
 
 void BatchEnv::Reset() {
   tbb::parallel_for(0, num_chunks_, [&](int c) {
@@ -125,6 +133,7 @@ void BatchEnv::Reset() {
       delta_modes_[i] = -1;
       ResetEnv(i, machine);
       std::copy_n(&priv_[size_t(i) * priv_dim_], priv_dim_, &final_priv_[size_t(i) * priv_dim_]);
+      if (final_observation_) CopyFinal(i);
     }
   });
 }
@@ -179,42 +188,61 @@ void BatchEnv::StepChunk(int chunk, const float* actions, const int32_t* next_mo
     terminated_[i] = out.terminated ? 1 : 0;
     truncated_[i] = (!out.terminated && episode_step_[i] >= horizon_) ? 1 : 0;
 
-    float* priv = &priv_[size_t(i) * priv_dim_];
-    float* final_priv = &final_priv_[size_t(i) * priv_dim_];
-    task_.Privileged(*env, final_priv);
+    task_.Privileged(*env, &final_priv_[size_t(i) * priv_dim_]);
 
     // episode end: keep the totals, metrics and s_{t+1}, then start the next episode in place.
     if (terminated_[i] || truncated_[i]) {
       if (num_metrics_ > 0) task_.EpisodeMetrics(*env, &final_metrics_[size_t(i) * num_metrics_]);
       final_return_[i] = episode_return_[i];
       final_cost_[i] = episode_cost_[i];
+      if (final_observation_) FinalObservation(i, mode, machine, next_modes);
       delta_modes_[i] = -1;
       ResetEnv(i, machine);
       continue;
     }
-
-    // transition and observe s_{t+1} through the (new) mode; a task whose variables read the
-    // sensors is observed through σ_t first.
-    double* vars = &vars_[size_t(i) * num_vars_];
-    std::copy_n(final_priv, priv_dim_, priv);
-    if (reading_vars_) {
-      Observe(i, mode, false);
-      ReadingVariables(i, mode);
-    } else {
-      task_.Variables(*env, vars);
-    }
-    // δ is evaluated even when the caller picks the next mode, so learned switching can be
-    // labelled by the rule it imitates.
-    const int delta = full_state_ ? mode : machine->Next(mode, vars);
-    delta_modes_[i] = delta;
-    const int next = next_modes != nullptr && !full_state_ ? next_modes[i] : delta;
-    if (next < 0 || next >= num_modes()) {
-      throw Error("BatchEnv::Step: transition from mode " + std::to_string(mode) + " returned " +
-                  std::to_string(next));
-    }
-    modes_[i] = next;
-    ObserveStep(i, mode, next);
+    Transition(i, mode, machine, next_modes);
+    if (final_observation_) CopyFinal(i);
   }
+}
+
+void BatchEnv::Transition(int i, int mode, ModeMachine* machine, const int32_t* next_modes) {
+  // transition and observe s_{t+1} through the (new) mode; a task whose variables read the
+  // sensors is observed through σ_t first.
+  double* vars = &vars_[size_t(i) * num_vars_];
+  std::copy_n(&final_priv_[size_t(i) * priv_dim_], priv_dim_, &priv_[size_t(i) * priv_dim_]);
+  if (reading_vars_) {
+    Observe(i, mode, false);
+    ReadingVariables(i, mode);
+  } else {
+    task_.Variables(*envs_[i], vars);
+  }
+  // δ is evaluated even when the caller picks the next mode, so learned switching can be
+  // labelled by the rule it imitates.
+  const int delta = full_state_ ? mode : machine->Next(mode, vars);
+  delta_modes_[i] = delta;
+  const int next = next_modes != nullptr && !full_state_ ? next_modes[i] : delta;
+  if (next < 0 || next >= num_modes()) {
+    throw Error("BatchEnv::Step: transition from mode " + std::to_string(mode) + " returned " +
+                std::to_string(next));
+  }
+  modes_[i] = next;
+  ObserveStep(i, mode, next);
+}
+
+void BatchEnv::FinalObservation(int i, int mode, ModeMachine* machine, const int32_t* next_modes) {
+  // the transition draws sensor and fifo noise: it reads copies of env i's two streams. What
+  // else it writes (the rows of env i, its fifos, its mode) the reset that follows rewrites,
+  // except the new active mode's fifo, which is overwritten before it is read again.
+  const Rng sensor = sensor_rng_[i], history = history_rng_[i];
+  Transition(i, mode, machine, next_modes);
+  CopyFinal(i);
+  sensor_rng_[i] = sensor;
+  history_rng_[i] = history;
+}
+
+void BatchEnv::CopyFinal(int i) {
+  std::copy_n(&obs_[size_t(i) * obs_dim_], obs_dim_, &final_obs_[size_t(i) * obs_dim_]);
+  final_modes_[i] = modes_[i];
 }
 
 void BatchEnv::ObserveStep(int i, int mode, int next) {

@@ -12,6 +12,10 @@
 // At the horizon the episode is truncated (terminated stays the task's), final_priv keeps
 // the privileged state of s_{t+1} (final_metrics the task's episode metrics), and the env
 // auto-resets in the same Step: new s_0, new initial mode ν(s_0), fresh observation.
+// With BatchConfig::final_observation the ended episode's o_{t+1} and σ_{t+1} are built
+// first, as if it went on, into final_obs / final_modes (an offline dataset's T+1-th
+// observation); they are read on copies of the env's sensor and history streams, and the
+// reset rewrites what else they touched, so the option changes no stream and no other result.
 //
 // History across mode switches (the paper's fixed-length FIFO buffer): a mode that keeps more
 // than its newest reading (history h > 1) has its FIFO kept current while another mode is
@@ -47,10 +51,11 @@ class ModeObservation;
 struct BatchConfig {
   int num_envs = 1024;  // E
   uint64_t seed = 0;
-  bool training = true;         // passed to TaskEnv::Reset
-  std::string cost_structure;   // "" = the task's default (first listed)
-  int chunk_size = 64;          // envs per tbb task; fixed, so per-chunk state is deterministic
-  bool full_state_obs = false;  // oracle: obs = privileged state, one mode of cost 0, no design
+  bool training = true;            // passed to TaskEnv::Reset
+  std::string cost_structure;      // "" = the task's default (first listed)
+  int chunk_size = 64;             // envs per tbb task; fixed, so per-chunk state is deterministic
+  bool full_state_obs = false;     // oracle: obs = privileged state, one mode of cost 0, no design
+  bool final_observation = false;  // keep o_{t+1}, σ_{t+1} of ended episodes (final_obs)
 };
 
 class BatchEnv {
@@ -80,6 +85,9 @@ class BatchEnv {
   int num_vars() const { return num_vars_; }
   int num_modes() const { return static_cast<int>(mode_costs_.size()); }
   int horizon() const { return horizon_; }
+  // the key of env i's reset stream, Rng(seed, i, 2): its start states are the task's Reset
+  // on Rng(reset_key(i)), one draw per episode.
+  uint64_t reset_key(int i) const;
   const std::string& cost_structure() const { return cost_structure_; }
   const std::vector<double>& mode_costs() const { return mode_costs_; }   // (num_modes)
   const std::vector<int>& mode_obs_dims() const { return mode_widths_; }  // (num_modes)
@@ -92,13 +100,19 @@ class BatchEnv {
   // (E) δ(σ_t, s_{t+1}): the design's rule, also when next_modes chose σ_{t+1}; -1 where the
   // episode ended (and after Reset).
   std::span<const int32_t> delta_modes() const { return delta_modes_; }
-  std::span<const float> priv() const { return priv_; }                // (E, P)
-  std::span<const float> final_priv() const { return final_priv_; }    // (E, P) s_{t+1} pre-reset
-  std::span<const float> rewards() const { return rewards_; }          // (E) r_t
-  std::span<const float> costs() const { return costs_; }              // (E) C(Γ(σ_t))
-  std::span<const uint8_t> terminated() const { return terminated_; }  // (E)
-  std::span<const uint8_t> truncated() const { return truncated_; }    // (E)
-  std::span<const double> vars() const { return vars_; }               // (E, V)
+  std::span<const float> priv() const { return priv_; }              // (E, P)
+  std::span<const float> final_priv() const { return final_priv_; }  // (E, P) s_{t+1} pre-reset
+  // with BatchConfig::final_observation, where the episode ended in the last Step: the
+  // observation of s_{t+1} pre-reset and its mode σ_{t+1}; elsewhere obs and modes (empty
+  // without the option).
+  bool keeps_final_observation() const { return final_observation_; }
+  std::span<const float> final_obs() const { return final_obs_; }             // (E, W)
+  std::span<const int32_t> final_modes() const { return final_modes_; }       // (E)
+  std::span<const float> rewards() const { return rewards_; }                 // (E) r_t
+  std::span<const float> costs() const { return costs_; }                     // (E) C(Γ(σ_t))
+  std::span<const uint8_t> terminated() const { return terminated_; }         // (E)
+  std::span<const uint8_t> truncated() const { return truncated_; }           // (E)
+  std::span<const double> vars() const { return vars_; }                      // (E, V)
   std::span<const int32_t> episode_step() const { return episode_step_; }     // (E) steps so far
   std::span<const double> episode_return() const { return episode_return_; }  // (E) running
   std::span<const double> episode_cost() const { return episode_cost_; }      // (E) running
@@ -113,6 +127,13 @@ class BatchEnv {
  private:
   void ResetEnv(int i, ModeMachine* machine);
   void StepChunk(int chunk, const float* actions, const int32_t* next_modes);
+  // after a step of env i that did not end its episode: σ_{t+1} and o_{t+1} from s_{t+1}.
+  void Transition(int i, int mode, ModeMachine* machine, const int32_t* next_modes);
+  // the same for an episode that ended, into final_obs / final_modes, on copies of env i's
+  // sensor and history streams (called before its reset).
+  void FinalObservation(int i, int mode, ModeMachine* machine, const int32_t* next_modes);
+  // keeps final_obs / final_modes equal to obs / modes where no episode ended.
+  void CopyFinal(int i);
   void Observe(int i, int mode, bool entered);
   // after a step of env i from mode σ_t to σ_{t+1}: observes σ_{t+1} (resuming its FIFO when
   // it was entered) and keeps every inactive mode's FIFO current.
@@ -127,7 +148,8 @@ class BatchEnv {
   const TaskEnv& task_;
   int num_envs_, chunk_size_, num_chunks_;
   int obs_dim_ = 0, act_dim_, priv_dim_, num_vars_, horizon_, num_metrics_;
-  bool training_, full_state_;
+  uint64_t seed_;
+  bool training_, full_state_, final_observation_;
   bool reading_vars_;             // the task's variables read the current mode's sensors
   std::vector<Mode> modes_spec_;  // (num_modes) the design's modes, for ReadingVariables
   std::string cost_structure_;
@@ -150,6 +172,8 @@ class BatchEnv {
   std::vector<uint8_t> terminated_, truncated_;
   std::vector<double> vars_, episode_return_, episode_cost_, final_return_, final_cost_;
   std::vector<double> final_metrics_;
+  std::vector<float> final_obs_;      // (E, W) with final_observation_, else empty
+  std::vector<int32_t> final_modes_;  // (E) with final_observation_, else empty
 };
 
 }  // namespace lemca

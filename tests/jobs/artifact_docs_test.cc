@@ -11,21 +11,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::Lemca;
+using testing::Python;
 using testing::ScratchDir;
 using testing::Slurp;
-
-// runs `command` in `dir` with /usr/bin/python3 (h5py, pandas: scripts/install-deps.sh).
-testing::RunResult Python(const std::vector<std::string>& args, const fs::path& dir,
-                          const fs::path& log) {
-  const std::string script = "cd '" + dir.string() + "' && exec /usr/bin/python3 \"$@\"";
-  std::vector<std::string> argv = {"/bin/sh", "-c", script, "sh"};
-  argv.insert(argv.end(), args.begin(), args.end());
-  const testing::Child c = testing::Spawn(argv, log);
-  testing::RunResult r;
-  r.rc = testing::Wait(c);
-  r.output = Slurp(log);
-  return r;
-}
 
 // the ```python blocks of the README's "Reading the files" section.
 std::vector<std::string> PythonExamples(const std::string& readme) {

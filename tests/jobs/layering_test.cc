@@ -31,6 +31,7 @@ const std::vector<std::vector<std::string>>& Layers() {
       {"jobs/search"},                                     // designers and selection
       {"jobs/stages"},
       {"jobs/generation", "jobs/sweep", "jobs/ablation"},  // the drivers
+      {"jobs/minari_export"},                              // a design's evaluation, exported
       {"jobs/bo"},                                         // BO-MSC, a driver on the stages
       {"jobs/report"},
       {"jobs/cli"},

@@ -91,6 +91,19 @@ inline RunResult Lemca(const std::vector<std::string>& args, const fs::path& out
   return r;
 }
 
+// runs `/usr/bin/python3 args...` in `dir` (h5py, pandas: scripts/install-deps.sh).
+inline RunResult Python(const std::vector<std::string>& args, const fs::path& dir,
+                        const fs::path& log) {
+  const std::string script = "cd '" + dir.string() + "' && exec /usr/bin/python3 \"$@\"";
+  std::vector<std::string> argv = {"/bin/sh", "-c", script, "sh"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const Child c = Spawn(argv, log);
+  RunResult r;
+  r.rc = Wait(c);
+  r.output = Slurp(log);
+  return r;
+}
+
 // file -> (mtime ns, inode) of every regular file under `root`, skipping `except` folders.
 using Snapshot = std::map<std::string, std::pair<long long, unsigned long>>;
 inline Snapshot Snap(const fs::path& root, const std::vector<std::string>& except = {}) {

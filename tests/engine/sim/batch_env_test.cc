@@ -393,6 +393,36 @@ TEST_CASE("full-state observation for the oracle is the privileged state") {
   }
 }
 
+TEST_CASE("the final observation changes no buffer, stream or result") {
+  P2d p2d;
+  for (const char* yaml : {kMixed, kStack}) {
+    const Design design = p2d.Load(yaml);
+    BatchConfig config = Config(200, 7);
+    // past the auto-resets at step 500, into the switches of the second episodes.
+    std::set<int> visited;
+    const auto off = Trace(p2d, design, config, 800, 2);
+    config.final_observation = true;
+    CHECK(Trace(p2d, design, config, 800, 2, &visited) == off);
+    CHECK(Trace(p2d, design, config, 800, 1) == off);
+    if (yaml == kMixed) CHECK(visited.size() == 3);  // switches after the resets too
+  }
+}
+
+TEST_CASE("the oracle's final observation is the state its episode ended in") {
+  P2d p2d;
+  BatchConfig config = Config(5, 6);
+  config.full_state_obs = true;
+  config.final_observation = true;
+  BatchEnv env(*p2d.task, p2d.info, Design{}, config);
+  env.Reset();
+  std::vector<float> actions(10, -0.5f);
+  for (int t = 0; t < 500; ++t) env.Step(actions.data());
+  REQUIRE(std::count(env.truncated().begin(), env.truncated().end(), 1) == 5);
+  const std::vector<float> final_obs(env.final_obs().begin(), env.final_obs().end());
+  CHECK(final_obs == std::vector<float>(env.final_priv().begin(), env.final_priv().end()));
+  CHECK(final_obs != std::vector<float>(env.obs().begin(), env.obs().end()));  // reset
+}
+
 TEST_CASE("sensor errors name the design file and position") {
   P2d p2d;
   Design design = p2d.Load(kStack);

@@ -179,5 +179,65 @@ TEST_CASE("episode metrics are kept at the episode end and summarised by the tas
   CHECK(stats.R_per_step_mean() == Approx(1.0));
 }
 
+// every buffer of a 1-env batch after each of `steps` steps of u = +1.
+std::vector<std::vector<double>> Walk(BatchEnv* env, int steps) {
+  std::vector<std::vector<double>> trace;
+  const std::vector<float> up(1, 1.0f);
+  env->Reset();
+  for (int t = 0; t < steps; ++t) {
+    env->Step(up.data());
+    std::vector<double> row;
+    for (float v : env->obs()) row.push_back(v);
+    for (float v : env->priv()) row.push_back(v);
+    for (double v : env->vars()) row.push_back(v);
+    row.push_back(env->modes()[0]);
+    row.push_back(env->delta_modes()[0]);
+    row.push_back(env->rewards()[0]);
+    row.push_back(env->truncated()[0]);
+    trace.push_back(row);
+  }
+  return trace;
+}
+
+TEST_CASE("the final observation is o_T of the state the episode ended in, and changes nothing",
+          "[sim][generic]") {
+  const test::FakeInfo info;
+  const Design design = Load(kScaledHistory, info);
+  // from p = -1.4 up by 0.1: the horizon (20 steps) ends the episode at p = 0.6, where a reads
+  // 0.6 > 0.5 and b would be entered, resuming its fifo (10 x 0.5 of the step before).
+  const test::FakeEnv task({.readings = true, .start = -1.4});
+  BatchConfig config = Config(1);
+  config.final_observation = true;
+  BatchEnv env(task, info, design, config);
+  REQUIRE(env.keeps_final_observation());
+  env.Reset();
+  const std::vector<float> up(1, 1.0f);
+  for (int t = 1; t < 20; ++t) {
+    env.Step(up.data());
+    REQUIRE(env.modes()[0] == 0);
+    // no episode ended: the final buffers are the live ones.
+    CHECK(std::vector<float>(env.final_obs().begin(), env.final_obs().end()) ==
+          std::vector<float>(env.obs().begin(), env.obs().end()));
+    CHECK(env.final_modes()[0] == env.modes()[0]);
+  }
+  env.Step(up.data());
+  REQUIRE(env.truncated()[0] == 1);
+  CHECK(env.final_priv()[0] == Approx(0.6f));
+  CHECK(env.final_modes()[0] == 1);
+  CHECK(env.final_obs()[0] == Approx(6.0f));
+  CHECK(env.final_obs()[1] == Approx(5.0f));
+  // the env itself has started over in mode a at p = -1.4.
+  CHECK(env.modes()[0] == 0);
+  CHECK(env.obs()[0] == Approx(-1.4f));
+  CHECK(env.obs()[1] == Approx(-1.4f));
+
+  // with and without the option, every buffer of three episodes is the same.
+  BatchConfig off = Config(1);
+  BatchEnv with(task, info, design, config), without(task, info, design, off);
+  CHECK_FALSE(without.keeps_final_observation());
+  CHECK(without.final_obs().empty());
+  CHECK(Walk(&with, 60) == Walk(&without, 60));
+}
+
 }  // namespace
 }  // namespace lemca

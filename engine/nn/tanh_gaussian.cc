@@ -134,15 +134,18 @@ PpoLossStats& PpoLossStats::operator+=(const PpoLossStats& o) {
 
 template <typename T>
 PpoLossStats PpoActorLoss(const TanhGaussian& head, const PpoLossConfig& config, const T* out,
-                          const T* u, const T* old_logp, const T* adv, int batch, T norm, T* dout) {
+                          const T* u, const T* old_logp, const T* adv, int batch, T norm, T* dout,
+                          int stride) {
   CheckHead(head);
   const int a_dim = head.action_dim;
+  const int64_t row_width = stride > 0 ? stride : 2 * a_dim;
+  LEMCA_CHECK(row_width >= 2 * a_dim, "ppo loss rows narrower than the head");
   const double half_range = 0.5 * (head.log_std_max - head.log_std_min);
   const double clip = config.clip, ent = config.ent_coef;
   std::vector<double> d_mean(a_dim), d_raw(a_dim);
   PpoLossStats s;
   for (int r = 0; r < batch; ++r) {
-    const T* o = out + static_cast<int64_t>(r) * 2 * a_dim;
+    const T* o = out + r * row_width;
     const double logp =
         RowLogProb(head, o, u + static_cast<int64_t>(r) * a_dim, d_mean.data(), d_raw.data());
     const double raw_log_ratio = logp - old_logp[r];
@@ -160,7 +163,7 @@ PpoLossStats PpoActorLoss(const TanhGaussian& head, const PpoLossConfig& config,
     s.approx_kl += (ratio - 1.0) - log_ratio;
     s.clip_frac += std::abs(ratio - 1.0) > clip ? 1.0 : 0.0;
     if (dout != nullptr) {
-      T* d = dout + static_cast<int64_t>(r) * 2 * a_dim;
+      T* d = dout + r * row_width;
       for (int i = 0; i < a_dim; ++i) {
         const double t = std::tanh(static_cast<double>(o[a_dim + i]));
         const double d_ent = half_range * (1.0 - t * t);  // ∂entropy/∂raw
@@ -182,7 +185,7 @@ PpoLossStats PpoActorLoss(const TanhGaussian& head, const PpoLossConfig& config,
   template void LogProb<T>(const TanhGaussian&, const T*, const T*, int, T*);                \
   template void Entropy<T>(const TanhGaussian&, const T*, int, T*);                          \
   template PpoLossStats PpoActorLoss<T>(const TanhGaussian&, const PpoLossConfig&, const T*, \
-                                        const T*, const T*, const T*, int, T, T*);
+                                        const T*, const T*, const T*, int, T, T*, int);
 LEMCA_NN_INSTANTIATE_TANH_GAUSSIAN(float)
 LEMCA_NN_INSTANTIATE_TANH_GAUSSIAN(double)
 #undef LEMCA_NN_INSTANTIATE_TANH_GAUSSIAN

@@ -61,11 +61,13 @@ struct PpoLossStats {
 };
 
 // PPO clipped surrogate with entropy bonus on a chunk of rows, and its gradient
-// dout (batch, 2A) = ∂loss/∂out. out (batch, 2A), u (batch, A), old_logp (batch),
-// adv (batch, normalised by the caller). log r is clamped to ±20 so one stale row cannot
-// overflow the loss.
+// dout (batch, stride) = ∂loss/∂out in each row's first 2A columns (the others untouched).
+// out (batch, stride), u (batch, A), old_logp (batch), adv (batch, normalised by the caller);
+// stride 0 means 2A (rows that are the head's output alone). log r is clamped to ±20 so one
+// stale row cannot overflow the loss.
 template <typename T>
 PpoLossStats PpoActorLoss(const TanhGaussian& head, const PpoLossConfig& config, const T* out,
-                          const T* u, const T* old_logp, const T* adv, int batch, T norm, T* dout);
+                          const T* u, const T* old_logp, const T* adv, int batch, T norm, T* dout,
+                          int stride = 0);
 
 }  // namespace lemca::nn

@@ -100,33 +100,30 @@ double ChunkedGrad(nn::Mlp& net, const float* x, int n,
   return total;
 }
 
-// the PPO loss on the head's columns of out (k, nh + naux), plus aux_weight times the mean
-// squared error of the last naux columns against target (k, naux); dout (k, nh + naux).
-// Returns the summed loss; *ppo gets the PPO part's statistics alone.
-double ActorLossWithAux(const nn::TanhGaussian& head, const nn::PpoLossConfig& cfg,
-                        const float* out, const float* u, const float* old_logp, const float* adv,
-                        const float* target, int k, int nh, int naux, float norm, float aux_weight,
-                        float* dout, nn::PpoLossStats* ppo) {
+// the PPO loss on the head's first nh columns of out (k, nh + naux), plus aux_weight times the
+// mean squared error of the last naux columns against target (k, naux); dout (k, nh + naux).
+// The statistics' loss is the sum, what the gradient is of.
+nn::PpoLossStats ActorLoss(const nn::TanhGaussian& head, const nn::PpoLossConfig& cfg,
+                           const float* out, const float* u, const float* old_logp,
+                           const float* adv, const float* target, int k, int nh, int naux,
+                           float norm, float aux_weight, float* dout) {
   const int nout = nh + naux;
-  std::vector<float> head_out(static_cast<size_t>(k) * nh), head_dout(head_out.size());
-  for (int i = 0; i < k; ++i) {
-    std::copy_n(out + static_cast<size_t>(i) * nout, nh,
-                head_out.data() + static_cast<size_t>(i) * nh);
-  }
-  *ppo = nn::PpoActorLoss(head, cfg, head_out.data(), u, old_logp, adv, k, norm, head_dout.data());
+  nn::PpoLossStats s = nn::PpoActorLoss(head, cfg, out, u, old_logp, adv, k, norm, dout, nout);
+  if (naux == 0) return s;
   double aux = 0.0;
   const float scale = aux_weight * norm / static_cast<float>(naux);
   for (int i = 0; i < k; ++i) {
-    const float* row = out + static_cast<size_t>(i) * nout;
-    float* drow = dout + static_cast<size_t>(i) * nout;
-    std::copy_n(head_dout.data() + static_cast<size_t>(i) * nh, nh, drow);
+    const float* row = out + static_cast<size_t>(i) * nout + nh;
+    const float* t = target + static_cast<size_t>(i) * naux;
+    float* drow = dout + static_cast<size_t>(i) * nout + nh;
     for (int j = 0; j < naux; ++j) {
-      const float e = row[nh + j] - target[static_cast<size_t>(i) * naux + j];
+      const float e = row[j] - t[j];
       aux += static_cast<double>(scale) * e * e;
-      drow[nh + j] = 2.0f * scale * e;
+      drow[j] = 2.0f * scale * e;
     }
   }
-  return ppo->loss + aux;
+  s.loss += aux;
+  return s;
 }
 
 }  // namespace
@@ -240,16 +237,12 @@ void Learner::UpdateActors(const Rollout& b, Rng* rng, UpdateStats* stats) {
         ChunkedGrad(
             policy_->actors()[mode], x.data(), n,
             [&](int c, int begin, int end, const float* out, float* dout) {
-              const float* uc = u.data() + static_cast<size_t>(begin) * na;
-              if (naux == 0) {
-                parts[c] = nn::PpoActorLoss(policy_->head(), cfg, out, uc, old_logp.data() + begin,
-                                            gadv.data() + begin, end - begin, norm, dout);
-                return parts[c].loss;
-              }
-              return ActorLossWithAux(policy_->head(), cfg, out, uc, old_logp.data() + begin,
-                                      gadv.data() + begin,
-                                      aux_target.data() + static_cast<size_t>(begin) * p,
-                                      end - begin, nh, naux, norm, aux_weight, dout, &parts[c]);
+              parts[c] =
+                  ActorLoss(policy_->head(), cfg, out, u.data() + static_cast<size_t>(begin) * na,
+                            old_logp.data() + begin, gadv.data() + begin,
+                            naux > 0 ? aux_target.data() + static_cast<size_t>(begin) * p : nullptr,
+                            end - begin, nh, naux, norm, aux_weight, dout);
+              return parts[c].loss;
             },
             &caches_, &out_, &dout_);
         for (const auto& part : parts) mb_total += part;
